@@ -1,0 +1,1 @@
+sfsat_add_module(metrics DEPS sfsat_core)

@@ -1,0 +1,1 @@
+sfsat_add_module(scenarios DEPS sfsat_core)

@@ -1,0 +1,29 @@
+# One GoogleTest executable per module: tests/<module>/*_test.cc -> sfsat_<module>_tests.
+# Tests find third-party data through SFSAT_SHARED_DATA_DIR and skip (GTEST_SKIP with
+# a message) when it is absent.
+file(GLOB module_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${module_dirs})
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  get_filename_component(module ${dir} NAME)
+  if(NOT TARGET sfsat_${module})
+    continue()
+  endif()
+  file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${dir}/*.cc)
+  if(NOT test_sources)
+    continue()
+  endif()
+  add_executable(sfsat_${module}_tests ${test_sources})
+  target_link_libraries(sfsat_${module}_tests PRIVATE sfsat_${module} GTest::gtest GTest::gmock GTest::gtest_main)
+  foreach(extra core renderer scenarios tracker metrics reports)
+    if(TARGET sfsat_${extra})
+      target_link_libraries(sfsat_${module}_tests PRIVATE sfsat_${extra})
+    endif()
+  endforeach()
+  target_compile_definitions(sfsat_${module}_tests PRIVATE
+    SFSAT_SHARED_DATA_DIR="${SFSAT_SHARED_DATA_DIR}"
+    SFSAT_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test_tmp")
+  sfsat_set_warnings(sfsat_${module}_tests)
+  gtest_discover_tests(sfsat_${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
