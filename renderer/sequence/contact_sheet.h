@@ -1,0 +1,23 @@
+// The contact sheet: one PNG per sequence that shows, for a chosen frame, every
+// camera's color image, silhouette and part labels side by side, so a person can
+// check a rendered sequence at a glance.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/camera/rig.h"
+#include "renderer/render/frame_renderer.h"
+
+namespace sfsat {
+
+// Part-label image (CV_8UC1, ids 0..9) -> BGR with a fixed color per body part
+// (background black).
+cv::Mat ColorizePartLabels(const cv::Mat& labels);
+
+// Tiles (color, mask, labels) of every camera, two cameras per row, each tile
+// scaled to at most 320 pixels wide, captioned with camera and frame.
+cv::Mat MakeSequenceContactSheet(const CameraRig& rig, const std::vector<RenderedView>& views,
+                                 int frame);
+
+}  // namespace sfsat
