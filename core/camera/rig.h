@@ -19,9 +19,14 @@ struct CameraRig {
 };
 
 // N cameras evenly spaced on a horizontal ring, all looking at a target point.
-// Camera i sits at angle start_angle_deg + i * 360 / N measured from +Y towards
-// +X... (counter-clockwise seen from above, starting in front of the subject,
-// who faces +Y). Names are "cam00", "cam01", ... (overhead: "top00", ...).
+// Camera i sits at azimuth start_angle_deg + i * 360 / N measured from +Y
+// counter-clockwise seen from above (so 90 deg is on -X), starting in front of
+// the subject, who faces +Y: centre = (-r sin a, r cos a, height_m). The ring is
+// centred on the world Z axis. Overhead cameras sit on a smaller ring
+// (overhead_radius_m, overhead_height_m) at the same kind of azimuths and also look
+// at the target. Intrinsics: fx = fy from the horizontal field of view, principal
+// point at the image centre ((width - 1) / 2, (height - 1) / 2), no distortion.
+// Names are "cam00", "cam01", ... (overhead: "top00", ...).
 struct RingRigOptions {
   int num_cameras = 8;
   double radius_m = 3.5;          // ring radius about the world Z axis
