@@ -26,6 +26,12 @@ include_directories(${PROJECT_SOURCE_DIR})
 # Where tests look for ../shared/data (third-party inputs); absent => tests skip.
 set(SFSAT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Third-party test data")
 add_compile_definitions(SFSAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Provenance written into every sequence (as of configure time).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE SFSAT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SFSAT_GIT_COMMIT)
+  set(SFSAT_GIT_COMMIT "unknown")
+endif()
 
 add_subdirectory(core)
 add_subdirectory(renderer)
