@@ -1,0 +1,364 @@
+#include "core/model/articulated_model_io.h"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <string>
+
+#include "core/camera/calibration_io.h"
+#include "core/model/model_points_ply.h"
+
+namespace sfsat {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json Vec3ToJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+// Reads model.json fields with messages "<file>: field '<path>': expected ...".
+class JsonFieldReader {
+ public:
+  explicit JsonFieldReader(std::string file) : file_(std::move(file)) {}
+
+  Status Error(const std::string& field, const std::string& expected) const {
+    return Status::Error(file_ + ": field '" + field + "': expected " + expected);
+  }
+
+  Status Get(const json& object, const char* key, const std::string& path, const json** out) const {
+    if (!object.is_object() || !object.contains(key)) return Error(path, "a value (missing)");
+    *out = &object.at(key);
+    return Status::Ok();
+  }
+  Status Int(const json& object, const char* key, const std::string& path, int* out) const {
+    const json* v = nullptr;
+    SFSAT_RETURN_IF_ERROR(Get(object, key, path, &v));
+    if (!v->is_number_integer()) return Error(path, "an integer");
+    const auto value = v->get<long long>();
+    if (value < -(1LL << 30) || value > (1LL << 30)) return Error(path, "an integer in range");
+    *out = static_cast<int>(value);
+    return Status::Ok();
+  }
+  Status String(const json& object, const char* key, const std::string& path,
+                std::string* out) const {
+    const json* v = nullptr;
+    SFSAT_RETURN_IF_ERROR(Get(object, key, path, &v));
+    if (!v->is_string()) return Error(path, "a string");
+    *out = v->get<std::string>();
+    return Status::Ok();
+  }
+  Status Vec3(const json& object, const char* key, const std::string& path,
+              Eigen::Vector3d* out) const {
+    const json* v = nullptr;
+    SFSAT_RETURN_IF_ERROR(Get(object, key, path, &v));
+    if (!v->is_array() || v->size() != 3) return Error(path, "an array of 3 numbers");
+    for (int i = 0; i < 3; ++i) {
+      if (!(*v)[i].is_number()) return Error(path, "an array of 3 numbers");
+      (*out)[i] = (*v)[i].get<double>();
+    }
+    if (!out->allFinite()) return Error(path, "finite numbers");
+    return Status::Ok();
+  }
+  Status Array(const json& object, const char* key, const std::string& path,
+               const json** out) const {
+    SFSAT_RETURN_IF_ERROR(Get(object, key, path, out));
+    if (!(*out)->is_array()) return Error(path, "an array");
+    return Status::Ok();
+  }
+
+ private:
+  std::string file_;
+};
+
+std::string Indexed(const char* name, size_t i, const char* member) {
+  return std::string(name) + "[" + std::to_string(i) + "]." + member;
+}
+
+json ModelToJson(const ArticulatedModel& model) {
+  json j;
+  j["format"] = kArticulatedModelFormatName;
+  j["version"] = kArticulatedModelFormatVersion;
+  json parts = json::array();
+  for (const ModelPart& part : model.parts) {
+    parts.push_back({{"id", part.id}, {"name", part.name}, {"parent", part.parent_id}});
+  }
+  j["parts"] = parts;
+  json joints = json::array();
+  for (const ModelJoint& joint : model.joints) {
+    json jj = {{"role", joint.role},
+               {"child_part", joint.child_part_id},
+               {"type", JointTypeName(joint.type)},
+               {"position_m", Vec3ToJson(joint.position_in_reference_m)}};
+    if (joint.type == JointType::kHinge)
+      jj["hinge_axis"] = Vec3ToJson(joint.hinge_axis_in_reference);
+    joints.push_back(jj);
+  }
+  j["joints"] = joints;
+  j["torso_pivot_m"] = Vec3ToJson(model.torso_pivot_in_reference_m);
+  json layout = json::array();
+  for (const DofBlock& block : model.DofLayout()) {
+    layout.push_back({{"name", block.name}, {"offset", block.offset}, {"size", block.size}});
+  }
+  j["dof_layout"] = layout;
+  j["num_dof"] = model.NumDof();
+  j["points"] = {{"file", "points.ply"}, {"count", model.points.size()}};
+  json cameras = json::array();
+  for (const Camera& camera : model.reference_cameras.cameras) cameras.push_back(camera.name);
+  j["reference_cameras"] = cameras;
+  j["provenance"] = model.provenance.is_null() ? json::object() : model.provenance;
+  return j;
+}
+
+Status ParseModelJson(const std::string& file, const json& j, ArticulatedModel* model,
+                      std::vector<std::string>* camera_names, long long* point_count) {
+  const JsonFieldReader r(file);
+  if (!j.is_object()) return Status::Error(file + ": expected a JSON object");
+  std::string format;
+  SFSAT_RETURN_IF_ERROR(r.String(j, "format", "format", &format));
+  if (format != kArticulatedModelFormatName) {
+    return r.Error("format",
+                   std::string("\"") + kArticulatedModelFormatName + "\", got \"" + format + "\"");
+  }
+  int version = 0;
+  SFSAT_RETURN_IF_ERROR(r.Int(j, "version", "version", &version));
+  if (version != kArticulatedModelFormatVersion) {
+    return r.Error("version", std::to_string(kArticulatedModelFormatVersion) + ", got " +
+                                  std::to_string(version));
+  }
+  const json* parts = nullptr;
+  SFSAT_RETURN_IF_ERROR(r.Array(j, "parts", "parts", &parts));
+  for (size_t i = 0; i < parts->size(); ++i) {
+    const json& p = (*parts)[i];
+    ModelPart part;
+    SFSAT_RETURN_IF_ERROR(r.Int(p, "id", Indexed("parts", i, "id"), &part.id));
+    SFSAT_RETURN_IF_ERROR(r.String(p, "name", Indexed("parts", i, "name"), &part.name));
+    SFSAT_RETURN_IF_ERROR(r.Int(p, "parent", Indexed("parts", i, "parent"), &part.parent_id));
+    model->parts.push_back(part);
+  }
+  const json* joints = nullptr;
+  SFSAT_RETURN_IF_ERROR(r.Array(j, "joints", "joints", &joints));
+  for (size_t i = 0; i < joints->size(); ++i) {
+    const json& jj = (*joints)[i];
+    ModelJoint joint;
+    SFSAT_RETURN_IF_ERROR(r.String(jj, "role", Indexed("joints", i, "role"), &joint.role));
+    SFSAT_RETURN_IF_ERROR(
+        r.Int(jj, "child_part", Indexed("joints", i, "child_part"), &joint.child_part_id));
+    std::string type;
+    SFSAT_RETURN_IF_ERROR(r.String(jj, "type", Indexed("joints", i, "type"), &type));
+    if (type == "ball") {
+      joint.type = JointType::kBall;
+    } else if (type == "hinge") {
+      joint.type = JointType::kHinge;
+    } else {
+      return r.Error(Indexed("joints", i, "type"), "\"ball\" or \"hinge\", got \"" + type + "\"");
+    }
+    SFSAT_RETURN_IF_ERROR(r.Vec3(jj, "position_m", Indexed("joints", i, "position_m"),
+                                 &joint.position_in_reference_m));
+    if (joint.type == JointType::kHinge) {
+      SFSAT_RETURN_IF_ERROR(r.Vec3(jj, "hinge_axis", Indexed("joints", i, "hinge_axis"),
+                                   &joint.hinge_axis_in_reference));
+      if (std::abs(joint.hinge_axis_in_reference.norm() - 1.0) > 1e-6) {
+        return r.Error(Indexed("joints", i, "hinge_axis"), "a unit vector");
+      }
+    }
+    model->joints.push_back(joint);
+  }
+  SFSAT_RETURN_IF_ERROR(
+      r.Vec3(j, "torso_pivot_m", "torso_pivot_m", &model->torso_pivot_in_reference_m));
+
+  // Structure first, so the DOF layout below is derived from a valid tree.
+  {
+    ArticulatedModel structure;
+    structure.parts = model->parts;
+    structure.joints = model->joints;
+    const Status status = structure.Validate();
+    if (!status.ok()) return Status::Error(file + ": " + status.message());
+  }
+
+  // The DOF layout is derived from the joints; the stored copy is for people and
+  // other tools, and must agree.
+  const json* layout = nullptr;
+  SFSAT_RETURN_IF_ERROR(r.Array(j, "dof_layout", "dof_layout", &layout));
+  const std::vector<DofBlock> expected = model->DofLayout();
+  if (layout->size() != expected.size()) {
+    return r.Error("dof_layout", std::to_string(expected.size()) +
+                                     " blocks (root + one per joint), got " +
+                                     std::to_string(layout->size()));
+  }
+  for (size_t i = 0; i < expected.size(); ++i) {
+    DofBlock block;
+    SFSAT_RETURN_IF_ERROR(
+        r.String((*layout)[i], "name", Indexed("dof_layout", i, "name"), &block.name));
+    SFSAT_RETURN_IF_ERROR(
+        r.Int((*layout)[i], "offset", Indexed("dof_layout", i, "offset"), &block.offset));
+    SFSAT_RETURN_IF_ERROR(
+        r.Int((*layout)[i], "size", Indexed("dof_layout", i, "size"), &block.size));
+    if (block.name != expected[i].name || block.offset != expected[i].offset ||
+        block.size != expected[i].size) {
+      return r.Error(
+          "dof_layout[" + std::to_string(i) + "]",
+          "{name: \"" + expected[i].name + "\", offset: " + std::to_string(expected[i].offset) +
+              ", size: " + std::to_string(expected[i].size) + "} (derived from the joints)");
+    }
+  }
+  int num_dof = 0;
+  SFSAT_RETURN_IF_ERROR(r.Int(j, "num_dof", "num_dof", &num_dof));
+  if (num_dof != model->NumDof()) {
+    return r.Error("num_dof", std::to_string(model->NumDof()) + " (derived from the joints), got " +
+                                  std::to_string(num_dof));
+  }
+
+  const json* points = nullptr;
+  SFSAT_RETURN_IF_ERROR(r.Get(j, "points", "points", &points));
+  std::string points_file;
+  SFSAT_RETURN_IF_ERROR(r.String(*points, "file", "points.file", &points_file));
+  if (points_file != "points.ply") return r.Error("points.file", "\"points.ply\"");
+  const json* count = nullptr;
+  SFSAT_RETURN_IF_ERROR(r.Get(*points, "count", "points.count", &count));
+  if (!count->is_number_unsigned() &&
+      !(count->is_number_integer() && count->get<long long>() >= 0)) {
+    return r.Error("points.count", "a non-negative integer");
+  }
+  *point_count = count->get<long long>();
+
+  const json* cameras = nullptr;
+  SFSAT_RETURN_IF_ERROR(r.Array(j, "reference_cameras", "reference_cameras", &cameras));
+  std::set<std::string> unique;
+  for (size_t i = 0; i < cameras->size(); ++i) {
+    const json& c = (*cameras)[i];
+    const std::string field = "reference_cameras[" + std::to_string(i) + "]";
+    if (!c.is_string() || c.get<std::string>().empty()) return r.Error(field, "a camera name");
+    const std::string name = c.get<std::string>();
+    if (name.find('/') != std::string::npos || name.find("..") != std::string::npos) {
+      return r.Error(field, "a camera name without '/' or '..'");
+    }
+    if (!unique.insert(name).second) return r.Error(field, "a unique camera name");
+    camera_names->push_back(name);
+  }
+  if (j.contains("provenance")) model->provenance = j.at("provenance");
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status WriteArticulatedModel(const std::string& dir, const ArticulatedModel& model) {
+  const Status valid = model.Validate();
+  if (!valid.ok()) return valid.WithContext("WriteArticulatedModel(" + dir + ")");
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "images", ec);
+  fs::create_directories(fs::path(dir) / "masks", ec);
+  if (ec) return Status::Error(dir + ": cannot create directory: " + ec.message());
+
+  const std::string json_path = (fs::path(dir) / "model.json").string();
+  {
+    std::ofstream out(json_path);
+    if (!out) return Status::Error(json_path + ": cannot open for writing");
+    out << ModelToJson(model).dump(2) << "\n";
+    if (!out) return Status::Error(json_path + ": write failed");
+  }
+  SFSAT_RETURN_IF_ERROR(WriteModelPointsPly((fs::path(dir) / "points.ply").string(), model.points));
+  if (!model.reference_cameras.cameras.empty()) {
+    SFSAT_RETURN_IF_ERROR(WriteEasyMocapCalibration((fs::path(dir) / "intri.yml").string(),
+                                                    (fs::path(dir) / "extri.yml").string(),
+                                                    model.reference_cameras));
+  }
+  for (size_t i = 0; i < model.reference_cameras.cameras.size(); ++i) {
+    const std::string& name = model.reference_cameras.cameras[i].name;
+    const std::string image_path = (fs::path(dir) / "images" / (name + ".png")).string();
+    const std::string mask_path = (fs::path(dir) / "masks" / (name + ".png")).string();
+    if (!cv::imwrite(image_path, model.reference_images[i])) {
+      return Status::Error(image_path + ": cannot write PNG");
+    }
+    if (!cv::imwrite(mask_path, model.reference_masks[i])) {
+      return Status::Error(mask_path + ": cannot write PNG");
+    }
+  }
+  return Status::Ok();
+}
+
+StatusOr<ArticulatedModel> ReadArticulatedModel(const std::string& dir) {
+  const std::string json_path = (fs::path(dir) / "model.json").string();
+  std::ifstream in(json_path);
+  if (!in) return Status::Error(json_path + ": cannot open (not a model directory?)");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const std::exception& e) {
+    return Status::Error(json_path + ": invalid JSON: " + e.what());
+  }
+  ArticulatedModel model;
+  std::vector<std::string> camera_names;
+  long long point_count = 0;
+  SFSAT_RETURN_IF_ERROR(ParseModelJson(json_path, j, &model, &camera_names, &point_count));
+
+  const std::string ply_path = (fs::path(dir) / "points.ply").string();
+  SFSAT_ASSIGN_OR_RETURN(model.points, ReadModelPointsPly(ply_path));
+  if (static_cast<long long>(model.points.size()) != point_count) {
+    return Status::Error(json_path + ": field 'points.count': expected the number of points in " +
+                         ply_path + " (" + std::to_string(model.points.size()) + "), got " +
+                         std::to_string(point_count));
+  }
+  std::set<int> part_ids;
+  for (const ModelPart& part : model.parts) part_ids.insert(part.id);
+  for (size_t i = 0; i < model.points.size(); ++i) {
+    if (part_ids.count(model.points[i].part_id) == 0) {
+      return Status::Error(ply_path + ": vertex " + std::to_string(i) +
+                           ": property 'part': " + std::to_string(model.points[i].part_id) +
+                           " is not a part id of model.json");
+    }
+  }
+
+  const std::string intri_path = (fs::path(dir) / "intri.yml").string();
+  const std::string extri_path = (fs::path(dir) / "extri.yml").string();
+  if (camera_names.empty()) {
+    // A model without reference views (forward-only tracking) needs no calibration.
+  } else {
+    SFSAT_ASSIGN_OR_RETURN(CameraRig rig, ReadEasyMocapCalibration(intri_path, extri_path));
+    for (const std::string& name : camera_names) {
+      const int index = rig.FindCamera(name);
+      if (index < 0) {
+        return Status::Error(json_path + ": field 'reference_cameras': camera '" + name +
+                             "' is not in " + intri_path);
+      }
+      model.reference_cameras.cameras.push_back(rig.cameras[index]);
+    }
+  }
+  for (const Camera& camera : model.reference_cameras.cameras) {
+    const cv::Size size(camera.intrinsics.width, camera.intrinsics.height);
+    const std::string image_path = (fs::path(dir) / "images" / (camera.name + ".png")).string();
+    const std::string mask_path = (fs::path(dir) / "masks" / (camera.name + ".png")).string();
+    cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
+    if (image.empty()) return Status::Error(image_path + ": cannot read PNG");
+    if (image.size() != size) {
+      return Status::Error(image_path + ": expected " + std::to_string(size.width) + "x" +
+                           std::to_string(size.height) + " pixels (from " + intri_path + "), got " +
+                           std::to_string(image.cols) + "x" + std::to_string(image.rows));
+    }
+    cv::Mat mask = cv::imread(mask_path, cv::IMREAD_UNCHANGED);
+    if (mask.empty()) return Status::Error(mask_path + ": cannot read PNG");
+    if (mask.type() != CV_8UC1 || mask.size() != size) {
+      return Status::Error(mask_path + ": expected an 8-bit single-channel " +
+                           std::to_string(size.width) + "x" + std::to_string(size.height) +
+                           " mask");
+    }
+    for (int y = 0; y < mask.rows; ++y) {
+      const uint8_t* row = mask.ptr<uint8_t>(y);
+      for (int x = 0; x < mask.cols; ++x) {
+        if (row[x] != 0 && row[x] != 255) {
+          return Status::Error(mask_path + ": expected values 0 or 255, got " +
+                               std::to_string(row[x]) + " at pixel (" + std::to_string(x) + ", " +
+                               std::to_string(y) + ")");
+        }
+      }
+    }
+    model.reference_images.push_back(image);
+    model.reference_masks.push_back(mask);
+  }
+  const Status valid = model.Validate();
+  if (!valid.ok()) return valid.WithContext(dir);
+  return model;
+}
+
+}  // namespace sfsat
