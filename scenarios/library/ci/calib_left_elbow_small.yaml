@@ -1,0 +1,21 @@
+# calib_left_elbow_small (CI): modeling protocol: left elbow exercise (only that joint moves)
+name: calib_left_elbow_small
+description: "modeling protocol: left elbow exercise (only that joint moves)"
+avatar:
+  source: builtin:default
+rig:
+  num_cameras: 4
+  radius_m: 3.5
+  height_m: 1.4
+  target_in_world: [0.0, 0.0, 0.95]
+  width: 160
+  height: 120
+  horizontal_fov_deg: 50
+motion:
+  type: protocol
+  exercise: calib_left_elbow
+  sway_deg: 0.0
+num_frames: 12
+fps: 30
+noise_profile: clean
+seed: 1

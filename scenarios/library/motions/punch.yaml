@@ -1,0 +1,62 @@
+# punch: guard, right and left straight punches, a right hook across the chest, left forearm against the belly
+# Rotations: world-aligned rest axes (x right, y forward, z up), intrinsic XYZ
+# Euler degrees; see docs/scenarios.md. Unmentioned channels carry over.
+name: punch
+description: "guard, right and left straight punches, a right hook across the chest, left forearm against the belly"
+fps: 30
+keyframes:
+  - frame: 0
+    rest: true
+  - frame: 12
+    rotations_deg:
+      left_shoulder: [35, 10, -20]
+      left_elbow: [120, 0, 0]
+      right_shoulder: [35, -10, 20]
+      right_elbow: [120, 0, 0]
+      chest: [0, 0, 0]
+  - frame: 20
+    rotations_deg:
+      right_shoulder: [85, 8, 0]
+      right_elbow: [5, 0, 0]
+      chest: [0, 0, 15]
+  - frame: 28
+    rotations_deg:
+      left_shoulder: [35, 10, -20]
+      left_elbow: [120, 0, 0]
+      right_shoulder: [35, -10, 20]
+      right_elbow: [120, 0, 0]
+      chest: [0, 0, 0]
+  - frame: 36
+    rotations_deg:
+      left_shoulder: [85, -8, 0]
+      left_elbow: [5, 0, 0]
+      chest: [0, 0, -15]
+  - frame: 44
+    rotations_deg:
+      left_shoulder: [35, 10, -20]
+      left_elbow: [120, 0, 0]
+      right_shoulder: [35, -10, 20]
+      right_elbow: [120, 0, 0]
+      chest: [0, 0, 0]
+  - frame: 52
+    rotations_deg:
+      right_shoulder: [75, 35, 60]
+      right_elbow: [70, 0, 0]
+      chest: [0, 0, 25]
+  - frame: 58
+    rotations_deg:
+      left_shoulder: [35, 10, -20]
+      left_elbow: [120, 0, 0]
+      right_shoulder: [35, -10, 20]
+      right_elbow: [120, 0, 0]
+      chest: [0, 0, 0]
+  - frame: 65
+    rotations_deg:
+      left_shoulder: [35, 0, -75]
+      left_elbow: [100, 0, 0]
+      right_shoulder: [20, -10, 10]
+      right_elbow: [60, 0, 0]
+  - frame: 71
+    rotations_deg:
+      left_shoulder: [30, 0, -70]
+      left_elbow: [100, 0, 0]

@@ -1,0 +1,20 @@
+# punch: guard, straight punches, a hook, a forearm against the belly (the paper's synthetic PUNCH)
+name: punch
+description: "guard, straight punches, a hook, a forearm against the belly (the paper's synthetic PUNCH)"
+avatar:
+  source: builtin:default
+rig:
+  num_cameras: 8
+  radius_m: 3.5
+  height_m: 1.4
+  target_in_world: [0.0, 0.0, 0.95]
+  width: 640
+  height: 480
+  horizontal_fov_deg: 50
+motion:
+  type: keyframes
+  path: motions/punch.yaml
+num_frames: 72
+fps: 30
+noise_profile: clean
+seed: 1
