@@ -1,2 +1,8 @@
 sfsat_add_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
                  nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp Threads::Threads)
+# calib3d is optional and used only by tests (camera_test compares the projection with
+# cv::projectPoints); lean OpenCV installs lack it and those tests skip.
+if(TARGET opencv_calib3d)
+  target_link_libraries(sfsat_core PUBLIC opencv_calib3d)
+  target_compile_definitions(sfsat_core PUBLIC SFSAT_HAVE_OPENCV_CALIB3D=1)
+endif()
