@@ -916,9 +916,10 @@ StatusOr<Avatar> LoadGltfAvatar(const std::string& path, const RoleMap* roles,
             vw[0] = 1.0f;
           } else {
             for (const auto& e : influences) blend += (e.first / sum) * skin_matrix[e.second];
-            std::sort(influences.begin(), influences.end(), [](const auto& a, const auto& b) {
-              return a.first != b.first ? a.first > b.first : a.second < b.second;
-            });
+            // Keep the file's order unless there are more than 4 influences.
+            if (influences.size() > static_cast<size_t>(kMaxInfluences))
+              std::stable_sort(influences.begin(), influences.end(),
+                               [](const auto& a, const auto& b) { return a.first > b.first; });
             const size_t keep = std::min<size_t>(influences.size(), kMaxInfluences);
             double keep_sum = 0;
             for (size_t i = 0; i < keep; ++i) keep_sum += influences[i].first;
