@@ -1,0 +1,390 @@
+#include "tracker/sfs/bounding_edges.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "tracker/sfs/parallel_for.h"
+#include "tracker/sfs/visual_hull.h"
+
+namespace sfsat {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Precomputed per-view data for clipping.
+struct ClipView {
+  const SilhouetteView* view;
+  ViewProjector projector;
+  int width, height;
+  bool has_foreground;
+  cv::Rect box;  // silhouette bounding box (pixels)
+  explicit ClipView(const SilhouetteView& v)
+      : view(&v), projector(v.camera), width(v.mask.cols), height(v.mask.rows) {
+    has_foreground = cv::countNonZero(v.mask) > 0;
+    if (has_foreground) box = cv::boundingRect(v.mask);
+  }
+  bool MaskAt(int c, int r) const { return view->mask.at<uint8_t>(r, c) != 0; }
+};
+
+// Intersects [*lo, *hi] with {t : alpha + beta t >= 0}.
+void ApplyLinear(double alpha, double beta, double* lo, double* hi) {
+  if (beta > 0) {
+    *lo = std::max(*lo, -alpha / beta);
+  } else if (beta < 0) {
+    *hi = std::min(*hi, -alpha / beta);
+  } else if (alpha < 0) {
+    *hi = -kInf;
+  }
+}
+
+// Ray in one view's camera frame: Y(t) = a + t b.
+struct CameraRay {
+  Eigen::Vector3d a, b;
+  double fx, fy, cx, cy;
+  double U(double t) const { return fx * (a.x() + t * b.x()) / (a.z() + t * b.z()) + cx; }
+  double V(double t) const { return fy * (a.y() + t * b.y()) / (a.z() + t * b.z()) + cy; }
+  // u(t) >= u0 (given depth > 0):  fx Yx + (cx - u0) Yz >= 0.
+  void ClipU(double u0, bool greater, double* lo, double* hi) const {
+    const double s = greater ? 1.0 : -1.0;
+    ApplyLinear(s * (fx * a.x() + (cx - u0) * a.z()), s * (fx * b.x() + (cx - u0) * b.z()), lo, hi);
+  }
+  void ClipV(double v0, bool greater, double* lo, double* hi) const {
+    const double s = greater ? 1.0 : -1.0;
+    ApplyLinear(s * (fy * a.y() + (cy - v0) * a.z()), s * (fy * b.y() + (cy - v0) * b.z()), lo, hi);
+  }
+  // t where u(t) = u0 (the line is not parallel to the crossing).
+  double TAtU(double u0) const {
+    return -(fx * a.x() + (cx - u0) * a.z()) / (fx * b.x() + (cx - u0) * b.z());
+  }
+  double TAtV(double v0) const {
+    return -(fy * a.y() + (cy - v0) * a.z()) / (fy * b.y() + (cy - v0) * b.z());
+  }
+};
+
+void AppendInterval(double lo, double hi, RayIntervals* out) {
+  if (!(hi > lo)) return;
+  if (!out->empty() && lo <= out->back().second + 1e-12) {
+    out->back().second = std::max(out->back().second, hi);
+  } else {
+    out->emplace_back(lo, hi);
+  }
+}
+
+// Exact inside runs of the pixel march over [lo, hi] (inside the image rectangle
+// and in front of the camera).
+void MarchInterval(const ClipView& cv_, const CameraRay& ray, double lo, double hi,
+                   std::vector<double>* crossings, RayIntervals* out) {
+  crossings->clear();
+  crossings->push_back(lo);
+  const double u0 = ray.U(lo), u1 = ray.U(hi), v0 = ray.V(lo), v1 = ray.V(hi);
+  {
+    const double a = std::min(u0, u1), b = std::max(u0, u1);
+    for (double k = std::ceil(a - 0.5) + 0.5; k < b; k += 1.0) {
+      const double t = ray.TAtU(k);
+      if (t > lo && t < hi) crossings->push_back(t);
+    }
+  }
+  {
+    const double a = std::min(v0, v1), b = std::max(v0, v1);
+    for (double k = std::ceil(a - 0.5) + 0.5; k < b; k += 1.0) {
+      const double t = ray.TAtV(k);
+      if (t > lo && t < hi) crossings->push_back(t);
+    }
+  }
+  crossings->push_back(hi);
+  std::sort(crossings->begin() + 1, crossings->end() - 1);
+  double run_start = 0;
+  bool in_run = false;
+  for (size_t i = 0; i + 1 < crossings->size(); ++i) {
+    const double t0 = (*crossings)[i], t1 = (*crossings)[i + 1];
+    if (!(t1 > t0)) continue;
+    const double tm = 0.5 * (t0 + t1);
+    const int c = std::clamp(PixelIndex(ray.U(tm)), 0, cv_.width - 1);
+    const int r = std::clamp(PixelIndex(ray.V(tm)), 0, cv_.height - 1);
+    const bool inside = cv_.MaskAt(c, r);
+    if (inside && !in_run) {
+      run_start = t0;
+      in_run = true;
+    } else if (!inside && in_run) {
+      AppendInterval(run_start, t0, out);
+      in_run = false;
+    }
+  }
+  if (in_run) AppendInterval(run_start, hi, out);
+}
+
+// Inside runs by sampling every step metres within [lo, hi].
+template <typename InsideFn>
+void SampleInterval(double lo, double hi, double step, InsideFn inside, RayIntervals* out) {
+  const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / step)));
+  const double h = (hi - lo) / n;
+  int run_first = -1;
+  for (int i = 0; i <= n; ++i) {
+    const bool in = i < n && inside(lo + (i + 0.5) * h);
+    if (in && run_first < 0) run_first = i;
+    if (!in && run_first >= 0) {
+      AppendInterval(lo + run_first * h, lo + i * h, out);
+      run_first = -1;
+    }
+  }
+}
+
+// Cuts `alive` by one view (clipping method).
+void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                const BoundingEdgeOptions& options, std::vector<double>* scratch,
+                RayIntervals* alive) {
+  RayIntervals result;
+  const bool unconstrained = options.outside_image == OutsideImagePolicy::kUnconstrained;
+  if (cv_.projector.distorted()) {
+    for (const auto& [lo, hi] : *alive) {
+      SampleInterval(lo, hi, options.sampling_step_m,
+                     [&](double t) {
+                       return InsideView(*cv_.view, cv_.projector, origin + t * dir,
+                                         options.outside_image);
+                     },
+                     &result);
+    }
+    *alive = std::move(result);
+    return;
+  }
+  CameraRay ray;
+  ray.a = cv_.projector.ToCamera(origin);
+  ray.b = cv_.projector.rotation() * dir;
+  const CameraIntrinsics& k = cv_.projector.intrinsics();
+  ray.fx = k.fx;
+  ray.fy = k.fy;
+  ray.cx = k.cx;
+  ray.cy = k.cy;
+  // In front: a.z + t b.z > min depth.
+  double front_lo = -kInf, front_hi = kInf;
+  ApplyLinear(ray.a.z() - kMinDepthM, ray.b.z(), &front_lo, &front_hi);
+  // In the image rectangle [-0.5, w - 0.5) x [-0.5, h - 0.5).
+  double img_lo = front_lo, img_hi = front_hi;
+  ray.ClipU(-0.5, true, &img_lo, &img_hi);
+  ray.ClipU(cv_.width - 0.5, false, &img_lo, &img_hi);
+  ray.ClipV(-0.5, true, &img_lo, &img_hi);
+  ray.ClipV(cv_.height - 0.5, false, &img_lo, &img_hi);
+  // Within the silhouette's bounding box (inside the image nothing else can be inside).
+  double box_lo = img_lo, box_hi = img_hi;
+  if (cv_.has_foreground) {
+    ray.ClipU(cv_.box.x - 0.5, true, &box_lo, &box_hi);
+    ray.ClipU(cv_.box.x + cv_.box.width - 0.5, false, &box_lo, &box_hi);
+    ray.ClipV(cv_.box.y - 0.5, true, &box_lo, &box_hi);
+    ray.ClipV(cv_.box.y + cv_.box.height - 0.5, false, &box_lo, &box_hi);
+  } else {
+    box_hi = -kInf;
+  }
+  for (const auto& [lo, hi] : *alive) {
+    const double f_lo = std::max(lo, front_lo), f_hi = std::min(hi, front_hi);
+    if (!(f_hi > f_lo)) continue;
+    const bool image_nonempty = img_hi > img_lo;
+    if (unconstrained) {
+      // Front parts outside the image rectangle are unconstrained.
+      if (!image_nonempty) {
+        AppendInterval(f_lo, f_hi, &result);
+        continue;
+      }
+      AppendInterval(f_lo, std::min(f_hi, img_lo), &result);
+    }
+    const double m_lo = std::max(f_lo, box_lo), m_hi = std::min(f_hi, box_hi);
+    if (m_hi > m_lo) MarchInterval(cv_, ray, m_lo, m_hi, scratch, &result);
+    if (unconstrained && image_nonempty) AppendInterval(std::max(f_lo, img_hi), f_hi, &result);
+  }
+  *alive = std::move(result);
+}
+
+// Ray/box slab intersection; false when the ray misses the box.
+bool RayBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+            double* t0, double* t1) {
+  double lo = 0, hi = kInf;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-300) {
+      if (o[a] < box.min()[a] || o[a] > box.max()[a]) return false;
+      continue;
+    }
+    double ta = (box.min()[a] - o[a]) / d[a], tb = (box.max()[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    lo = std::max(lo, ta);
+    hi = std::min(hi, tb);
+  }
+  *t0 = lo;
+  *t1 = hi;
+  return hi > lo;
+}
+
+RayIntervals ClipRay(const std::vector<ClipView>& views, int skip_view, const Eigen::Vector3d& o,
+                     const Eigen::Vector3d& d, double t_min, double t_max,
+                     const BoundingEdgeOptions& options, std::vector<double>* scratch) {
+  RayIntervals alive;
+  if (!(t_max > t_min)) return alive;
+  if (options.method == BoundingEdgeMethod::kSampling) {
+    SampleInterval(t_min, t_max, options.sampling_step_m,
+                   [&](double t) {
+                     const Eigen::Vector3d p = o + t * d;
+                     for (size_t i = 0; i < views.size(); ++i) {
+                       if (static_cast<int>(i) == skip_view) continue;
+                       if (!InsideView(*views[i].view, views[i].projector, p,
+                                       options.outside_image))
+                         return false;
+                     }
+                     return true;
+                   },
+                   &alive);
+    return alive;
+  }
+  alive.emplace_back(t_min, t_max);
+  for (size_t i = 0; i < views.size() && !alive.empty(); ++i) {
+    if (static_cast<int>(i) == skip_view) continue;
+    ClipByView(views[i], o, d, options, scratch, &alive);
+  }
+  return alive;
+}
+
+}  // namespace
+
+Status BoundingEdgeOptions::Check() const {
+  if (boundary_step_px < 1) {
+    return Status::Error("BoundingEdgeOptions.boundary_step_px: expected >= 1, got " +
+                         std::to_string(boundary_step_px));
+  }
+  if (!(sampling_step_m > 0)) {
+    return Status::Error("BoundingEdgeOptions.sampling_step_m: expected > 0 metres, got " +
+                         std::to_string(sampling_step_m));
+  }
+  if (!(min_edge_length_m >= 0)) {
+    return Status::Error("BoundingEdgeOptions.min_edge_length_m: expected >= 0");
+  }
+  if (!(bounding_box_padding_m >= 0)) {
+    return Status::Error("BoundingEdgeOptions.bounding_box_padding_m: expected >= 0");
+  }
+  if (bounding_box && bounding_box->isEmpty()) {
+    return Status::Error("BoundingEdgeOptions.bounding_box: the box is empty (min > max)");
+  }
+  return Status::Ok();
+}
+
+RayIntervals ClipRayAgainstViews(const std::vector<SilhouetteView>& views, int skip_view,
+                                 const Eigen::Vector3d& origin_in_world,
+                                 const Eigen::Vector3d& direction_in_world, double t_min_m,
+                                 double t_max_m, const BoundingEdgeOptions& options) {
+  std::vector<ClipView> clip_views;
+  clip_views.reserve(views.size());
+  for (const SilhouetteView& v : views) clip_views.emplace_back(v);
+  std::vector<double> scratch;
+  return ClipRay(clip_views, skip_view, origin_in_world, direction_in_world, t_min_m, t_max_m,
+                 options, &scratch);
+}
+
+StatusOr<BoundingEdgeResult> ComputeBoundingEdges(const std::vector<SilhouetteView>& views,
+                                                  const BoundingEdgeOptions& options) {
+  const auto start = Clock::now();
+  SFSAT_RETURN_IF_ERROR(options.Check());
+  SFSAT_RETURN_IF_ERROR(ValidateSilhouetteViews(views));
+  BoundingEdgeResult result;
+  const int num_views = static_cast<int>(views.size());
+  result.num_edges_per_view.assign(num_views, 0);
+  if (options.bounding_box) {
+    result.bounding_box = options.bounding_box;
+  } else {
+    SFSAT_ASSIGN_OR_RETURN(
+        std::optional<Eigen::AlignedBox3d> cones,
+        SilhouetteConeBoundingBox(views, 0, options.outside_image, options.world_limit_m));
+    if (!cones) {  // the cones do not intersect: no bounding edge
+      result.total_time_s = SecondsSince(start);
+      return result;
+    }
+    cones->min().array() -= options.bounding_box_padding_m;
+    cones->max().array() += options.bounding_box_padding_m;
+    result.bounding_box = cones;
+  }
+
+  // Boundary pixels of every view (outer contours and hole contours).
+  struct Ray {
+    int view;
+    cv::Point pixel;
+  };
+  std::vector<Ray> rays;
+  std::vector<ClipView> clip_views;
+  clip_views.reserve(num_views);
+  for (int i = 0; i < num_views; ++i) {
+    clip_views.emplace_back(views[i]);
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(views[i].mask.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+    for (const auto& contour : contours) {
+      result.num_boundary_pixels += static_cast<int>(contour.size());
+      for (size_t j = 0; j < contour.size(); j += options.boundary_step_px) {
+        rays.push_back({i, contour[j]});
+      }
+    }
+  }
+  result.num_rays = static_cast<int>(rays.size());
+  result.contour_time_s = SecondsSince(start);
+
+  const auto clip_start = Clock::now();
+  constexpr int kChunk = 64;
+  const int64_t num_chunks = (static_cast<int64_t>(rays.size()) + kChunk - 1) / kChunk;
+  std::vector<std::vector<BoundingEdge>> chunk_edges(num_chunks);
+  std::vector<int> chunk_rays_with_edges(num_chunks, 0);
+  const int workers = NumWorkers(options.num_threads, num_chunks);
+  std::vector<std::vector<double>> scratch(workers);
+  ParallelFor(num_chunks, workers, [&](int64_t chunk, int worker) {
+    const size_t end = std::min(rays.size(), static_cast<size_t>((chunk + 1) * kChunk));
+    for (size_t r = chunk * kChunk; r < end; ++r) {
+      const Ray& ray = rays[r];
+      const Camera& cam = views[ray.view].camera;
+      const Eigen::Vector2d pixel(ray.pixel.x, ray.pixel.y);
+      Eigen::Vector3d dir;
+      if (cam.intrinsics.HasDistortion()) {
+        dir = cam.PixelRayInWorld(pixel);
+      } else {
+        const auto& k = cam.intrinsics;
+        dir = cam.cam_from_world.rotation.conjugate() *
+              Eigen::Vector3d((pixel.x() - k.cx) / k.fx, (pixel.y() - k.cy) / k.fy, 1.0);
+        dir.normalize();
+      }
+      const Eigen::Vector3d origin = cam.CenterInWorld();
+      double t0, t1;
+      if (!RayBox(*result.bounding_box, origin, dir, &t0, &t1)) continue;
+      const RayIntervals intervals =
+          ClipRay(clip_views, ray.view, origin, dir, t0, t1, options, &scratch[worker]);
+      bool any = false;
+      for (const auto& [lo, hi] : intervals) {
+        if (hi - lo < options.min_edge_length_m || !(hi > lo)) continue;
+        BoundingEdge e;
+        e.camera = ray.view;
+        e.ray = static_cast<int>(r);
+        e.pixel = pixel;
+        e.ray_origin_in_world = origin;
+        e.ray_direction_in_world = dir;
+        e.start_m = lo;
+        e.end_m = hi;
+        chunk_edges[chunk].push_back(e);
+        any = true;
+      }
+      if (any) ++chunk_rays_with_edges[chunk];
+    }
+  });
+  for (int64_t c = 0; c < num_chunks; ++c) {
+    result.num_rays_with_edges += chunk_rays_with_edges[c];
+    for (const BoundingEdge& e : chunk_edges[c]) {
+      result.edges.push_back(e);
+      ++result.num_edges_per_view[e.camera];
+      result.total_edge_length_m += e.length_m();
+    }
+  }
+  result.num_edges = static_cast<int>(result.edges.size());
+  result.clip_time_s = SecondsSince(clip_start);
+  result.total_time_s = SecondsSince(start);
+  return result;
+}
+
+}  // namespace sfsat

@@ -1,0 +1,162 @@
+#include "tracker/sfs/camera_frame.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+namespace sfsat {
+namespace {
+
+std::string SizeString(int width, int height) {
+  return std::to_string(width) + "x" + std::to_string(height);
+}
+
+}  // namespace
+
+Status PrepareOptions::Check() const {
+  if (!(color_blur_sigma_px >= 0) || color_blur_sigma_px > 50) {
+    return Status::Error("PrepareOptions.color_blur_sigma_px: expected a value in [0, 50], got " +
+                         std::to_string(color_blur_sigma_px));
+  }
+  return Status::Ok();
+}
+
+Eigen::Vector3f BilinearColor(const cv::Mat& color_rgb, double u, double v) {
+  const int w = color_rgb.cols, h = color_rgb.rows;
+  u = std::clamp(u, 0.0, static_cast<double>(w - 1));
+  v = std::clamp(v, 0.0, static_cast<double>(h - 1));
+  const int c0 = std::min(static_cast<int>(u), w - 1), r0 = std::min(static_cast<int>(v), h - 1);
+  const int c1 = std::min(c0 + 1, w - 1), r1 = std::min(r0 + 1, h - 1);
+  const float a = static_cast<float>(u - c0), b = static_cast<float>(v - r0);
+  const cv::Vec3f* row0 = color_rgb.ptr<cv::Vec3f>(r0);
+  const cv::Vec3f* row1 = color_rgb.ptr<cv::Vec3f>(r1);
+  const cv::Vec3f top = row0[c0] * (1 - a) + row0[c1] * a;
+  const cv::Vec3f bottom = row1[c0] * (1 - a) + row1[c1] * a;
+  const cv::Vec3f c = top * (1 - b) + bottom * b;
+  return Eigen::Vector3f(c[0], c[1], c[2]);
+}
+
+StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& image_bgr,
+                                       const cv::Mat& mask, const PrepareOptions& options) {
+  SFSAT_RETURN_IF_ERROR(options.Check());
+  const std::string who = "camera '" + camera.name + "'";
+  const int width = camera.intrinsics.width, height = camera.intrinsics.height;
+  if (width <= 0 || height <= 0) {
+    return Status::Error(who + ": calibration has no image size (got " +
+                         SizeString(width, height) + ")");
+  }
+  if (mask.empty()) return Status::Error(who + ": mask is missing (empty cv::Mat)");
+  if (mask.type() != CV_8UC1) {
+    return Status::Error(who + ": mask must be CV_8UC1 (8-bit, one channel), got type " +
+                         std::to_string(mask.type()) + " with " +
+                         std::to_string(mask.channels()) + " channels");
+  }
+  if (mask.cols != width || mask.rows != height) {
+    return Status::Error(who + ": mask is " + SizeString(mask.cols, mask.rows) +
+                         " but the calibration says " + SizeString(width, height));
+  }
+  PreparedCamera prepared;
+  prepared.camera = camera;
+  if (options.binarize_masks) {
+    cv::compare(mask, 0, prepared.mask, cv::CMP_GT);
+  } else {
+    for (int r = 0; r < mask.rows; ++r) {
+      const uint8_t* row = mask.ptr<uint8_t>(r);
+      for (int c = 0; c < mask.cols; ++c) {
+        if (row[c] != 0 && row[c] != 255) {
+          return Status::Error(who + ": mask must hold only 0 and 255, found " +
+                               std::to_string(row[c]) + " at pixel (" + std::to_string(c) +
+                               ", " + std::to_string(r) +
+                               ") (set PrepareOptions.binarize_masks to accept it)");
+        }
+      }
+    }
+    prepared.mask = mask.clone();
+  }
+  prepared.num_foreground_pixels = cv::countNonZero(prepared.mask);
+  if (prepared.num_foreground_pixels == 0 && !options.allow_empty_masks) {
+    return Status::Error(who +
+                         ": mask is empty (no foreground pixel); the visual hull would be empty "
+                         "(set PrepareOptions.allow_empty_masks to accept it)");
+  }
+  if (prepared.num_foreground_pixels > 0) {
+    prepared.silhouette_bounding_box = cv::boundingRect(prepared.mask);
+  }
+
+  if (options.prepare_distance) {
+    if (prepared.num_foreground_pixels == 0) {
+      prepared.distance_px = cv::Mat(height, width, CV_32FC1,
+                                     cv::Scalar(std::hypot(double(width), double(height))));
+    } else {
+      // distanceTransform measures the distance to the nearest zero pixel, so
+      // feed it the complement: silhouette pixels are the zeros.
+      cv::Mat complement;
+      cv::compare(prepared.mask, 0, complement, cv::CMP_EQ);
+      cv::distanceTransform(complement, prepared.distance_px, cv::DIST_L2, cv::DIST_MASK_PRECISE,
+                            CV_32F);
+    }
+    auto grid = std::make_shared<DistanceGrid>(prepared.distance_px.ptr<float>(), 0, height, 0,
+                                               width);
+    prepared.distance_grid = grid;
+    prepared.distance_interpolator = std::make_shared<DistanceInterpolator>(*grid);
+  }
+
+  if (options.prepare_color) {
+    if (image_bgr.empty()) return Status::Error(who + ": color image is missing (empty cv::Mat)");
+    if (image_bgr.type() != CV_8UC3) {
+      return Status::Error(who + ": color image must be CV_8UC3 (8-bit BGR), got type " +
+                           std::to_string(image_bgr.type()) + " with " +
+                           std::to_string(image_bgr.channels()) + " channels");
+    }
+    if (image_bgr.cols != width || image_bgr.rows != height) {
+      return Status::Error(who + ": color image is " + SizeString(image_bgr.cols, image_bgr.rows) +
+                           " but the calibration says " + SizeString(width, height));
+    }
+    cv::Mat rgb;
+    cv::cvtColor(image_bgr, rgb, cv::COLOR_BGR2RGB);
+    rgb.convertTo(prepared.color_rgb, CV_32FC3, 1.0 / 255.0);
+    if (options.color_blur_sigma_px > 0) {
+      cv::GaussianBlur(prepared.color_rgb, prepared.color_rgb, cv::Size(0, 0),
+                       options.color_blur_sigma_px, options.color_blur_sigma_px,
+                       cv::BORDER_REPLICATE);
+    }
+    auto grid =
+        std::make_shared<ColorGrid>(prepared.color_rgb.ptr<float>(), 0, height, 0, width);
+    prepared.color_grid = grid;
+    prepared.color_interpolator = std::make_shared<ColorInterpolator>(*grid);
+  }
+  return prepared;
+}
+
+StatusOr<FrameObservation> PrepareFrame(const CameraRig& rig,
+                                        const std::vector<cv::Mat>& images_bgr,
+                                        const std::vector<cv::Mat>& masks,
+                                        const PrepareOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  SFSAT_RETURN_IF_ERROR(options.Check());
+  if (rig.size() == 0) return Status::Error("PrepareFrame: the rig has no camera");
+  if (static_cast<int>(masks.size()) != rig.size()) {
+    return Status::Error("PrepareFrame: got " + std::to_string(masks.size()) + " masks for " +
+                         std::to_string(rig.size()) + " cameras");
+  }
+  if (options.prepare_color && static_cast<int>(images_bgr.size()) != rig.size()) {
+    return Status::Error("PrepareFrame: got " + std::to_string(images_bgr.size()) +
+                         " color images for " + std::to_string(rig.size()) + " cameras");
+  }
+  FrameObservation frame;
+  frame.cameras.reserve(rig.size());
+  static const cv::Mat kNoImage;
+  for (int i = 0; i < rig.size(); ++i) {
+    const cv::Mat& image = options.prepare_color ? images_bgr[i] : kNoImage;
+    SFSAT_ASSIGN_OR_RETURN(PreparedCamera camera,
+                           PrepareCamera(rig.cameras[i], image, masks[i], options));
+    frame.cameras.push_back(std::move(camera));
+  }
+  frame.prepare_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return frame;
+}
+
+}  // namespace sfsat

@@ -1,0 +1,111 @@
+// Per-frame preparation of one camera's observation for shape from silhouette
+// and tracking (ALGORITHMS.md §1-3).
+//
+// For every camera of a frame we keep:
+//  - the silhouette mask, CV_8UC1 with values 0 / 255;
+//  - the distance transform of the mask's complement, CV_32FC1 in pixels: 0 on
+//    silhouette pixels, Euclidean distance to the nearest silhouette pixel
+//    elsewhere (the d^k of the alignment cost, ALGORITHMS.md §3);
+//  - a lightly smoothed color image, CV_32FC3 in RGB order with values in [0, 1]
+//    (the c^k of the alignment cost);
+//  - Ceres Grid2D + BiCubicInterpolator views of both, so later stages can read
+//    them at sub-pixel positions with derivatives (on double or ceres::Jet).
+//
+// Conventions: pixel (u, v) = (column, row), pixel centres at integer
+// coordinates (core/camera/camera.h). The interpolators take (row, column) in
+// Ceres' order; the accessors below take (u, v). Outside the image, Ceres'
+// Grid2D clamps to the nearest border value.
+#pragma once
+
+#include <ceres/cubic_interpolation.h>
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/camera/rig.h"
+#include "core/util/status.h"
+
+namespace sfsat {
+
+struct PrepareOptions {
+  // Standard deviation (pixels) of the Gaussian that smooths the color image.
+  // Smoothing widens the basin of the color term and removes aliasing; too much
+  // blurs the texture that makes the color term informative. 0 disables it.
+  double color_blur_sigma_px = 1.0;
+  // Whether to build the color image and its interpolator (carving alone does
+  // not need it).
+  bool prepare_color = true;
+  // Whether to build the distance transform and its interpolator.
+  bool prepare_distance = true;
+  // An empty mask (no foreground pixel) is an error by default: the frame's
+  // visual hull would be empty. When true it is accepted and its distance
+  // transform is filled with the image diagonal.
+  bool allow_empty_masks = false;
+  // Masks must be binary 0 / 255. When true, any non-zero value is taken as
+  // foreground instead of being an error (e.g. anti-aliased masks).
+  bool binarize_masks = false;
+
+  Status Check() const;
+};
+
+using DistanceGrid = ceres::Grid2D<float, 1>;
+using ColorGrid = ceres::Grid2D<float, 3>;
+using DistanceInterpolator = ceres::BiCubicInterpolator<DistanceGrid>;
+using ColorInterpolator = ceres::BiCubicInterpolator<ColorGrid>;
+
+struct PreparedCamera {
+  Camera camera;
+  cv::Mat mask;         // CV_8UC1, 0 / 255
+  cv::Mat distance_px;  // CV_32FC1, 0 inside the silhouette (empty if not prepared)
+  cv::Mat color_rgb;    // CV_32FC3, RGB in [0, 1], smoothed (empty if not prepared)
+  int num_foreground_pixels = 0;
+  cv::Rect silhouette_bounding_box;  // pixels; empty for an empty mask
+
+  // Interpolators over distance_px / color_rgb (null when not prepared). They
+  // point into the matrices above, which share their buffers on copy, so a
+  // copied PreparedCamera stays valid.
+  std::shared_ptr<const DistanceGrid> distance_grid;
+  std::shared_ptr<const DistanceInterpolator> distance_interpolator;
+  std::shared_ptr<const ColorGrid> color_grid;
+  std::shared_ptr<const ColorInterpolator> color_interpolator;
+
+  bool InMask(int col, int row) const {
+    return col >= 0 && row >= 0 && col < mask.cols && row < mask.rows &&
+           mask.at<uint8_t>(row, col) != 0;
+  }
+  // Bicubic distance (pixels) at pixel (u, v); T = double or ceres::Jet.
+  template <typename T>
+  void Distance(const T& u, const T& v, T* distance_px_out) const {
+    distance_interpolator->Evaluate(v, u, distance_px_out);
+  }
+  // Bicubic RGB color in [0, 1] at pixel (u, v); rgb has 3 entries.
+  template <typename T>
+  void Color(const T& u, const T& v, T* rgb) const {
+    color_interpolator->Evaluate(v, u, rgb);
+  }
+};
+
+// Bilinear RGB color in [0, 1] of a CV_32FC3 image at pixel (u, v), clamped
+// to the border. Cheaper than the bicubic accessor; used for CSP extraction.
+Eigen::Vector3f BilinearColor(const cv::Mat& color_rgb, double u, double v);
+
+struct FrameObservation {
+  std::vector<PreparedCamera> cameras;
+  double prepare_time_s = 0;  // wall time of PrepareFrame
+};
+
+// Validates and prepares one frame: images_bgr[i] (CV_8UC3 BGR, may be empty
+// when options.prepare_color is false) and masks[i] (CV_8UC1) for
+// rig.cameras[i]. Sizes must equal the calibration's image size. Errors name
+// the camera and what was expected.
+StatusOr<FrameObservation> PrepareFrame(const CameraRig& rig,
+                                        const std::vector<cv::Mat>& images_bgr,
+                                        const std::vector<cv::Mat>& masks,
+                                        const PrepareOptions& options);
+
+// Prepares one camera (see PrepareFrame).
+StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& image_bgr,
+                                       const cv::Mat& mask, const PrepareOptions& options);
+
+}  // namespace sfsat

@@ -1,0 +1,93 @@
+// Colored Surface Points (CSPs, ALGORITHMS.md §2): on each bounding edge, the
+// point whose colors in the cameras that see it agree best.
+//
+// Each edge is sampled every sample_spacing_m. A sample is seen by view l (not
+// the generating view) when it projects inside l's image and the segment from
+// it towards l's camera centre crosses no occupied voxel of the frame's hull,
+// starting visibility_start_offset_voxels out (hull_visibility.h). Its score is
+// the color variance over the seeing views: the mean squared distance of their
+// bilinearly read colors (RGB in [0, 1], from the smoothed images of
+// camera_frame.h) to their mean, i.e. the sum of the three channel variances.
+// The sample with the lowest score among those seen by at least min_views views
+// is the edge's candidate; it becomes a CSP unless its score is above
+// max_color_variance or it is not distinctive (its score above
+// max_best_to_median_variance_ratio times the median score of the edge's
+// samples: flat texture, the position along the edge is undetermined).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/util/status.h"
+#include "tracker/sfs/bounding_edges.h"
+#include "tracker/sfs/camera_frame.h"
+#include "tracker/sfs/visual_hull.h"
+
+namespace sfsat {
+
+struct CspOptions {
+  // Spacing (metres) of the samples along an edge: about half a voxel. Finer
+  // costs time linearly; coarser quantises the CSP position.
+  double sample_spacing_m = 0.0025;
+  // Minimum number of views (besides the generating one) that must see a
+  // sample for it to be scored. 2 is the least that makes a variance meaningful.
+  int min_views = 2;
+  // Maximum color variance (sum of RGB channel variances, colors in [0, 1]) of
+  // an accepted CSP. 0.01 ~ an RMS deviation of 0.058 per channel; lower rejects
+  // more points at shading changes and occlusion mistakes, higher keeps outliers.
+  double max_color_variance = 0.01;
+  // Distinctiveness: reject when best_variance >= ratio * median variance of the
+  // edge's scored samples. Lower demands sharper minima; >= 1 disables the test.
+  double max_best_to_median_variance_ratio = 0.5;
+  // The distinctiveness test needs at least this many scored samples on the
+  // edge (a short edge pins the position down by itself).
+  int min_samples_for_distinctiveness = 3;
+  // Visibility march starts this many voxels from the sample towards the camera.
+  double visibility_start_offset_voxels = 2.0;
+  // Visibility is evaluated at points spaced this far apart along the edge and
+  // shared by the samples nearest to each (0: at every sample). Visibility
+  // changes slowly along an edge; sharing saves most of the marching time.
+  double visibility_spacing_m = 0.0;
+  int num_threads = 2;  // <= 0: hardware concurrency
+
+  Status Check() const;
+};
+
+struct ColoredSurfacePoint {
+  Eigen::Vector3d position_in_world;
+  Eigen::Vector3f color_rgb;  // mean of the seeing views' colors, [0, 1]
+  int camera = -1;            // generating view
+  int edge = -1;              // index into BoundingEdgeResult::edges
+  double color_variance = 0;  // score (lower is more consistent)
+  int num_views = 0;          // views whose colors were averaged
+};
+
+struct CspResult {
+  std::vector<ColoredSurfacePoint> points;  // in edge order
+  int num_edges = 0;
+  int num_samples = 0;
+  int num_csps = 0;
+  int num_rejected_too_few_views = 0;   // no sample seen by min_views views
+  int num_rejected_high_variance = 0;   // best score above max_color_variance
+  int num_rejected_not_distinctive = 0; // best score not below ratio * median
+  std::vector<int> num_csps_per_view;
+  int64_t num_visibility_tests = 0;
+  double time_s = 0;
+};
+
+// Needs frame colors (PrepareOptions.prepare_color). The hull must come from
+// the same frame (its voxels decide visibility).
+StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
+                                                const VisualHull& hull,
+                                                const BoundingEdgeResult& edges,
+                                                const CspOptions& options);
+
+// Colors of the hull's surface voxels: the mean color of the views that see the
+// voxel centre (visibility as above); views_per_voxel gets the count (0: no
+// view sees it, color left at 0.5 gray).
+std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
+                                                const VisualHull& hull,
+                                                double start_offset_voxels, int num_threads,
+                                                std::vector<int>* views_per_voxel = nullptr);
+
+}  // namespace sfsat

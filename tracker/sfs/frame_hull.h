@@ -1,0 +1,55 @@
+// One frame of a sequence through the SFS stages: prepare the cameras, carve
+// the visual hull, compute bounding edges and extract CSPs (ALGORITHMS.md §1-2).
+// Reads only images, masks and calibration (never gt/). Used by `sfsat hull`
+// and `sfsat eval hull`.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "core/sequence/sequence.h"
+#include "core/util/status.h"
+#include "tracker/sfs/bounding_edges.h"
+#include "tracker/sfs/camera_frame.h"
+#include "tracker/sfs/colored_surface_points.h"
+#include "tracker/sfs/visual_hull.h"
+
+namespace sfsat {
+
+struct HullPipelineOptions {
+  PrepareOptions prepare;
+  VisualHullOptions hull;
+  BoundingEdgeOptions edges;  // its bounding_box, when unset, is the hull's box
+  CspOptions csps;
+  bool compute_edges = true;
+  bool compute_csps = true;  // needs compute_edges
+  // Color the hull's surface voxels (mean of the views that see each one).
+  bool color_surface_voxels = true;
+
+  Status Check() const;
+};
+
+struct HullResult {
+  int frame = 0;
+  FrameObservation observation;
+  VisualHull hull;
+  BoundingEdgeResult edges;
+  CspResult csps;
+  std::vector<Eigen::Vector3f> surface_voxel_colors;  // RGB [0, 1], one per surface voxel
+  double read_time_s = 0;
+  double color_time_s = 0;
+  double total_time_s = 0;
+};
+
+// Runs the stages on one frame of an opened sequence.
+StatusOr<HullResult> ComputeFrameHull(const SequenceReader& sequence, int frame,
+                                      const HullPipelineOptions& options);
+
+// The same on in-memory inputs (images may be empty when colors are not needed).
+StatusOr<HullResult> ComputeFrameHull(const CameraRig& rig, const std::vector<cv::Mat>& images_bgr,
+                                      const std::vector<cv::Mat>& masks,
+                                      const HullPipelineOptions& options);
+
+// Counts, timings and options as JSON with unit-suffixed keys (summary.json).
+nlohmann::json HullSummaryJson(const HullResult& result, const HullPipelineOptions& options);
+
+}  // namespace sfsat

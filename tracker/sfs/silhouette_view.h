@@ -1,0 +1,85 @@
+// A silhouette constraint for carving and bounding edges: a camera and its mask.
+//
+// Carving and bounding edges work on a list of views rather than on a frame, so
+// that visual hull refinement (ALGORITHMS.md §4) can feed K*J views whose
+// cameras are P^k composed with a frame's motion: set camera.cam_from_world =
+// cam_from_world^k * world_j_from_reference.
+//
+// A world point is "inside" view k when it is in front of the camera (depth >
+// kMinDepthM) and the pixel containing its projection, (floor(u + 0.5),
+// floor(v + 0.5)), is foreground. Points that project outside the image follow
+// OutsideImagePolicy.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/camera/camera.h"
+#include "tracker/sfs/camera_frame.h"
+
+namespace sfsat {
+
+struct SilhouetteView {
+  Camera camera;
+  cv::Mat mask;  // CV_8UC1 0 / 255, camera.intrinsics.width x height
+};
+
+// What a point projecting outside the image means for that view.
+enum class OutsideImagePolicy {
+  kEmpty,          // outside the image = outside the silhouette (strict; default)
+  kUnconstrained,  // outside the image = this view does not constrain the point
+};
+
+std::vector<SilhouetteView> SilhouetteViews(const FrameObservation& frame);
+
+// Points closer to a camera than this (metres, along its optical axis) count as
+// behind it.
+inline constexpr double kMinDepthM = 1e-6;
+
+// Fast world-to-pixel projection of one view (a 3x4 matrix when the camera has
+// no distortion, the full model otherwise).
+class ViewProjector {
+ public:
+  explicit ViewProjector(const Camera& camera);
+  // Pixel of p_in_world; false when behind the camera.
+  bool Project(const Eigen::Vector3d& p_in_world, Eigen::Vector2d* uv) const {
+    const Eigen::Vector3d p = rotation_ * p_in_world + translation_;
+    if (!(p.z() > kMinDepthM)) return false;
+    if (!distorted_) {
+      const double inv = 1.0 / p.z();
+      uv->x() = fx_ * p.x() * inv + cx_;
+      uv->y() = fy_ * p.y() * inv + cy_;
+      return true;
+    }
+    double in[3] = {p.x(), p.y(), p.z()};
+    double out[2];
+    ProjectPointInCamera(intrinsics_, in, out, kMinDepthM);
+    *uv = Eigen::Vector2d(out[0], out[1]);
+    return true;
+  }
+  Eigen::Vector3d ToCamera(const Eigen::Vector3d& p_in_world) const {
+    return rotation_ * p_in_world + translation_;
+  }
+  bool distorted() const { return distorted_; }
+  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }
+  const Eigen::Vector3d& translation() const { return translation_; }
+
+ private:
+  CameraIntrinsics intrinsics_;
+  Eigen::Matrix3d rotation_;
+  Eigen::Vector3d translation_;
+  double fx_, fy_, cx_, cy_;
+  bool distorted_;
+};
+
+// Pixel index containing a projection (pixel centres at integers).
+inline int PixelIndex(double coordinate) { return static_cast<int>(std::floor(coordinate + 0.5)); }
+
+// Inside test of one view for a world point (see the header comment).
+bool InsideView(const SilhouetteView& view, const ViewProjector& projector,
+                const Eigen::Vector3d& p_in_world, OutsideImagePolicy outside);
+
+}  // namespace sfsat

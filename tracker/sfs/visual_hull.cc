@@ -1,0 +1,560 @@
+#include "tracker/sfs/visual_hull.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "tracker/sfs/parallel_for.h"
+
+namespace sfsat {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Half-space n . p + d >= 0 in world coordinates.
+struct HalfSpace {
+  Eigen::Vector3d n;
+  double d;
+};
+
+HalfSpace CameraHalfSpace(const Camera& camera, const Eigen::Vector3d& a_in_cam, double b) {
+  // a . (R p + t) + b >= 0  <=>  (R^T a) . p + (a . t + b) >= 0.
+  const Eigen::Matrix3d r = camera.cam_from_world.RotationMatrix();
+  HalfSpace h{r.transpose() * a_in_cam, a_in_cam.dot(camera.cam_from_world.translation) + b};
+  const double norm = h.n.norm();
+  h.n /= norm;
+  h.d /= norm;
+  return h;
+}
+
+// The pyramid of a view's silhouette bounding box as half-spaces, plus the
+// in-front half-space. Returns false when the view constrains nothing we can
+// express (empty mask under kUnconstrained), true otherwise; *empty is set
+// when the cone is empty (empty mask under kEmpty).
+bool ViewHalfSpaces(const SilhouetteView& view, OutsideImagePolicy outside,
+                    std::vector<HalfSpace>* out, bool* empty) {
+  *empty = false;
+  const Camera& cam = view.camera;
+  const int w = view.mask.cols, h = view.mask.rows;
+  if (cv::countNonZero(view.mask) == 0) {
+    if (outside == OutsideImagePolicy::kEmpty) {
+      *empty = true;
+      return true;
+    }
+    return false;
+  }
+  const cv::Rect box = cv::boundingRect(view.mask);
+  double x_min, x_max, y_min, y_max;  // normalized image coordinates
+  if (!cam.intrinsics.HasDistortion()) {
+    const auto& k = cam.intrinsics;
+    x_min = (box.x - 0.5 - k.cx) / k.fx;
+    x_max = (box.x + box.width - 0.5 - k.cx) / k.fx;
+    y_min = (box.y - 0.5 - k.cy) / k.fy;
+    y_max = (box.y + box.height - 0.5 - k.cy) / k.fy;
+  } else {
+    // Undistort the corners of the outer contour pixels.
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(view.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    x_min = y_min = 1e300;
+    x_max = y_max = -1e300;
+    for (const auto& contour : contours) {
+      for (const cv::Point& p : contour) {
+        for (int corner = 0; corner < 4; ++corner) {
+          const Eigen::Vector2d q = cam.PixelToNormalized(
+              Eigen::Vector2d(p.x + (corner & 1 ? 0.5 : -0.5), p.y + (corner & 2 ? 0.5 : -0.5)));
+          x_min = std::min(x_min, q.x());
+          x_max = std::max(x_max, q.x());
+          y_min = std::min(y_min, q.y());
+          y_max = std::max(y_max, q.y());
+        }
+      }
+    }
+  }
+  const bool unconstrained = outside == OutsideImagePolicy::kUnconstrained;
+  // A side touching the image border does not bound the object when points
+  // outside the image are unconstrained.
+  if (!(unconstrained && box.x == 0)) out->push_back(CameraHalfSpace(cam, {1, 0, -x_min}, 0));
+  if (!(unconstrained && box.x + box.width == w))
+    out->push_back(CameraHalfSpace(cam, {-1, 0, x_max}, 0));
+  if (!(unconstrained && box.y == 0)) out->push_back(CameraHalfSpace(cam, {0, 1, -y_min}, 0));
+  if (!(unconstrained && box.y + box.height == h))
+    out->push_back(CameraHalfSpace(cam, {0, -1, y_max}, 0));
+  out->push_back(CameraHalfSpace(cam, {0, 0, 1}, -kMinDepthM));
+  return true;
+}
+
+// Box of the convex polyhedron {n . p + d >= 0} by vertex enumeration.
+std::optional<Eigen::AlignedBox3d> PolyhedronBox(const std::vector<HalfSpace>& planes) {
+  Eigen::AlignedBox3d box;  // empty
+  const int n = static_cast<int>(planes.size());
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const Eigen::Vector3d ab = planes[a].n.cross(planes[b].n);
+      if (ab.squaredNorm() < 1e-20) continue;
+      for (int c = b + 1; c < n; ++c) {
+        // Cramer's rule: p = -(d_a (n_b x n_c) + d_b (n_c x n_a) + d_c (n_a x n_b)) / det.
+        const double det = ab.dot(planes[c].n);
+        if (std::abs(det) < 1e-12) continue;
+        const Eigen::Vector3d p =
+            -(planes[a].d * planes[b].n.cross(planes[c].n) +
+              planes[b].d * planes[c].n.cross(planes[a].n) + planes[c].d * ab) /
+            det;
+        const double tol = 1e-9 * (1.0 + p.norm());
+        bool feasible = true;
+        for (const HalfSpace& h : planes) {
+          if (h.n.dot(p) + h.d < -tol) {
+            feasible = false;
+            break;
+          }
+        }
+        if (feasible) box.extend(p);
+      }
+    }
+  }
+  if (box.isEmpty()) return std::nullopt;
+  return box;
+}
+
+// All subsets of {0..n-1} of size k (as index lists).
+void Combinations(int n, int k, int start, std::vector<int>* current,
+                  std::vector<std::vector<int>>* out) {
+  if (static_cast<int>(current->size()) == k) {
+    out->push_back(*current);
+    return;
+  }
+  for (int i = start; i < n; ++i) {
+    current->push_back(i);
+    Combinations(n, k, i + 1, current, out);
+    current->pop_back();
+  }
+}
+
+struct ViewData {
+  const SilhouetteView* view = nullptr;
+  ViewProjector projector;
+  cv::Mat integral;  // CV_32S, (h + 1) x (w + 1), sums of the 0/255 mask
+  int width = 0, height = 0;
+  double margin_px = 0;
+  explicit ViewData(const SilhouetteView& v) : view(&v), projector(v.camera) {}
+};
+
+enum class Footprint { kOut, kIn, kPartial };
+
+struct CarveContext {
+  const VoxelGrid* grid;
+  uint8_t* occupancy;
+  std::vector<ViewData>* views;
+  int max_missed;
+  OutsideImagePolicy outside;
+};
+
+struct SubBlock {
+  int x0, y0, z0, x1, y1, z1;
+  bool full;  // true: filled without per-voxel tests (only its faces can be surface)
+};
+
+struct WorkerScratch {
+  std::vector<std::vector<int>> level_views;  // undecided views per recursion depth
+  int64_t block_tests = 0;
+  int64_t voxel_tests = 0;
+};
+
+Footprint ClassifyBlock(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                        OutsideImagePolicy outside) {
+  double u_min = 1e300, u_max = -1e300, v_min = 1e300, v_max = -1e300;
+  int behind = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
+                            corner & 4 ? hi.z() : lo.z());
+    Eigen::Vector2d uv;
+    if (!vd.projector.Project(p, &uv)) {
+      ++behind;
+      continue;
+    }
+    u_min = std::min(u_min, uv.x());
+    u_max = std::max(u_max, uv.x());
+    v_min = std::min(v_min, uv.y());
+    v_max = std::max(v_max, uv.y());
+  }
+  if (behind == 8) return Footprint::kOut;
+  if (behind > 0) return Footprint::kPartial;
+  const double eps = 1e-7 + vd.margin_px;
+  // Pixel index ranges (clamped to int-safe values before conversion).
+  auto index = [](double x) { return PixelIndex(std::clamp(x, -1e8, 1e8)); };
+  const int c_lo = index(u_min - eps), c_hi = index(u_max + eps);
+  const int r_lo = index(v_min - eps), r_hi = index(v_max + eps);
+  const bool sticks_out = c_lo < 0 || r_lo < 0 || c_hi >= vd.width || r_hi >= vd.height;
+  const int c0 = std::max(c_lo, 0), c1 = std::min(c_hi, vd.width - 1);
+  const int r0 = std::max(r_lo, 0), r1 = std::min(r_hi, vd.height - 1);
+  const bool unconstrained = outside == OutsideImagePolicy::kUnconstrained;
+  if (c0 > c1 || r0 > r1) return unconstrained ? Footprint::kIn : Footprint::kOut;
+  const int* top = vd.integral.ptr<int>(r0);
+  const int* bottom = vd.integral.ptr<int>(r1 + 1);
+  const int64_t sum = int64_t(bottom[c1 + 1]) - bottom[c0] - top[c1 + 1] + top[c0];
+  const int64_t area = int64_t(c1 - c0 + 1) * (r1 - r0 + 1);
+  if (sum == 0 && (!sticks_out || !unconstrained)) return Footprint::kOut;
+  if (sum == 255 * area && (!sticks_out || unconstrained)) return Footprint::kIn;
+  return Footprint::kPartial;
+}
+
+// Exact test of one voxel centre in one view.
+inline bool CentreInside(const ViewData& vd, const Eigen::Vector3d& p, OutsideImagePolicy outside) {
+  return InsideView(*vd.view, vd.projector, p, outside);
+}
+
+void FillBlock(const CarveContext& ctx, int x0, int y0, int z0, int x1, int y1, int z1) {
+  const VoxelGrid& g = *ctx.grid;
+  for (int z = z0; z < z1; ++z) {
+    for (int y = y0; y < y1; ++y) {
+      std::memset(ctx.occupancy + g.Index(x0, y, z), 1, x1 - x0);
+    }
+  }
+}
+
+void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int depth, int misses,
+                const std::vector<int>& undecided, WorkerScratch* scratch,
+                std::vector<SubBlock>* record) {
+  const VoxelGrid& g = *ctx.grid;
+  const int x1 = std::min(x0 + size, g.dims.x()), y1 = std::min(y0 + size, g.dims.y()),
+            z1 = std::min(z0 + size, g.dims.z());
+  if (x0 >= x1 || y0 >= y1 || z0 >= z1) return;
+  std::vector<int>& partial = scratch->level_views[depth];
+  partial.clear();
+  const Eigen::Vector3d lo = g.Center(x0, y0, z0), hi = g.Center(x1 - 1, y1 - 1, z1 - 1);
+  for (int v : undecided) {
+    ++scratch->block_tests;
+    const Footprint f = ClassifyBlock((*ctx.views)[v], lo, hi, ctx.outside);
+    if (f == Footprint::kOut) {
+      if (++misses > ctx.max_missed) return;
+    } else if (f == Footprint::kPartial) {
+      partial.push_back(v);
+    }
+  }
+  if (misses + static_cast<int>(partial.size()) <= ctx.max_missed) {
+    FillBlock(ctx, x0, y0, z0, x1, y1, z1);
+    record->push_back({x0, y0, z0, x1, y1, z1, true});
+    return;
+  }
+  if (size <= 2) {
+    for (int z = z0; z < z1; ++z) {
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          const Eigen::Vector3d p = g.Center(x, y, z);
+          int m = misses;
+          for (int v : partial) {
+            ++scratch->voxel_tests;
+            if (!CentreInside((*ctx.views)[v], p, ctx.outside) && ++m > ctx.max_missed) break;
+          }
+          if (m <= ctx.max_missed) ctx.occupancy[g.Index(x, y, z)] = 1;
+        }
+      }
+    }
+    record->push_back({x0, y0, z0, x1, y1, z1, false});
+    return;
+  }
+  const int half = size / 2;
+  for (int dz = 0; dz < 2; ++dz) {
+    for (int dy = 0; dy < 2; ++dy) {
+      for (int dx = 0; dx < 2; ++dx) {
+        CarveBlock(ctx, x0 + dx * half, y0 + dy * half, z0 + dz * half, half, depth + 1, misses,
+                   partial, scratch, record);
+      }
+    }
+  }
+}
+
+bool IsSurface(const VoxelGrid& g, int x, int y, int z) {
+  return !g.Occupied(x - 1, y, z) || !g.Occupied(x + 1, y, z) || !g.Occupied(x, y - 1, z) ||
+         !g.Occupied(x, y + 1, z) || !g.Occupied(x, y, z - 1) || !g.Occupied(x, y, z + 1);
+}
+
+void SurfaceOfSubBlock(const VoxelGrid& g, const SubBlock& b, std::vector<Eigen::Vector3i>* out) {
+  for (int z = b.z0; z < b.z1; ++z) {
+    for (int y = b.y0; y < b.y1; ++y) {
+      const bool face = !b.full || z == b.z0 || z == b.z1 - 1 || y == b.y0 || y == b.y1 - 1;
+      const int step = face ? 1 : std::max(1, b.x1 - 1 - b.x0);
+      for (int x = b.x0; x < b.x1; x += step) {
+        if (g.occupancy[g.Index(x, y, z)] && IsSurface(g, x, y, z)) out->emplace_back(x, y, z);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Status VisualHullOptions::Check() const {
+  if (!(voxel_size_m > 0) || voxel_size_m > 10) {
+    return Status::Error("VisualHullOptions.voxel_size_m: expected a value in (0, 10] metres, got " +
+                         std::to_string(voxel_size_m));
+  }
+  if (max_missed_views < 0) {
+    return Status::Error("VisualHullOptions.max_missed_views: expected >= 0, got " +
+                         std::to_string(max_missed_views));
+  }
+  if (coarse_block_voxels < 2 || coarse_block_voxels > 256 ||
+      (coarse_block_voxels & (coarse_block_voxels - 1)) != 0) {
+    return Status::Error(
+        "VisualHullOptions.coarse_block_voxels: expected a power of two in [2, 256], got " +
+        std::to_string(coarse_block_voxels));
+  }
+  if (!(bounding_box_padding_m >= 0)) {
+    return Status::Error("VisualHullOptions.bounding_box_padding_m: expected >= 0");
+  }
+  if (!(world_limit_m > 0)) return Status::Error("VisualHullOptions.world_limit_m: expected > 0");
+  if (max_voxels <= 0) return Status::Error("VisualHullOptions.max_voxels: expected > 0");
+  if (!(distorted_footprint_margin_px >= 0)) {
+    return Status::Error("VisualHullOptions.distorted_footprint_margin_px: expected >= 0");
+  }
+  if (bounding_box && bounding_box->isEmpty()) {
+    return Status::Error("VisualHullOptions.bounding_box: the box is empty (min > max)");
+  }
+  return Status::Ok();
+}
+
+Status ValidateSilhouetteViews(const std::vector<SilhouetteView>& views) {
+  if (views.empty()) return Status::Error("no silhouette view given");
+  for (size_t i = 0; i < views.size(); ++i) {
+    const SilhouetteView& v = views[i];
+    const std::string who = "view " + std::to_string(i) + " (camera '" + v.camera.name + "')";
+    if (v.mask.empty()) return Status::Error(who + ": mask is empty (no cv::Mat)");
+    if (v.mask.type() != CV_8UC1) {
+      return Status::Error(who + ": mask must be CV_8UC1, got type " + std::to_string(v.mask.type()));
+    }
+    if (v.mask.cols != v.camera.intrinsics.width || v.mask.rows != v.camera.intrinsics.height) {
+      return Status::Error(who + ": mask is " + std::to_string(v.mask.cols) + "x" +
+                           std::to_string(v.mask.rows) + " but the calibration says " +
+                           std::to_string(v.camera.intrinsics.width) + "x" +
+                           std::to_string(v.camera.intrinsics.height));
+    }
+  }
+  return Status::Ok();
+}
+
+StatusOr<std::optional<Eigen::AlignedBox3d>> SilhouetteConeBoundingBox(
+    const std::vector<SilhouetteView>& views, int max_missed_views,
+    OutsideImagePolicy outside_image, double world_limit_m) {
+  SFSAT_RETURN_IF_ERROR(ValidateSilhouetteViews(views));
+  // Vertex enumeration is cubic in the number of planes: with many views (hull
+  // refinement) bound the region with an evenly spread subset, which can only
+  // enlarge the box.
+  constexpr int kMaxBoxViews = 12;
+  std::vector<int> subset;
+  const int k = static_cast<int>(views.size());
+  if (k <= kMaxBoxViews) {
+    for (int i = 0; i < k; ++i) subset.push_back(i);
+  } else {
+    for (int i = 0; i < kMaxBoxViews; ++i) subset.push_back(i * k / kMaxBoxViews);
+  }
+  const int s = static_cast<int>(subset.size());
+  const int m = std::min(max_missed_views, s);
+  std::vector<std::vector<HalfSpace>> per_view(s);
+  std::vector<bool> view_empty(s, false), view_used(s, false);
+  for (int i = 0; i < s; ++i) {
+    bool empty = false;
+    view_used[i] = ViewHalfSpaces(views[subset[i]], outside_image, &per_view[i], &empty);
+    view_empty[i] = empty;
+  }
+  std::vector<std::vector<int>> left_out;
+  std::vector<int> current;
+  Combinations(s, m, 0, &current, &left_out);
+  if (left_out.size() > 500) {
+    return Status::Error("SilhouetteConeBoundingBox: too many ways (" +
+                         std::to_string(left_out.size()) + ") to leave out " + std::to_string(m) +
+                         " views; set VisualHullOptions.bounding_box explicitly");
+  }
+  const double big = world_limit_m;
+  std::optional<Eigen::AlignedBox3d> result;
+  for (const std::vector<int>& skip : left_out) {
+    std::vector<HalfSpace> planes;
+    bool empty = false;
+    for (int i = 0; i < s; ++i) {
+      if (std::find(skip.begin(), skip.end(), i) != skip.end() || !view_used[i]) continue;
+      if (view_empty[i]) empty = true;
+      planes.insert(planes.end(), per_view[i].begin(), per_view[i].end());
+    }
+    if (empty) continue;
+    for (int axis = 0; axis < 3; ++axis) {
+      planes.push_back({Eigen::Vector3d::Unit(axis), big});
+      planes.push_back({-Eigen::Vector3d::Unit(axis), big});
+    }
+    const std::optional<Eigen::AlignedBox3d> box = PolyhedronBox(planes);
+    if (!box) continue;
+    if ((box->min().array() <= -big * (1 - 1e-9)).any() ||
+        (box->max().array() >= big * (1 - 1e-9)).any()) {
+      return Status::Error(
+          "the silhouette cones do not bound a finite region within world_limit_m = " +
+          std::to_string(world_limit_m) +
+          " m (too few or parallel views?); set VisualHullOptions.bounding_box explicitly");
+    }
+    if (result) {
+      result->extend(*box);
+    } else {
+      result = box;
+    }
+  }
+  return result;
+}
+
+StatusOr<VisualHull> CarveVisualHull(const FrameObservation& frame,
+                                     const VisualHullOptions& options) {
+  return CarveVisualHull(SilhouetteViews(frame), options);
+}
+
+StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
+                                     const VisualHullOptions& options) {
+  const auto start = Clock::now();
+  SFSAT_RETURN_IF_ERROR(options.Check());
+  SFSAT_RETURN_IF_ERROR(ValidateSilhouetteViews(views));
+  VisualHull hull;
+  hull.num_views = static_cast<int>(views.size());
+  hull.grid.voxel_size_m = options.voxel_size_m;
+
+  Eigen::AlignedBox3d box;
+  if (options.bounding_box) {
+    box = *options.bounding_box;
+  } else {
+    SFSAT_ASSIGN_OR_RETURN(std::optional<Eigen::AlignedBox3d> cones,
+                           SilhouetteConeBoundingBox(views, options.max_missed_views,
+                                                     options.outside_image, options.world_limit_m));
+    if (!cones) {
+      hull.empty_because_of_silhouettes = true;
+      hull.bounding_box_time_s = hull.total_time_s = SecondsSince(start);
+      return hull;
+    }
+    box = *cones;
+    box.min().array() -= options.bounding_box_padding_m;
+    box.max().array() += options.bounding_box_padding_m;
+  }
+  hull.bounding_box = box;
+  hull.bounding_box_time_s = SecondsSince(start);
+
+  const double v = options.voxel_size_m;
+  const Eigen::Vector3d extent = box.sizes();
+  Eigen::Vector3i dims;
+  for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / v)));
+  const int64_t num_voxels = int64_t(dims.x()) * dims.y() * dims.z();
+  if (num_voxels > options.max_voxels) {
+    return Status::Error("visual hull grid of " + std::to_string(dims.x()) + "x" +
+                         std::to_string(dims.y()) + "x" + std::to_string(dims.z()) +
+                         " voxels exceeds VisualHullOptions.max_voxels = " +
+                         std::to_string(options.max_voxels) + " (increase voxel_size_m?)");
+  }
+  VoxelGrid& grid = hull.grid;
+  grid.dims = dims;
+  // Centre the grid on the box.
+  grid.origin_in_world = box.center() - 0.5 * v * (dims.cast<double>() - Eigen::Vector3d::Ones());
+  grid.occupancy.assign(num_voxels, 0);
+
+  const auto carve_start = Clock::now();
+  const int num_views = static_cast<int>(views.size());
+  std::vector<ViewData> view_data;
+  view_data.reserve(num_views);
+  for (const SilhouetteView& sv : views) view_data.emplace_back(sv);
+  const int workers_for_views = NumWorkers(options.num_threads, num_views);
+  if (options.coarse_to_fine) {
+    ParallelFor(num_views, workers_for_views, [&](int64_t i, int) {
+      ViewData& vd = view_data[i];
+      vd.width = vd.view->mask.cols;
+      vd.height = vd.view->mask.rows;
+      vd.margin_px = vd.projector.distorted() ? options.distorted_footprint_margin_px : 0.0;
+      cv::integral(vd.view->mask, vd.integral, CV_32S);
+    });
+  }
+  CarveContext ctx{&grid, grid.occupancy.data(), &view_data, options.max_missed_views,
+                   options.outside_image};
+
+  std::vector<std::vector<SubBlock>> records;
+  if (options.coarse_to_fine) {
+    const int b = options.coarse_block_voxels;
+    const Eigen::Vector3i blocks((dims.x() + b - 1) / b, (dims.y() + b - 1) / b,
+                                 (dims.z() + b - 1) / b);
+    const int64_t num_blocks = int64_t(blocks.x()) * blocks.y() * blocks.z();
+    records.resize(num_blocks);
+    const int workers = NumWorkers(options.num_threads, num_blocks);
+    std::vector<WorkerScratch> scratch(workers);
+    int depth_levels = 1;
+    for (int s = b; s > 1; s /= 2) ++depth_levels;
+    for (WorkerScratch& s : scratch) {
+      s.level_views.assign(depth_levels + 1, std::vector<int>());
+      for (auto& l : s.level_views) l.reserve(num_views);
+    }
+    std::vector<int> all_views(num_views);
+    for (int i = 0; i < num_views; ++i) all_views[i] = i;
+    ParallelFor(num_blocks, workers, [&](int64_t index, int worker) {
+      const int bx = static_cast<int>(index % blocks.x());
+      const int by = static_cast<int>((index / blocks.x()) % blocks.y());
+      const int bz = static_cast<int>(index / (int64_t(blocks.x()) * blocks.y()));
+      CarveBlock(ctx, bx * b, by * b, bz * b, b, 0, 0, all_views, &scratch[worker],
+                 &records[index]);
+    });
+    for (const WorkerScratch& s : scratch) {
+      hull.num_block_tests += s.block_tests;
+      hull.num_voxel_tests += s.voxel_tests;
+    }
+  } else {
+    // Brute force: every voxel centre in every view, one z slice per task.
+    records.resize(dims.z());
+    const int workers = NumWorkers(options.num_threads, dims.z());
+    std::vector<int64_t> tests(workers, 0);
+    ParallelFor(dims.z(), workers, [&](int64_t zi, int worker) {
+      const int z = static_cast<int>(zi);
+      for (int y = 0; y < dims.y(); ++y) {
+        for (int x = 0; x < dims.x(); ++x) {
+          const Eigen::Vector3d p = grid.Center(x, y, z);
+          int misses = 0;
+          for (const ViewData& vd : view_data) {
+            ++tests[worker];
+            if (!CentreInside(vd, p, options.outside_image) && ++misses > options.max_missed_views)
+              break;
+          }
+          if (misses <= options.max_missed_views) grid.occupancy[grid.Index(x, y, z)] = 1;
+        }
+      }
+      records[z].push_back({0, 0, z, dims.x(), dims.y(), z + 1, false});
+    });
+    for (int64_t t : tests) hull.num_voxel_tests += t;
+  }
+  hull.carve_time_s = SecondsSince(carve_start);
+
+  const auto surface_start = Clock::now();
+  int64_t occupied = 0;
+  {
+    // Count occupied voxels over the recorded sub-blocks (cheaper than a full scan).
+    for (const auto& rec : records) {
+      for (const SubBlock& s : rec) {
+        if (s.full) {
+          occupied += int64_t(s.x1 - s.x0) * (s.y1 - s.y0) * (s.z1 - s.z0);
+        } else {
+          for (int z = s.z0; z < s.z1; ++z)
+            for (int y = s.y0; y < s.y1; ++y)
+              for (int x = s.x0; x < s.x1; ++x) occupied += grid.occupancy[grid.Index(x, y, z)];
+        }
+      }
+    }
+  }
+  hull.num_occupied_voxels = occupied;
+  hull.volume_m3 = occupied * v * v * v;
+  if (options.compute_surface) {
+    std::vector<std::vector<Eigen::Vector3i>> surface(records.size());
+    ParallelFor(static_cast<int64_t>(records.size()),
+                NumWorkers(options.num_threads, records.size()), [&](int64_t i, int) {
+                  for (const SubBlock& s : records[i]) SurfaceOfSubBlock(grid, s, &surface[i]);
+                });
+    size_t total = 0;
+    for (const auto& s : surface) total += s.size();
+    hull.surface_voxels.reserve(total);
+    for (const auto& s : surface) hull.surface_voxels.insert(hull.surface_voxels.end(), s.begin(), s.end());
+    hull.num_surface_voxels = static_cast<int64_t>(total);
+  }
+  hull.surface_time_s = SecondsSince(surface_start);
+  hull.total_time_s = SecondsSince(start);
+  return hull;
+}
+
+}  // namespace sfsat
