@@ -11,6 +11,13 @@ endif()
 
 option(SFSAT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SFSAT_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" OFF)
+option(SFSAT_USE_CCACHE "Compile through ccache when it is installed" ON)
+if(SFSAT_USE_CCACHE)
+  find_program(SFSAT_CCACHE ccache)
+  if(SFSAT_CCACHE)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${SFSAT_CCACHE})
+  endif()
+endif()
 option(SFSAT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
 include(cmake/Dependencies.cmake)
