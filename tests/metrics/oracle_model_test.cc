@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/camera/rig.h"
+#include "core/geometry/rotation.h"
 #include "core/io/ply.h"
 #include "core/model/articulated_model_io.h"
 #include "core/sequence/ground_truth.h"

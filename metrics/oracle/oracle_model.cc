@@ -1,0 +1,154 @@
+#include "metrics/oracle/oracle_model.h"
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "core/io/ply.h"
+#include "core/sequence/ground_truth.h"
+#include "core/sequence/sequence.h"
+#include "core/skeleton/body_model.h"
+
+namespace sfsat {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SampledPoint {
+  Eigen::Vector3d position;
+  Eigen::Vector3d color;
+  int part = 0;
+};
+
+// Area-weighted sampling: each triangle gets floor(area / spacing^2) points plus
+// one more with probability equal to the remainder, at uniform barycentric positions.
+std::vector<SampledPoint> SampleMesh(const PlyMesh& mesh, double spacing_m, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double per_area = 1.0 / (spacing_m * spacing_m);
+  std::vector<SampledPoint> samples;
+  for (const std::array<int, 3>& tri : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.positions[tri[0]].cast<double>();
+    const Eigen::Vector3d b = mesh.positions[tri[1]].cast<double>();
+    const Eigen::Vector3d c = mesh.positions[tri[2]].cast<double>();
+    const double expected = 0.5 * (b - a).cross(c - a).norm() * per_area;
+    int count = static_cast<int>(std::floor(expected));
+    if (uniform(rng) < expected - count) ++count;
+    for (int s = 0; s < count; ++s) {
+      double u = uniform(rng), v = uniform(rng);
+      if (u + v > 1.0) {
+        u = 1.0 - u;
+        v = 1.0 - v;
+      }
+      const double w[3] = {1.0 - u - v, u, v};
+      SampledPoint p;
+      p.position = w[0] * a + w[1] * b + w[2] * c;
+      p.color = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) {
+        for (int ch = 0; ch < 3; ++ch) p.color[ch] += w[k] * mesh.colors[tri[k]][ch] / 255.0;
+      }
+      const int nearest = w[0] >= w[1] && w[0] >= w[2] ? 0 : (w[1] >= w[2] ? 1 : 2);
+      p.part = mesh.labels[tri[nearest]];
+      samples.push_back(p);
+    }
+  }
+  return samples;
+}
+
+}  // namespace
+
+Status OracleModelOptions::Check() const {
+  if (!(spacing_m >= 0.001 && spacing_m <= 0.1)) {
+    return Status::Error("spacing_m: expected a spacing in [0.001, 0.1] metres, got " +
+                         std::to_string(spacing_m));
+  }
+  return Status::Ok();
+}
+
+StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int frame,
+                                            double spacing_m) {
+  OracleModelOptions options;
+  options.spacing_m = spacing_m;
+  return BuildOracleModel(sequence_dir, frame, options);
+}
+
+StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int frame,
+                                            const OracleModelOptions& options) {
+  SFSAT_RETURN_IF_ERROR(options.Check().WithContext("BuildOracleModel"));
+  SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(sequence_dir));
+  if (frame < 0 || frame >= reader.info().num_frames) {
+    return Status::Error(sequence_dir + ": frame " + std::to_string(frame) + " out of range [0, " +
+                         std::to_string(reader.info().num_frames) + ")");
+  }
+  const std::string gt_dir = (fs::path(sequence_dir) / "gt").string();
+  SFSAT_ASSIGN_OR_RETURN(const GroundTruth gt, ReadGroundTruthTables(gt_dir));
+  if (frame >= static_cast<int>(gt.frames.size())) {
+    return Status::Error(gt_dir + ": ground truth has " + std::to_string(gt.frames.size()) +
+                         " frames, frame " + std::to_string(frame) + " requested");
+  }
+  const GroundTruthFrame& truth = gt.frames[frame];
+  const std::string mesh_path = (fs::path(gt_dir) / "mesh_reference.ply").string();
+  SFSAT_ASSIGN_OR_RETURN(const PlyMesh mesh, ReadPly(mesh_path));
+  if (mesh.triangles.empty()) return Status::Error(mesh_path + ": expected a triangle mesh");
+  if (mesh.colors.size() != mesh.positions.size()) {
+    return Status::Error(mesh_path + ": expected vertex colors (red, green, blue)");
+  }
+  if (mesh.labels.size() != mesh.positions.size()) {
+    return Status::Error(mesh_path + ": expected a vertex property 'part'");
+  }
+  for (size_t i = 0; i < mesh.labels.size(); ++i) {
+    if (mesh.labels[i] < 1 || mesh.labels[i] > kNumBodyParts) {
+      return Status::Error(mesh_path + ": vertex " + std::to_string(i) + ": property 'part': " +
+                           std::to_string(mesh.labels[i]) + " is not a body part id (1-9)");
+    }
+  }
+
+  ArticulatedModel model = DefaultBodyModelStructure();
+  for (const SampledPoint& s : SampleMesh(mesh, options.spacing_m, options.seed)) {
+    ModelPoint point;
+    point.position_in_reference_m = truth.part_motion[s.part - 1] * s.position;
+    point.color_rgb = s.color.cwiseMax(0.0).cwiseMin(1.0);
+    point.part_id = s.part;
+    model.points.push_back(point);
+  }
+
+  const Skeleton& skeleton = gt.skeleton;
+  const std::vector<Rigid3d> rest = skeleton.WorldFromJointRest();
+  if (static_cast<int>(truth.world_from_joint.size()) != skeleton.num_joints()) {
+    return Status::Error(gt_dir + ": poses of frame " + std::to_string(frame) +
+                         " do not cover the skeleton's joints");
+  }
+  for (ModelJoint& joint : model.joints) {
+    const int j = skeleton.FindRole(joint.role);
+    if (j < 0) {
+      return Status::Error((fs::path(gt_dir) / "skeleton.json").string() +
+                           ": no joint with role '" + joint.role + "'");
+    }
+    joint.position_in_reference_m = truth.world_from_joint[j].translation;
+    if (joint.type == JointType::kHinge) {
+      const int parent = skeleton.joint(j).parent;
+      const Eigen::Quaterniond motion =
+          parent < 0 ? Eigen::Quaterniond::Identity()
+                     : truth.world_from_joint[parent].rotation * rest[parent].rotation.conjugate();
+      joint.hinge_axis_in_reference = (motion * Eigen::Vector3d::UnitX()).normalized();
+    }
+  }
+  const int pelvis = skeleton.FindRole("pelvis");
+  model.torso_pivot_in_reference_m = truth.world_from_joint[pelvis >= 0 ? pelvis : 0].translation;
+
+  model.reference_cameras = reader.calibration();
+  for (int k = 0; k < reader.calibration().size(); ++k) {
+    SFSAT_ASSIGN_OR_RETURN(cv::Mat image, reader.ReadImage(k, frame));
+    SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, reader.ReadMask(k, frame));
+    model.reference_images.push_back(image);
+    model.reference_masks.push_back(mask);
+  }
+  model.provenance = {
+      {"builder", "oracle"},  {"sequence", sequence_dir},
+      {"frame", frame},       {"spacing_m", options.spacing_m},
+      {"seed", options.seed}, {"source", "gt/mesh_reference.ply, gt/skeleton.json, gt/poses.csv"}};
+  SFSAT_RETURN_IF_ERROR(model.Validate().WithContext("BuildOracleModel"));
+  return model;
+}
+
+}  // namespace sfsat

@@ -1,0 +1,45 @@
+// The oracle articulated model (issue 4 §2): a model built from ground truth, so
+// that tracking error can be measured apart from modeling error.
+//
+// From a sequence whose frame shows the subject near its reference pose (the
+// turntable sequence's frame 0), BuildOracleModel writes into an ArticulatedModel
+// (core/model/articulated_model.h):
+//  - surface points sampled on gt/mesh_reference.ply, area-weighted, about one per
+//    spacing_m x spacing_m of surface (fixed seed), with the mesh's interpolated
+//    vertex colors and the part label of the nearest triangle corner, moved by the
+//    true rigid part motions from the reference pose to that frame;
+//  - the paper's 9 parts and 8 joints (DefaultBodyModelStructure), joint centres at
+//    the true joint positions of that frame, the torso pivot at the pelvis;
+//  - hinge axes (elbows, knees): the motion scripts flex these joints about world
+//    +X at the rest pose, in the parent joint's motion (core/skeleton/pose_builder.h),
+//    so the axis is R(world_from_parent_joint(frame)) R(world_from_parent_joint(rest))^-1 X.
+//    A knee flexes with a negative angle, an elbow with a positive one;
+//  - that frame's images, masks and calibration as the reference views.
+// The model's reference frame is the world at that frame. This code reads gt/, so
+// it lives in metrics; the tracker only ever reads the written model.
+#pragma once
+
+#include <string>
+
+#include "core/model/articulated_model.h"
+#include "core/util/status.h"
+
+namespace sfsat {
+
+struct OracleModelOptions {
+  // Target spacing of the surface points (metres): about one point per spacing^2
+  // of surface. Smaller is denser (more accurate forward term, slower tracking).
+  double spacing_m = 0.005;
+  // Seed of the area-weighted sampler.
+  unsigned seed = 1;
+
+  Status Check() const;
+};
+
+StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int frame,
+                                            const OracleModelOptions& options);
+// The signature of the issue: options with the given spacing.
+StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int frame,
+                                            double spacing_m);
+
+}  // namespace sfsat
