@@ -147,6 +147,21 @@ bool SmoothThrough(const std::vector<ResolvedKey>& keys, size_t k) {
   return keys[k].ease == Ease::kSmooth && keys[k + 1].ease == Ease::kSmooth;
 }
 
+// Catmull-Rom velocity limited so that a channel does not overshoot its keys
+// (Fritsch-Carlson style): zero where the key is a turning point or one neighbouring
+// segment does not move (a channel that a keyframe leaves unchanged), and at most
+// three times either neighbouring secant speed. Without this a knee that straightens
+// between two bends would pass through straight into hyperextension.
+Eigen::Vector3d LimitedVelocity(const Eigen::Vector3d& velocity, const Eigen::Vector3d& arc_prev,
+                                double h_prev, const Eigen::Vector3d& arc_next, double h_next) {
+  if (arc_prev.dot(arc_next) <= 1e-12 * (1.0 + arc_prev.norm() * arc_next.norm())) {
+    return Eigen::Vector3d::Zero();
+  }
+  const double limit = 3.0 * std::min(arc_prev.norm() / h_prev, arc_next.norm() / h_next);
+  const double speed = velocity.norm();
+  return speed > limit ? Eigen::Vector3d(velocity * (limit / speed)) : velocity;
+}
+
 }  // namespace
 
 Eigen::Quaterniond RotationFromEulerXyzDeg(const Eigen::Vector3d& xyz_deg) {
@@ -360,14 +375,21 @@ StatusOr<std::vector<WorldAxesPose>> SampleKeyframeScriptInWorldAxes(const Keyfr
   std::vector<Eigen::Vector3d> linear_velocity(keys.size(), Eigen::Vector3d::Zero());
   for (size_t k = 0; k < keys.size(); ++k) {
     if (!SmoothThrough(keys, k)) continue;
+    const double h_prev = keys[k].time_s - keys[k - 1].time_s;
+    const double h_next = keys[k + 1].time_s - keys[k].time_s;
     for (size_t c = 0; c < num_rot; ++c) {
-      angular_velocity[k][c] = CatmullRomAngularVelocity(
-          keys[k - 1].rotations[c], keys[k].rotations[c], keys[k + 1].rotations[c],
-          keys[k - 1].time_s, keys[k + 1].time_s);
+      angular_velocity[k][c] = LimitedVelocity(
+          CatmullRomAngularVelocity(keys[k - 1].rotations[c], keys[k].rotations[c],
+                                    keys[k + 1].rotations[c], keys[k - 1].time_s,
+                                    keys[k + 1].time_s),
+          WorldRotationVector(keys[k - 1].rotations[c], keys[k].rotations[c]), h_prev,
+          WorldRotationVector(keys[k].rotations[c], keys[k + 1].rotations[c]), h_next);
     }
-    linear_velocity[k] =
+    linear_velocity[k] = LimitedVelocity(
         CatmullRomVelocity(keys[k - 1].root_translation, keys[k + 1].root_translation,
-                           keys[k - 1].time_s, keys[k + 1].time_s);
+                           keys[k - 1].time_s, keys[k + 1].time_s),
+        keys[k].root_translation - keys[k - 1].root_translation, h_prev,
+        keys[k + 1].root_translation - keys[k].root_translation, h_next);
   }
 
   std::vector<WorldAxesPose> frames(num_frames);

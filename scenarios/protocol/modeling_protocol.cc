@@ -23,11 +23,11 @@ std::vector<ExerciseKey> ExerciseKeys(const std::string& joint, double scale) {
     return Eigen::Vector3d(x, y, z) * scale;
   };
   if (joint == "shoulder") {
-    // Forward, sideways, back, then a circle in swing space centred on (25, 30)
-    // with radius 35: the straight arm sweeps a cone.
-    return {{0.00, v(0, 0, 0)},   {0.12, v(95, 0, 0)},   {0.24, v(0, 0, 0)},   {0.36, v(0, 85, 0)},
-            {0.48, v(0, 0, 0)},   {0.58, v(-45, 0, 0)},  {0.66, v(0, 0, 0)},   {0.74, v(60, 30, 0)},
-            {0.81, v(25, 65, 0)}, {0.88, v(-10, 30, 0)}, {0.94, v(25, -5, 0)}, {1.00, v(0, 0, 0)}};
+    // Forward, sideways, back, then a circle in swing space centred on (15, 30)
+    // with radius 25: the straight arm sweeps a cone.
+    return {{0.00, v(0, 0, 0)},   {0.14, v(90, 0, 0)},   {0.28, v(0, 0, 0)}, {0.42, v(0, 85, 0)},
+            {0.54, v(0, 0, 0)},   {0.63, v(-40, 0, 0)},  {0.72, v(0, 0, 0)}, {0.79, v(40, 30, 0)},
+            {0.86, v(15, 55, 0)}, {0.93, v(-10, 30, 0)}, {1.00, v(0, 0, 0)}};
   }
   if (joint == "elbow") {
     return {{0.00, v(0, 0, 0)},

@@ -8,7 +8,7 @@ keyframes:
   - frame: 0
     rest: true
   - frame: 20
-    root_translation_m: [0, 0, -0.13]
+    root_translation_m: [0, 0, -0.1]
     rotations_deg:
       left_hip: [28, 15, 0]
       left_knee: [-56, 0, 0]

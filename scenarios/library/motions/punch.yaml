@@ -52,11 +52,11 @@ keyframes:
       chest: [0, 0, 0]
   - frame: 65
     rotations_deg:
-      left_shoulder: [35, 0, -75]
+      left_shoulder: [25, 0, -80]
       left_elbow: [100, 0, 0]
       right_shoulder: [20, -10, 10]
       right_elbow: [60, 0, 0]
   - frame: 71
     rotations_deg:
-      left_shoulder: [30, 0, -70]
-      left_elbow: [100, 0, 0]
+      left_shoulder: [22, 0, -80]
+      left_elbow: [105, 0, 0]

@@ -45,15 +45,15 @@ keyframes:
       spine: [-20, 0, 0]
   - frame: 82
     rotations_deg:
-      right_shoulder: [30, 0, 70]
-      right_elbow: [95, 0, 0]
+      right_shoulder: [25, 0, 80]
+      right_elbow: [100, 0, 0]
       chest: [0, 0, 20]
       spine: [-15, 0, 0]
   - frame: 100
     hold_frames: 10
     rotations_deg:
-      right_shoulder: [30, 0, 75]
-      right_elbow: [100, 0, 0]
+      right_shoulder: [22, 0, 82]
+      right_elbow: [105, 0, 0]
       chest: [0, 0, 10]
       spine: [-5, 0, 0]
   - frame: 130
