@@ -1,6 +1,5 @@
 // Small analytic scenes for the renderer tests and benchmarks: look-at cameras,
-// ellipsoids, flat polygons. Independent of the avatar module and of core's
-// .cc files (only header-inline code of core is used).
+// ellipsoids, flat polygons. Independent of the avatar module.
 #pragma once
 
 #include <Eigen/Core>
@@ -41,14 +40,6 @@ inline Camera MakeCamera(int width, int height, double fx, double fy, double cx,
   c.intrinsics.cy = cy;
   c.cam_from_world = cam_from_world;
   return c;
-}
-
-// Pixel of a world point by core's model (inline template of camera.h).
-inline Eigen::Vector2d ProjectForTest(const Camera& camera, const Eigen::Vector3d& p_in_world) {
-  const Eigen::Vector3d p = camera.cam_from_world * p_in_world;
-  double uv[2] = {0, 0};
-  ProjectPointInCamera(camera.intrinsics, p.data(), uv);
-  return Eigen::Vector2d(uv[0], uv[1]);
 }
 
 // A ring of num_cameras looking at target from radius_m, height_m.
