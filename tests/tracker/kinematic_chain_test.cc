@@ -63,6 +63,14 @@ TEST(KinematicChainTest, LayoutAndPaths) {
   EXPECT_EQ(chain->layout()[8].offset, 21);
 }
 
+TEST(KinematicChainTest, HierarchicalGroupsAreTorsoThenLimbs) {
+  const auto chain = KinematicChain::FromModel(BodyModel());
+  ASSERT_TRUE(chain.ok());
+  // Blocks: 1 left_shoulder 2 left_elbow 3 right_shoulder 4 right_elbow 5 left_hip ...
+  EXPECT_EQ(chain->HierarchicalBlockGroups(),
+            (std::vector<std::vector<int>>{{0}, {1, 2}, {3, 4}, {5, 6}, {7, 8}}));
+}
+
 TEST(KinematicChainTest, RejectsInvalidStructure) {
   ArticulatedModel model = BodyModel();
   model.joints[1].hinge_axis_in_reference = Eigen::Vector3d::Zero();

@@ -1,5 +1,7 @@
 #include "tracker/track/kinematic_chain.h"
 
+#include <algorithm>
+
 namespace sfsat {
 
 StatusOr<KinematicChain> KinematicChain::FromModel(const ArticulatedModel& model) {
@@ -41,6 +43,23 @@ int KinematicChain::PartIndex(int part_id) const {
     if (parts_[i].id == part_id) return static_cast<int>(i);
   }
   return -1;
+}
+
+std::vector<std::vector<int>> KinematicChain::HierarchicalBlockGroups() const {
+  std::vector<std::vector<int>> groups = {{0}};
+  for (size_t p = 1; p < parts_.size(); ++p) {
+    if (parts_[p].parent != 0) continue;
+    std::vector<int> group;
+    // Parts are parents-first, so every descendant of p comes after it and has
+    // p's block second on its path.
+    for (size_t q = p; q < parts_.size(); ++q) {
+      const std::vector<int>& path = parts_[q].block_path;
+      if (path.size() >= 2 && path[1] == parts_[p].block) group.push_back(parts_[q].block);
+    }
+    std::sort(group.begin(), group.end());
+    groups.push_back(group);
+  }
+  return groups;
 }
 
 RigidArray<double> RigidArrayFromRigid3d(const Rigid3d& rigid) {

@@ -47,6 +47,10 @@ class KinematicChain {
   int parent(int part) const { return parts_[part].parent; }  // -1 for the root
   // Blocks that move the part, root first: {0, ..., block of the part's joint}.
   const std::vector<int>& BlockPath(int part) const { return parts_[part].block_path; }
+  // Block groups of hierarchical tracking (Part II §3.3): {0} (the torso), then
+  // for each child part of the root the blocks of its whole subtree (a limb:
+  // shoulder + elbow), in joint order.
+  std::vector<std::vector<int>> HierarchicalBlockGroups() const;
 
   // The motion contributed by one block, as a rigid transform in reference
   // coordinates: for the torso T(c + t) R(a) T(-c), for a joint T(Y) R_b T(-Y).

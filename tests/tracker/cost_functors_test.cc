@@ -1,0 +1,221 @@
+// The alignment cost functors (tracker/track/alignment_costs.h): values at known
+// pixels and gradient checks of every functor against numeric differentiation.
+#include <ceres/ceres.h>
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/camera/rig.h"
+#include "tracker/sfs/camera_frame.h"
+#include "tracker/track/alignment_costs.h"
+#include "tracker/track/kinematic_chain.h"
+
+namespace sfsat {
+namespace {
+
+// Torso, an upper limb (ball at x = 0.1) and a lower limb (hinge about Z at x = 0.3).
+ArticulatedModel ThreePartModel() {
+  ArticulatedModel model;
+  model.parts = {{1, "torso", 0}, {2, "upper", 1}, {3, "lower", 2}};
+  ModelJoint ball;
+  ball.role = "shoulder";
+  ball.child_part_id = 2;
+  ball.type = JointType::kBall;
+  ball.position_in_reference_m = Eigen::Vector3d(0.1, 0.0, 1.0);
+  ModelJoint hinge;
+  hinge.role = "elbow";
+  hinge.child_part_id = 3;
+  hinge.type = JointType::kHinge;
+  hinge.position_in_reference_m = Eigen::Vector3d(0.3, 0.0, 1.0);
+  hinge.hinge_axis_in_reference = Eigen::Vector3d(0.0, 0.2, 1.0).normalized();
+  model.joints = {ball, hinge};
+  model.torso_pivot_in_reference_m = Eigen::Vector3d(0.0, 0.0, 1.0);
+  return model;
+}
+
+Camera TestCamera() {
+  Camera camera;
+  camera.name = "cam";
+  camera.intrinsics.width = 160;
+  camera.intrinsics.height = 120;
+  camera.intrinsics.fx = camera.intrinsics.fy = 170.0;
+  camera.intrinsics.cx = 79.5;
+  camera.intrinsics.cy = 59.5;
+  camera.cam_from_world = LookAt({0.2, -3.0, 1.1}, {0.0, 0.0, 1.0});
+  return camera;
+}
+
+// A disc silhouette and a smooth color pattern.
+PreparedCamera PreparedTestCamera() {
+  const Camera camera = TestCamera();
+  cv::Mat mask = cv::Mat::zeros(120, 160, CV_8UC1);
+  cv::Mat image(120, 160, CV_8UC3);
+  for (int y = 0; y < 120; ++y) {
+    for (int x = 0; x < 160; ++x) {
+      if (std::hypot(x - 75.0, y - 62.0) < 22.0) mask.at<uint8_t>(y, x) = 255;
+      image.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<uint8_t>(127 + 100 * std::sin(x * 0.21)),
+                    static_cast<uint8_t>(127 + 100 * std::cos(y * 0.17 + 0.3)),
+                    static_cast<uint8_t>(127 + 100 * std::sin((x + y) * 0.11)));
+    }
+  }
+  auto prepared = PrepareCamera(camera, image, mask, PrepareOptions());
+  EXPECT_TRUE(prepared.ok()) << prepared.message();
+  return *prepared;
+}
+
+// World point on the viewing ray of pixel (u, v) at the given depth.
+Eigen::Vector3d PointAtPixel(const Camera& camera, double u, double v, double depth) {
+  const Eigen::Vector3d in_cam((u - camera.intrinsics.cx) / camera.intrinsics.fx * depth,
+                               (v - camera.intrinsics.cy) / camera.intrinsics.fy * depth, depth);
+  return camera.cam_from_world.Inverse() * in_cam;
+}
+
+// Runs ceres::GradientChecker and also insists that the gradient is not zero,
+// so the check cannot pass vacuously. GradientChecker differentiates with
+// Ridders' method, whose default first step (1e-2 relative) spans several
+// bicubic cells of the distance transform, where the interpolant is only C1 and
+// the extrapolation breaks down (measured: 115 % error at 1e-2, 1e-11 at 1e-4).
+void ExpectGradientsMatch(const ceres::CostFunction* cost, std::vector<double*> blocks) {
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-4;
+  ceres::GradientChecker checker(
+      cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-5, &results)) << results.error_log;
+  double norm = 0;
+  for (const auto& jacobian : results.jacobians) norm += jacobian.norm();
+  EXPECT_GT(norm, 1e-3);
+}
+
+class CostFunctorsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    model_ = ThreePartModel();
+    auto chain = KinematicChain::FromModel(model_);
+    ASSERT_TRUE(chain.ok()) << chain.message();
+    chain_ = *chain;
+    camera_ = PreparedTestCamera();
+    state_ = {0.05, -0.1, 0.08, 0.02, -0.03, 0.01, 0.2, -0.15, 0.3, 0.4};
+  }
+  ArticulatedModel model_;
+  KinematicChain chain_;
+  PreparedCamera camera_;
+  std::vector<double> state_;
+  const double sqrt_tau_ = std::sqrt(0.3);
+};
+
+TEST_F(CostFunctorsTest, ForwardValuesAtKnownPixels) {
+  // At the zero state a point on the ray of pixel (130, 60) projects there; the
+  // bicubic interpolant reproduces grid values at pixel centres.
+  std::vector<double> zero(chain_.num_dof(), 0.0);
+  const Eigen::Vector3d x = PointAtPixel(camera_.camera, 130, 60, 3.0);
+  for (int part = 0; part < 3; ++part) {
+    std::unique_ptr<ceres::CostFunction> sil(
+        ForwardSilhouetteCost::Create(chain_, part, x, camera_, sqrt_tau_));
+    std::unique_ptr<ceres::CostFunction> col(
+        ForwardColorCost::Create(chain_, part, x, Eigen::Vector3d(0.1, 0.2, 0.3), camera_));
+    const std::vector<double*> blocks = PathParameterBlocks(chain_, part, zero.data());
+    double r[3];
+    ASSERT_TRUE(sil->Evaluate(blocks.data(), r, nullptr));
+    const double dt = camera_.distance_px.at<float>(60, 130);
+    ASSERT_GT(dt, 10.0);
+    EXPECT_NEAR(r[0], sqrt_tau_ * (dt - 0.5), 1e-4);
+    ASSERT_TRUE(col->Evaluate(blocks.data(), r, nullptr));
+    const cv::Vec3f rgb = camera_.color_rgb.at<cv::Vec3f>(60, 130);
+    EXPECT_NEAR(r[0], rgb[0] - 0.1, 1e-5);
+    EXPECT_NEAR(r[1], rgb[1] - 0.2, 1e-5);
+    EXPECT_NEAR(r[2], rgb[2] - 0.3, 1e-5);
+  }
+  // Inside the silhouette the distance is zero.
+  const Eigen::Vector3d inside = PointAtPixel(camera_.camera, 75, 62, 3.0);
+  std::unique_ptr<ceres::CostFunction> sil(
+      ForwardSilhouetteCost::Create(chain_, 0, inside, camera_, sqrt_tau_));
+  const std::vector<double*> blocks = PathParameterBlocks(chain_, 0, zero.data());
+  double r = 1;
+  ASSERT_TRUE(sil->Evaluate(blocks.data(), &r, nullptr));
+  EXPECT_EQ(r, 0.0);
+}
+
+TEST_F(CostFunctorsTest, BackwardMapsThroughTheInverseChain) {
+  // A CSP at M_p(state) X maps back to X, so the backward residual at state equals
+  // the forward residual of X at the zero state.
+  const Eigen::Vector3d x = PointAtPixel(camera_.camera, 30, 100, 2.8);
+  const std::vector<Rigid3d> m = PartTransformsRigid3d(chain_, state_);
+  for (int part = 0; part < 3; ++part) {
+    const Eigen::Vector3d w = m[part] * x;
+    std::unique_ptr<ceres::CostFunction> sil(
+        BackwardSilhouetteCost::Create(chain_, part, w, camera_, sqrt_tau_));
+    std::unique_ptr<ceres::CostFunction> col(
+        BackwardColorCost::Create(chain_, part, w, Eigen::Vector3d(0.5, 0.5, 0.5), camera_));
+    const std::vector<double*> blocks = PathParameterBlocks(chain_, part, state_.data());
+    double r[3];
+    ASSERT_TRUE(sil->Evaluate(blocks.data(), r, nullptr));
+    EXPECT_NEAR(r[0], sqrt_tau_ * (camera_.distance_px.at<float>(100, 30) - 0.5), 1e-4);
+    ASSERT_TRUE(col->Evaluate(blocks.data(), r, nullptr));
+    const cv::Vec3f rgb = camera_.color_rgb.at<cv::Vec3f>(100, 30);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(r[c], rgb[c] - 0.5, 1e-5);
+  }
+}
+
+TEST_F(CostFunctorsTest, BehindTheCameraFailsTheEvaluation) {
+  const Eigen::Vector3d behind = camera_.camera.CenterInWorld() - camera_.camera.AxisInWorld();
+  std::unique_ptr<ceres::CostFunction> sil(
+      ForwardSilhouetteCost::Create(chain_, 0, behind, camera_, sqrt_tau_));
+  const std::vector<double*> blocks = PathParameterBlocks(chain_, 0, state_.data());
+  double r = 0;
+  EXPECT_FALSE(sil->Evaluate(blocks.data(), &r, nullptr));
+}
+
+// Gradient checks at points whose projections fall outside the silhouette (the
+// distance term is flat zero inside it), at several off-grid states.
+TEST_F(CostFunctorsTest, GradientCheckForwardSilhouette) {
+  // Model points whose moved positions project well outside the disc, where the
+  // distance to it is smooth.
+  const std::vector<Rigid3d> m = PartTransformsRigid3d(chain_, state_);
+  for (int part = 0; part < 3; ++part) {
+    const Eigen::Vector3d x =
+        m[part].Inverse() * PointAtPixel(camera_.camera, 140.3 - 7 * part, 30.6, 3.0);
+    std::unique_ptr<ceres::CostFunction> cost(
+        ForwardSilhouetteCost::Create(chain_, part, x, camera_, sqrt_tau_));
+    SCOPED_TRACE(part);
+    ExpectGradientsMatch(cost.get(), PathParameterBlocks(chain_, part, state_.data()));
+  }
+}
+
+TEST_F(CostFunctorsTest, GradientCheckForwardColor) {
+  for (int part = 0; part < 3; ++part) {
+    const Eigen::Vector3d x(0.2 + 0.07 * part, -0.05, 0.95);
+    std::unique_ptr<ceres::CostFunction> cost(
+        ForwardColorCost::Create(chain_, part, x, Eigen::Vector3d(0.3, 0.6, 0.2), camera_));
+    SCOPED_TRACE(part);
+    ExpectGradientsMatch(cost.get(), PathParameterBlocks(chain_, part, state_.data()));
+  }
+}
+
+TEST_F(CostFunctorsTest, GradientCheckBackwardSilhouette) {
+  // CSPs that map back to points projecting well outside the disc.
+  const std::vector<Rigid3d> m = PartTransformsRigid3d(chain_, state_);
+  for (int part = 0; part < 3; ++part) {
+    const Eigen::Vector3d w = m[part] * PointAtPixel(camera_.camera, 20.4 + 5 * part, 100.7, 2.9);
+    std::unique_ptr<ceres::CostFunction> cost(
+        BackwardSilhouetteCost::Create(chain_, part, w, camera_, sqrt_tau_));
+    SCOPED_TRACE(part);
+    ExpectGradientsMatch(cost.get(), PathParameterBlocks(chain_, part, state_.data()));
+  }
+}
+
+TEST_F(CostFunctorsTest, GradientCheckBackwardColor) {
+  for (int part = 0; part < 3; ++part) {
+    const Eigen::Vector3d w(0.1 + 0.05 * part, 0.05, 1.1);
+    std::unique_ptr<ceres::CostFunction> cost(
+        BackwardColorCost::Create(chain_, part, w, Eigen::Vector3d(0.7, 0.1, 0.4), camera_));
+    SCOPED_TRACE(part);
+    ExpectGradientsMatch(cost.get(), PathParameterBlocks(chain_, part, state_.data()));
+  }
+}
+
+}  // namespace
+}  // namespace sfsat

@@ -1,0 +1,211 @@
+#include "tracker/track/articulated_alignment.h"
+
+#include <ceres/ceres.h>
+
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "tracker/track/alignment_costs.h"
+
+namespace sfsat {
+
+Status ArticulatedAlignmentOptions::Check() const {
+  if (!use_forward && !use_backward) {
+    return Status::Error("use_forward, use_backward: at least one term must be on");
+  }
+  if (!use_silhouette && !use_color) {
+    return Status::Error("use_silhouette, use_color: at least one term must be on");
+  }
+  if (!(tau >= 0.0) || !std::isfinite(tau)) return Status::Error("tau: expected a number >= 0");
+  if (!(boundary_offset_px >= 0.0) || boundary_offset_px > 10.0) {
+    return Status::Error("boundary_offset_px: expected a number in [0, 10]");
+  }
+  if (max_outer_iterations < 1) return Status::Error("max_outer_iterations: expected >= 1");
+  if (max_lm_iterations < 1) return Status::Error("max_lm_iterations: expected >= 1");
+  if (!(outer_step_tolerance >= 0.0)) return Status::Error("outer_step_tolerance: expected >= 0");
+  if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
+  return visibility.Check().WithContext("visibility");
+}
+
+StatusOr<ReferenceViews> PrepareReferenceViews(const ArticulatedModel& model,
+                                               const PrepareOptions& prepare,
+                                               const PointVisibilityOptions& visibility) {
+  SFSAT_RETURN_IF_ERROR(visibility.Check().WithContext("PrepareReferenceViews: visibility"));
+  ReferenceViews views;
+  SFSAT_ASSIGN_OR_RETURN(views.observation,
+                         PrepareFrame(model.reference_cameras, model.reference_images,
+                                      model.reference_masks, prepare));
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(model.points.size());
+  for (const ModelPoint& p : model.points) points.push_back(p.position_in_reference_m);
+  for (const Camera& camera : model.reference_cameras.cameras) {
+    views.depth.emplace_back(camera, points, visibility.splat_radius_px);
+  }
+  return views;
+}
+
+StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
+    const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
+    const ReferenceViews* reference, const std::vector<BackwardPoint>& csps,
+    const std::vector<int>& free_blocks, const ArticulatedAlignmentOptions& options,
+    std::vector<double>* state) {
+  SFSAT_RETURN_IF_ERROR(options.Check().WithContext("AlignArticulated options"));
+  if (static_cast<int>(state->size()) != chain.num_dof()) {
+    return Status::Error("AlignArticulated: state has " + std::to_string(state->size()) +
+                         " values, the chain " + std::to_string(chain.num_dof()));
+  }
+  if (options.use_backward && reference == nullptr) {
+    return Status::Error("AlignArticulated: use_backward needs the reference views");
+  }
+  const auto start = std::chrono::steady_clock::now();
+
+  std::vector<bool> is_free(chain.num_blocks(), free_blocks.empty());
+  for (int b : free_blocks) {
+    if (b < 0 || b >= chain.num_blocks()) {
+      return Status::Error("AlignArticulated: free block " + std::to_string(b) + " out of range");
+    }
+    is_free[b] = true;
+  }
+  // A part contributes residuals when its own block is free: in the torso stage of
+  // hierarchical tracking only the torso's points count, so limbs still at their
+  // previous angles do not drag the torso (Part II §3.3); in the limb stage the
+  // limb's points move its blocks about the now fixed torso.
+  std::vector<bool> part_moves(chain.num_parts(), false);
+  for (int p = 0; p < chain.num_parts(); ++p) part_moves[p] = is_free[chain.BlockPath(p).back()];
+  std::vector<int> point_part(model.points.size(), -1);
+  for (size_t i = 0; i < model.points.size(); ++i) {
+    point_part[i] = chain.PartIndex(model.points[i].part_id);
+  }
+  const double sqrt_tau = std::sqrt(options.tau);
+
+  ArticulatedAlignmentSummary summary;
+  std::vector<Eigen::Vector3d> moved(model.points.size());
+  for (int outer = 0; outer < options.max_outer_iterations; ++outer) {
+    const std::vector<double> before = *state;
+    const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, *state);
+
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    for (const DofBlock& block : chain.layout()) {
+      problem.AddParameterBlock(state->data() + block.offset, block.size);
+    }
+    summary.num_forward_residual_blocks = 0;
+    summary.num_backward_residual_blocks = 0;
+
+    if (options.use_forward) {
+      for (size_t i = 0; i < model.points.size(); ++i) {
+        moved[i] = transforms[point_part[i]] * model.points[i].position_in_reference_m;
+      }
+      for (const PreparedCamera& camera : frame.cameras) {
+        const std::vector<uint8_t> visible =
+            ComputePointVisibility(camera.camera, moved, options.visibility);
+        for (size_t i = 0; i < model.points.size(); ++i) {
+          const int part = point_part[i];
+          if (!visible[i] || !part_moves[part]) continue;
+          const ModelPoint& point = model.points[i];
+          const std::vector<double*> blocks = PathParameterBlocks(chain, part, state->data());
+          if (options.use_silhouette) {
+            problem.AddResidualBlock(
+                ForwardSilhouetteCost::Create(chain, part, point.position_in_reference_m, camera,
+                                              sqrt_tau, options.boundary_offset_px),
+                nullptr, blocks);
+            ++summary.num_forward_residual_blocks;
+          }
+          if (options.use_color) {
+            problem.AddResidualBlock(
+                ForwardColorCost::Create(chain, part, point.position_in_reference_m,
+                                         point.color_rgb, camera),
+                nullptr, blocks);
+            ++summary.num_forward_residual_blocks;
+          }
+        }
+      }
+    }
+    if (options.use_backward) {
+      for (const BackwardPoint& csp : csps) {
+        const int part = chain.PartIndex(csp.part_id);
+        if (part < 0 || !part_moves[part]) continue;
+        const Eigen::Vector3d in_reference = transforms[part].Inverse() * csp.position_in_world_m;
+        const std::vector<double*> blocks = PathParameterBlocks(chain, part, state->data());
+        for (size_t k = 0; k < reference->observation.cameras.size(); ++k) {
+          if (!reference->depth[k].IsVisible(in_reference, options.visibility.depth_tolerance_m)) {
+            continue;
+          }
+          const PreparedCamera& camera = reference->observation.cameras[k];
+          if (options.use_silhouette) {
+            problem.AddResidualBlock(
+                BackwardSilhouetteCost::Create(chain, part, csp.position_in_world_m, camera,
+                                               sqrt_tau, options.boundary_offset_px),
+                nullptr, blocks);
+            ++summary.num_backward_residual_blocks;
+          }
+          if (options.use_color) {
+            problem.AddResidualBlock(BackwardColorCost::Create(chain, part, csp.position_in_world_m,
+                                                               csp.color_rgb, camera),
+                                     nullptr, blocks);
+            ++summary.num_backward_residual_blocks;
+          }
+        }
+      }
+    }
+    if (summary.num_forward_residual_blocks + summary.num_backward_residual_blocks == 0) {
+      return Status::Error("AlignArticulated: no visible residuals (is the model in view?)");
+    }
+    for (int b = 0; b < chain.num_blocks(); ++b) {
+      if (!is_free[b]) problem.SetParameterBlockConstant(state->data() + chain.layout()[b].offset);
+    }
+
+    ceres::Solver::Options solver_options;
+    solver_options.minimizer_type = ceres::TRUST_REGION;
+    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    solver_options.max_num_iterations = options.max_lm_iterations;
+    solver_options.num_threads = options.num_threads;
+    solver_options.logging_type = ceres::SILENT;
+    solver_options.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary solver_summary;
+    ceres::Solve(solver_options, &problem, &solver_summary);
+
+    if (outer == 0) summary.initial_cost = solver_summary.initial_cost;
+    summary.final_cost = solver_summary.final_cost;
+    summary.num_lm_iterations += static_cast<int>(solver_summary.iterations.size()) - 1;
+    summary.lm_converged = solver_summary.termination_type == ceres::CONVERGENCE;
+    summary.num_outer_iterations = outer + 1;
+
+    double max_step = 0;
+    for (size_t i = 0; i < state->size(); ++i) {
+      max_step = std::max(max_step, std::abs((*state)[i] - before[i]));
+    }
+    if (max_step <= options.outer_step_tolerance) break;
+  }
+  summary.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+StatusOr<ArticulatedAlignmentSummary> AlignHierarchical(
+    const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
+    const ReferenceViews* reference, const std::vector<BackwardPoint>& csps,
+    const ArticulatedAlignmentOptions& options, std::vector<double>* state) {
+  ArticulatedAlignmentSummary total;
+  bool first = true;
+  for (const std::vector<int>& group : chain.HierarchicalBlockGroups()) {
+    SFSAT_ASSIGN_OR_RETURN(
+        const ArticulatedAlignmentSummary stage,
+        AlignArticulated(chain, model, frame, reference, csps, group, options, state));
+    if (first) total.initial_cost = stage.initial_cost;
+    first = false;
+    total.final_cost = stage.final_cost;
+    total.num_outer_iterations += stage.num_outer_iterations;
+    total.num_lm_iterations += stage.num_lm_iterations;
+    total.num_forward_residual_blocks += stage.num_forward_residual_blocks;
+    total.num_backward_residual_blocks += stage.num_backward_residual_blocks;
+    total.lm_converged = stage.lm_converged;
+    total.solve_time_s += stage.solve_time_s;
+  }
+  return total;
+}
+
+}  // namespace sfsat

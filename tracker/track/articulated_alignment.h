@@ -1,0 +1,100 @@
+// One frame of articulated alignment: Levenberg-Marquardt over the state of a
+// KinematicChain minimising the forward and backward errors (Cheung et al.
+// Part II §3.2, ALGORITHMS.md §7), with visibility refreshed between LM runs.
+//
+// Per outer iteration: move the model points by the current state, z-buffer them
+// per run-time camera (forward visibility), map the run-time CSPs back into the
+// reference frame and test them against the static model's depth map in each
+// reference camera (backward visibility, depth maps computed once in
+// PrepareReferenceViews), then run LM with that visibility held fixed.
+//
+// Only the blocks in free_blocks move (hierarchical tracking: {0} for the torso,
+// then the blocks of one limb); only the points of parts whose own block (the
+// joint that attaches them, the torso's 6 DOF for the torso) is free contribute. Units: pixels for
+// silhouette distances, RGB [0, 1] colors.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/model/articulated_model.h"
+#include "core/util/status.h"
+#include "tracker/sfs/camera_frame.h"
+#include "tracker/track/kinematic_chain.h"
+#include "tracker/track/point_visibility.h"
+
+namespace sfsat {
+
+// A run-time colored surface point assigned to a part (the backward term's input).
+struct BackwardPoint {
+  Eigen::Vector3d position_in_world_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d color_rgb = Eigen::Vector3d::Zero();  // [0, 1]
+  int part_id = 0;
+};
+
+// The model's reference views prepared once: distance transforms and smoothed
+// colors of its reference images, and depth maps of its static points.
+struct ReferenceViews {
+  FrameObservation observation;
+  std::vector<PointDepthBuffer> depth;  // one per reference camera
+};
+StatusOr<ReferenceViews> PrepareReferenceViews(const ArticulatedModel& model,
+                                               const PrepareOptions& prepare,
+                                               const PointVisibilityOptions& visibility);
+
+struct ArticulatedAlignmentOptions {
+  bool use_forward = true;     // model points into the run-time frame
+  bool use_backward = true;    // run-time CSPs into the reference views
+  bool use_silhouette = true;  // distance-to-silhouette residuals
+  bool use_color = true;       // color residuals
+  // Weight of the squared silhouette distance (pixels^2) against the squared
+  // color difference (RGB [0, 1]). Larger trusts outlines more than texture; the
+  // silhouette term alone is ambiguous under motions that keep points inside.
+  double tau = 0.05;
+  // See tracker/track/alignment_costs.h.
+  double boundary_offset_px = 0.5;
+  // Visibility is recomputed this many times at most; each time one LM run.
+  int max_outer_iterations = 3;
+  // LM iterations per outer iteration. More converges further from a poor start.
+  int max_lm_iterations = 50;
+  // Stop the outer loop when no state entry moved more than this (rad or m).
+  double outer_step_tolerance = 1e-5;
+  PointVisibilityOptions visibility;
+  int num_threads = 1;
+
+  Status Check() const;
+};
+
+struct ArticulatedAlignmentSummary {
+  int num_outer_iterations = 0;
+  int num_lm_iterations = 0;             // summed over outer iterations
+  int num_forward_residual_blocks = 0;   // last outer iteration
+  int num_backward_residual_blocks = 0;  // last outer iteration
+  double initial_cost = 0;               // of the first LM run
+  double final_cost = 0;                 // of the last LM run
+  bool lm_converged = false;             // last LM run reported convergence
+  double solve_time_s = 0;
+};
+
+// Aligns the model to one frame, starting from and updating *state (chain.num_dof()
+// values). frame: the run-time cameras (forward term). reference, csps: the model's
+// prepared reference views and the frame's CSPs (backward term; reference may be
+// null when options.use_backward is false). free_blocks: block indices that move
+// (empty = all).
+StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
+    const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
+    const ReferenceViews* reference, const std::vector<BackwardPoint>& csps,
+    const std::vector<int>& free_blocks, const ArticulatedAlignmentOptions& options,
+    std::vector<double>* state);
+
+// Hierarchical alignment (Part II §3.3, the paper's default): the torso's 6 DOF
+// first, then each limb's blocks (KinematicChain::HierarchicalBlockGroups) about
+// its now fixed root joint. The summary adds up iterations and time over the
+// stages; initial_cost is the first stage's, final_cost the last stage's (the
+// stages' residual sets differ, so costs of different stages do not compare).
+StatusOr<ArticulatedAlignmentSummary> AlignHierarchical(
+    const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
+    const ReferenceViews* reference, const std::vector<BackwardPoint>& csps,
+    const ArticulatedAlignmentOptions& options, std::vector<double>* state);
+
+}  // namespace sfsat

@@ -1,0 +1,36 @@
+// Segmentation of run-time CSPs into model parts for the backward term
+// (ALGORITHMS.md §7 [choice]): each CSP takes the part of the nearest model point
+// moved to the predicted pose; a CSP is left out (part 0) when it is far from
+// every model point, or when the nearest point of another part is nearly as close
+// (it sits near a joint or where two parts touch and would pull the wrong part).
+// Nearest neighbours come from a uniform hash grid, exact (tests compare against
+// brute force).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/util/status.h"
+
+namespace sfsat {
+
+struct CspSegmentationOptions {
+  // A CSP farther than this from every model point gets no part (metres). About
+  // the tracking error expected before alignment plus the model's point spacing.
+  double max_distance_m = 0.05;
+  // Ambiguous when the nearest point of any other part is closer than
+  // ambiguity_ratio times the distance to the nearest point. 1 keeps every CSP;
+  // larger leaves out more points near part boundaries.
+  double ambiguity_ratio = 1.5;
+
+  Status Check() const;
+};
+
+// part_ids[i] is the part of points_in_world[i] (> 0). Returns one part id per
+// CSP, 0 for left-out CSPs.
+std::vector<int> SegmentCspsByNearestModelPoint(const std::vector<Eigen::Vector3d>& points_in_world,
+                                                const std::vector<int>& part_ids,
+                                                const std::vector<Eigen::Vector3d>& csps_in_world,
+                                                const CspSegmentationOptions& options);
+
+}  // namespace sfsat

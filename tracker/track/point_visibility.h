@@ -1,0 +1,58 @@
+// Visibility of point sets by z-buffering splats (ALGORITHMS.md §5, §7 [choice]).
+//
+// The tracker's forward term needs, per camera, which transformed model points
+// are visible (the articulated body occludes itself); the backward term needs a
+// depth map of the static model in each reference camera. Both come from one
+// depth buffer: every point is splatted as a (2r+1)^2 pixel square at its depth
+// along the optical axis, the buffer keeps the nearest, and a point is visible
+// when its own depth is within a tolerance of the buffer at its pixel.
+// Conventions: pixel centres at integer coordinates (core/camera/camera.h);
+// depth in metres along the camera's +z.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/camera/camera.h"
+#include "core/util/status.h"
+
+namespace sfsat {
+
+struct PointVisibilityOptions {
+  // Half-width (pixels) of the square each point covers. Must close the gaps
+  // between neighbouring projected points, or back-facing points show through;
+  // too large hides points near the outline of a nearer part.
+  int splat_radius_px = 1;
+  // A point is visible when its depth exceeds the buffer's by at most this
+  // (metres). Must exceed the depth spread of one surface inside a splat and stay
+  // below the thickness of the thinnest part (about 5 cm for a forearm).
+  double depth_tolerance_m = 0.02;
+
+  Status Check() const;
+};
+
+class PointDepthBuffer {
+ public:
+  // Splats points_in_world into a buffer of the camera's image size.
+  PointDepthBuffer(const Camera& camera, const std::vector<Eigen::Vector3d>& points_in_world,
+                   int splat_radius_px);
+  // True when the point is in front of the camera, projects into the image and
+  // is no more than depth_tolerance_m behind the nearest splat at its pixel.
+  bool IsVisible(const Eigen::Vector3d& p_in_world, double depth_tolerance_m) const;
+  // Nearest splatted depth (metres) per pixel, CV_32FC1, +inf where empty.
+  const cv::Mat& depth_m() const { return depth_m_; }
+
+ private:
+  Camera camera_;
+  cv::Mat depth_m_;
+};
+
+// visible[i] = 1 when points_in_world[i] is visible in the camera given the whole
+// set as occluders (the forward term's per-camera z-buffer).
+std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
+                                            const std::vector<Eigen::Vector3d>& points_in_world,
+                                            const PointVisibilityOptions& options);
+
+}  // namespace sfsat
