@@ -185,10 +185,10 @@ PoseError Compare(const std::vector<double>& a, const std::vector<double>& b) {
 
 // Tolerances from the start's 5 deg / 30 mm (torso) and 10 deg (joint). At
 // 160x120 a pixel is 1.2 cm at the object and the arm is 8 px thick; measured
-// (spacing 15 mm): forward torso 0.52 deg 1.5 mm joint 1.5 deg, backward 0.44 deg
-// 0.9 mm 1.6 deg. The residual joint error is probably the resolution limit
-// (blurred colors near the arm's outline mix in background); not yet checked at
-// higher resolution.
+// (model spacing 20 mm): forward torso 0.35 deg 1.1 mm, joint 1.1 deg; backward
+// 0.37 deg 1.0 mm, 1.5 deg; hierarchical forward 0.30 deg 1.3 mm, 1.1 deg. The
+// residual joint error is probably the resolution limit (blurred colors near the
+// arm's outline mix in background); not yet checked at higher resolution.
 constexpr double kTorsoToleranceDeg = 1.0;
 constexpr double kTorsoToleranceMm = 4.0;
 constexpr double kJointToleranceDeg = 2.5;
