@@ -155,7 +155,14 @@ TEST(ProceduralAvatarTest, BuildsFast) {
   auto a = MakeProceduralAvatar(ProceduralAvatarParams());
   const double cpu_s = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
   ASSERT_TRUE(a.ok());
-  EXPECT_LT(cpu_s, 0.5) << "procedural avatar build took " << cpu_s << " s of CPU";
+  // Every render builds the avatar: < 0.5 s of CPU in optimised builds (about
+  // 0.15 s measured); sanitizer and debug builds are allowed 10x.
+#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
+  const double limit_s = 0.5;
+#else
+  const double limit_s = 5.0;
+#endif
+  EXPECT_LT(cpu_s, limit_s) << "procedural avatar build took " << cpu_s << " s of CPU";
   std::printf("procedural avatar: %d vertices, %d triangles, %.3f s CPU\n", a->mesh.num_vertices(),
               a->mesh.num_triangles(), cpu_s);
 }
