@@ -155,12 +155,12 @@ cv::Mat ToBgr8(const cv::Mat& tile) {
   if (tile.depth() == CV_8U) {
     gray = tile;
   } else {
-    cv::Mat as_double;
-    tile.convertTo(as_double, CV_64F);
-    cv::patchNaNs(as_double, 0.0);
+    cv::Mat as_float;
+    tile.convertTo(as_float, CV_32F);
+    cv::patchNaNs(as_float, 0.0);
     double max_value = 0;
-    cv::minMaxLoc(as_double, nullptr, &max_value);
-    as_double.convertTo(gray, CV_8U, max_value > 0 ? 255.0 / max_value : 1.0);
+    cv::minMaxLoc(as_float, nullptr, &max_value);
+    as_float.convertTo(gray, CV_8U, max_value > 0 ? 255.0 / max_value : 1.0);
   }
   cv::Mat bgr;
   cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
