@@ -312,6 +312,9 @@ StatusOr<std::vector<SkeletonPose>> RetargetBvh(const BvhMotion& bvh, const Skel
       break;
     }
     if (found) continue;
+    // A foot without a toe bone stays as at rest (flat) rather than taking the
+    // shin's correction (CMU shins are slanted 20 deg at rest; feet are flat).
+    if (options.feet_flat_at_rest && (r.role == "left_ankle" || r.role == "right_ankle")) continue;
     for (int a = target.joint(t).parent; a >= 0; a = target.joint(a).parent) {
       if (mapped_at_target[a] >= 0) {
         correction[k] = correction[mapped_at_target[a]];

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 
 #include "core/geometry/rotation.h"
 #include "core/skeleton/body_model.h"
@@ -510,6 +511,53 @@ TEST_F(CmuWalkTest, NoFlipsBetweenFrames) {
   RecordProperty("max_rotation_change_per_frame_deg", std::to_string(RadToDeg(max_change)));
   EXPECT_LT(max_excess, 1e-9);
   EXPECT_LT(RadToDeg(max_change), 30.0);
+}
+
+// Without some joints (leaves only), parents re-indexed.
+Skeleton WithoutRoles(const Skeleton& s, const std::set<std::string>& drop) {
+  std::vector<Joint> joints;
+  std::vector<int> new_index(s.num_joints(), -1);
+  for (int i = 0; i < s.num_joints(); ++i) {
+    if (drop.count(s.joint(i).role)) continue;
+    Joint j = s.joint(i);
+    if (j.parent >= 0) j.parent = new_index[j.parent];
+    new_index[i] = static_cast<int>(joints.size());
+    joints.push_back(j);
+  }
+  return Skeleton(joints);
+}
+
+// At the CMU rest pose (all channels zero: legs spread 20 deg, arms down) the
+// target's bones take the CMU directions, but its feet stay flat: with toes the
+// foot slope is the target's own, without toes the whole foot is as at rest.
+TEST_F(CmuWalkTest, CmuRestPoseKeepsFeetFlat) {
+  BvhMotion rest_clip = *bvh_;
+  rest_clip.frames.assign(1, std::vector<double>(bvh_->num_channels(), 0.0));
+  for (const bool toes : {true, false}) {
+    const Skeleton target = toes ? *target_ : WithoutRoles(*target_, {"left_toe", "right_toe"});
+    ASSERT_TRUE(target.Validate().ok());
+    StatusOr<std::vector<SkeletonPose>> out = RetargetBvh(rest_clip, target, *options_);
+    ASSERT_TRUE(out.ok()) << out.message();
+    const std::vector<Rigid3d> w = target.WorldFromJoint(out->front());
+    const std::vector<Rigid3d> rest = target.WorldFromJointRest();
+    for (const char* side : {"left_", "right_"}) {
+      const int ankle = target.FindRole(std::string(side) + "ankle");
+      const int knee = target.FindRole(std::string(side) + "knee");
+      // The shin is slanted like CMU's (about 20 deg from vertical) ...
+      const Eigen::Vector3d shin = (w[ankle].translation - w[knee].translation).normalized();
+      EXPECT_GT(RadToDeg(std::acos(-shin.z())), 15.0) << side;
+      if (toes) {
+        // ... but the foot keeps its rest slope (only its heading turns).
+        const int toe = target.FindRole(std::string(side) + "toe");
+        const Eigen::Vector3d foot = w[toe].translation - w[ankle].translation;
+        const Eigen::Vector3d foot_rest = rest[toe].translation - rest[ankle].translation;
+        EXPECT_NEAR(foot.z(), foot_rest.z(), 1e-9) << side;
+      } else {
+        // ... but the foot is as at rest.
+        EXPECT_LT(GeodesicAngleRad(w[ankle].rotation, rest[ankle].rotation), 1e-9) << side;
+      }
+    }
+  }
 }
 
 TEST_F(CmuWalkTest, ResamplesAndSelectsFrames) {
