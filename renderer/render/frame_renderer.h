@@ -72,8 +72,10 @@ struct RenderOptions {
   int height = 480;  // pixels
   // MSAA samples for the color image only (labels, mask, depth stay exact).
   // 1 = off (one pass). >1 adds a second, multisampled color pass resolved by a
-  // blit, at roughly 1.5-2x the render cost. llvmpipe supports 1 and 4 (Create
-  // fails naming the value if the GL cannot do it).
+  // blit; llvmpipe shades every sample, so 4 samples measured ~4x the CPU cost
+  // of 1 (benchmarks/render_benchmark.cc). Use 1 when throughput matters more
+  // than smooth color edges. llvmpipe supports 1 and 4 (Create fails naming the
+  // value if the GL cannot do it).
   int color_samples = 4;
   LightingOptions lighting;
   Eigen::Vector3f background_rgb{0.0f, 0.0f, 0.0f};  // [0, 1], RGB order

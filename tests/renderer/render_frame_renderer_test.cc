@@ -332,6 +332,9 @@ TEST(FrameRendererTest, OsmesaAndEglGiveTheSameImages) {
     // Interleaved use of the two contexts keeps working.
     const RenderedView c = RenderMesh(osmesa.get(), BlobScene(), BlobCamera());
     EXPECT_EQ(cv::norm(a.color_bgr, c.color_bgr, cv::NORM_INF), 0.0) << samples;
+    const RenderedView d = RenderMesh(egl.get(), BlobScene(), BlobCamera());
+    EXPECT_EQ(cv::norm(b.color_bgr, d.color_bgr, cv::NORM_INF), 0.0) << samples;
+    EXPECT_EQ(cv::norm(b.labels, d.labels, cv::NORM_INF), 0.0) << samples;
   }
 }
 
