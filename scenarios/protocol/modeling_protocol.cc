@@ -25,7 +25,7 @@ std::vector<ExerciseKey> ExerciseKeys(const std::string& joint, double scale) {
   if (joint == "shoulder") {
     // Forward, sideways, back, then a circle in swing space centred on (15, 30)
     // with radius 25: the straight arm sweeps a cone.
-    return {{0.00, v(0, 0, 0)},   {0.14, v(90, 0, 0)},   {0.28, v(0, 0, 0)}, {0.42, v(0, 85, 0)},
+    return {{0.00, v(0, 0, 0)},   {0.14, v(90, 0, 0)},   {0.28, v(0, 0, 0)}, {0.42, v(0, 70, 0)},
             {0.54, v(0, 0, 0)},   {0.63, v(-40, 0, 0)},  {0.72, v(0, 0, 0)}, {0.79, v(40, 30, 0)},
             {0.86, v(15, 55, 0)}, {0.93, v(-10, 30, 0)}, {1.00, v(0, 0, 0)}};
   }

@@ -7,7 +7,7 @@
 // knee_hip_flexion_deg for the whole sequence so the foot clears the floor). The
 // motions, in world-aligned rest axes (scenarios/motion/keyframe_script.h), assume
 // limbs hanging at rest:
-//   shoulder: straight arm forward (90 deg), sideways (85), back (40), then a circle;
+//   shoulder: straight arm forward (90 deg), sideways (70), back (40), then a circle;
 //   elbow:    straight -> 125 deg flexion -> straight -> 125 -> straight (frame 0 and
 //             the last frame are straight);
 //   hip:      straight leg forward (60), backward (30), sideways (40);

@@ -58,8 +58,8 @@ TEST_P(ExerciseTest, OnlyTheExercisedJointMoves) {
       }
     }
   }
-  // Wide range: shoulders >= 80 deg, elbows >= 110, hips >= 55, knees >= 105.
-  const double wanted = role.find("shoulder") != std::string::npos ? 80
+  // Wide range: shoulders >= 70 deg, elbows >= 110, hips >= 55, knees >= 105.
+  const double wanted = role.find("shoulder") != std::string::npos ? 70
                         : role.find("elbow") != std::string::npos  ? 110
                         : role.find("hip") != std::string::npos    ? 55
                                                                    : 105;
@@ -120,10 +120,11 @@ TEST(ModelingProtocolTest, ShoulderSweepsSeveralDirectionsAndSidesMirror) {
       max_back = std::max(max_back, -bone.y());
       max_out = std::max(max_out, outward * bone.x());
     }
-    // Forward raise to horizontal, sideways near horizontal, back by >= 35 deg.
-    EXPECT_GT(max_forward, 0.95) << side;
+    // From the 30 deg A-pose: forward raise to horizontal (30 deg out), sideways beyond
+    // horizontal, back by >= 30 deg.
+    EXPECT_GT(max_forward, 0.85) << side;
     EXPECT_GT(max_out, 0.95) << side;
-    EXPECT_GT(max_back, std::sin(DegToRad(35))) << side;
+    EXPECT_GT(max_back, 0.5) << side;
   }
 }
 

@@ -200,7 +200,9 @@ TEST(ScenarioLibraryTest, HardCasesOfThePaperArePresent) {
         closest = std::min(closest, radial.norm());
       }
     }
-    EXPECT_LT(closest, 0.22) << name << ": no wrist comes against the torso";
+    // The shoulders are 0.18 m off the trunk axis; a wrist within 0.24 m of it is at
+    // the belly of an avatar whose trunk is about 0.15 m in radius.
+    EXPECT_LT(closest, 0.24) << name << ": no wrist comes against the torso";
   }
   // A straight arm rolling about its own axis (aerobics): the upper arm keeps its
   // direction (within 15 deg: the roll is about the vertical of the slightly abducted

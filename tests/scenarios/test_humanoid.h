@@ -1,5 +1,7 @@
 // A simple humanoid skeleton for scenario tests: every canonical role, standing on
-// z = 0 facing +Y, arms hanging slightly abducted, legs straight. Joint frames are
+// z = 0 facing +Y, in the default avatar's rest pose (renderer/avatar/
+// procedural_avatar.h): straight arms abducted 30 deg from vertical, straight legs
+// abducted 5 deg. Joint frames are
 // world-aligned at rest unless `frame_seed` is non-zero, in which case every joint's
 // rest frame gets a pseudo-random rotation (same joint positions): motions written in
 // world-aligned rest axes must drive both identically.
@@ -33,20 +35,20 @@ inline const std::vector<HumanoidJointSpec>& HumanoidJointSpecs() {
       {"head", "neck", 0.0, 0.0, 1.55},
       {"left_clavicle", "chest", -0.03, 0.0, 1.42},
       {"left_shoulder", "left_clavicle", -0.18, 0.0, 1.40},
-      {"left_elbow", "left_shoulder", -0.21, 0.0, 1.11},
-      {"left_wrist", "left_elbow", -0.23, 0.0, 0.86},
+      {"left_elbow", "left_shoulder", -0.325, 0.0, 1.149},
+      {"left_wrist", "left_elbow", -0.45, 0.0, 0.932},
       {"right_clavicle", "chest", 0.03, 0.0, 1.42},
       {"right_shoulder", "right_clavicle", 0.18, 0.0, 1.40},
-      {"right_elbow", "right_shoulder", 0.21, 0.0, 1.11},
-      {"right_wrist", "right_elbow", 0.23, 0.0, 0.86},
+      {"right_elbow", "right_shoulder", 0.325, 0.0, 1.149},
+      {"right_wrist", "right_elbow", 0.45, 0.0, 0.932},
       {"left_hip", "pelvis", -0.10, 0.0, 0.90},
-      {"left_knee", "left_hip", -0.10, 0.0, 0.49},
-      {"left_ankle", "left_knee", -0.10, 0.0, 0.08},
-      {"left_toe", "left_ankle", -0.10, 0.14, 0.02},
+      {"left_knee", "left_hip", -0.136, 0.0, 0.492},
+      {"left_ankle", "left_knee", -0.171, 0.0, 0.083},
+      {"left_toe", "left_ankle", -0.171, 0.14, 0.02},
       {"right_hip", "pelvis", 0.10, 0.0, 0.90},
-      {"right_knee", "right_hip", 0.10, 0.0, 0.49},
-      {"right_ankle", "right_knee", 0.10, 0.0, 0.08},
-      {"right_toe", "right_ankle", 0.10, 0.14, 0.02},
+      {"right_knee", "right_hip", 0.136, 0.0, 0.492},
+      {"right_ankle", "right_knee", 0.171, 0.0, 0.083},
+      {"right_toe", "right_ankle", 0.171, 0.14, 0.02},
   };
   return kSpecs;
 }

@@ -9,25 +9,25 @@ keyframes:
     rest: true
   - frame: 12
     rotations_deg:
-      left_shoulder: [0, 90, 0]
-      right_shoulder: [0, -90, 0]
+      left_shoulder: [0, 60, 0]
+      right_shoulder: [0, -60, 0]
   - frame: 22
     rotations_deg:
-      left_shoulder: [0, 90, 75]
-      right_shoulder: [0, -90, -75]
+      left_shoulder: [75, 60, 0]
+      right_shoulder: [75, -60, 0]
   - frame: 34
     rotations_deg:
-      left_shoulder: [0, 90, -70]
-      right_shoulder: [0, -90, 70]
+      left_shoulder: [-70, 60, 0]
+      right_shoulder: [-70, -60, 0]
   - frame: 44
     rotations_deg:
-      left_shoulder: [0, 90, 0]
-      right_shoulder: [0, -90, 0]
+      left_shoulder: [0, 60, 0]
+      right_shoulder: [0, -60, 0]
   - frame: 56
-    root_translation_m: [0, 0, -0.1]
+    root_translation_m: [0, 0, -0.101836]
     rotations_deg:
-      left_shoulder: [0, 155, 0]
-      right_shoulder: [0, -155, 0]
+      left_shoulder: [0, 140, 0]
+      right_shoulder: [0, -140, 0]
       left_hip: [28, 0, 0]
       left_knee: [-56, 0, 0]
       left_ankle: [28, 0, 0]
@@ -37,8 +37,8 @@ keyframes:
   - frame: 66
     root_translation_m: [0, 0, 0]
     rotations_deg:
-      left_shoulder: [0, 90, 0]
-      right_shoulder: [0, -90, 0]
+      left_shoulder: [0, 60, 0]
+      right_shoulder: [0, -60, 0]
       left_hip: [0, 0, 0]
       left_knee: [0, 0, 0]
       left_ankle: [0, 0, 0]
@@ -47,20 +47,20 @@ keyframes:
       right_ankle: [0, 0, 0]
   - frame: 78
     rotations_deg:
-      left_shoulder: [90, 0, 0]
-      right_shoulder: [90, 0, 0]
+      left_shoulder: [90, -30, 0]
+      right_shoulder: [90, 30, 0]
       left_hip: [0, 30, 0]
       spine: [0, 8, 0]
   - frame: 88
     rotations_deg:
-      left_shoulder: [90, 0, 0]
-      right_shoulder: [90, 0, 0]
+      left_shoulder: [90, -30, 0]
+      right_shoulder: [90, 30, 0]
       left_hip: [0, 0, 0]
       spine: [0, 0, 0]
   - frame: 98
     rotations_deg:
-      left_shoulder: [0, 80, 0]
-      right_shoulder: [0, -80, 0]
+      left_shoulder: [0, 50, 0]
+      right_shoulder: [0, -50, 0]
       right_hip: [0, -30, 0]
       spine: [0, -8, 0]
   - frame: 109

@@ -11,8 +11,8 @@ keyframes:
     rotations_deg:
       right_hip: [20, 0, 0]
       right_knee: [-60, 0, 0]
-      left_shoulder: [5, 20, 0]
-      right_shoulder: [5, -20, 0]
+      left_shoulder: [5, 0, 0]
+      right_shoulder: [5, 0, 0]
       left_elbow: [25, 0, 0]
       right_elbow: [25, 0, 0]
   - frame: 20
@@ -20,16 +20,16 @@ keyframes:
       right_hip: [60, 0, 0]
       right_knee: [-95, 0, 0]
       spine: [4, 0, 0]
-      left_shoulder: [10, 30, 0]
-      right_shoulder: [0, -30, 0]
+      left_shoulder: [10, 10, 0]
+      right_shoulder: [0, -10, 0]
   - frame: 28
     rotations_deg:
       right_hip: [80, 0, 0]
       right_knee: [-5, 0, 0]
       right_ankle: [-20, 0, 0]
       spine: [10, 0, 0]
-      left_shoulder: [15, 40, 0]
-      right_shoulder: [-5, -40, 0]
+      left_shoulder: [15, 20, 0]
+      right_shoulder: [-5, -20, 0]
   - frame: 33
     rotations_deg:
       right_hip: [76, 0, 0]
@@ -40,15 +40,15 @@ keyframes:
       right_knee: [-95, 0, 0]
       right_ankle: [0, 0, 0]
       spine: [4, 0, 0]
-      left_shoulder: [10, 25, 0]
-      right_shoulder: [0, -25, 0]
+      left_shoulder: [10, 5, 0]
+      right_shoulder: [0, -5, 0]
   - frame: 51
     rotations_deg:
       right_hip: [12, 0, 0]
       right_knee: [-35, 0, 0]
       spine: [0, 0, 0]
-      left_shoulder: [0, 10, 0]
-      right_shoulder: [0, -10, 0]
+      left_shoulder: [0, 0, 0]
+      right_shoulder: [0, 0, 0]
       left_elbow: [10, 0, 0]
       right_elbow: [10, 0, 0]
   - frame: 59

@@ -8,7 +8,7 @@ keyframes:
   - frame: 0
     rest: true
   - frame: 20
-    root_translation_m: [0, 0, -0.1]
+    root_translation_m: [0, 0, -0.0980102]
     rotations_deg:
       left_hip: [28, 15, 0]
       left_knee: [-56, 0, 0]
@@ -16,32 +16,32 @@ keyframes:
       right_hip: [28, -15, 0]
       right_knee: [-56, 0, 0]
       right_ankle: [28, 0, 0]
-      left_shoulder: [40, 15, -20]
+      left_shoulder: [40, -15, -20]
       left_elbow: [110, 0, 0]
-      right_shoulder: [20, -10, 20]
+      right_shoulder: [20, 15, 20]
       right_elbow: [120, 0, 0]
   - frame: 32
     rotations_deg:
-      right_shoulder: [88, 5, 0]
+      right_shoulder: [88, 35, 0]
       right_elbow: [0, 0, 0]
       chest: [0, 0, 20]
   - frame: 42
     rotations_deg:
-      left_shoulder: [40, 15, -20]
+      left_shoulder: [40, -15, -20]
       left_elbow: [110, 0, 0]
-      right_shoulder: [20, -10, 20]
+      right_shoulder: [20, 15, 20]
       right_elbow: [120, 0, 0]
       chest: [0, 0, 0]
   - frame: 52
     rotations_deg:
-      left_shoulder: [88, -5, 0]
+      left_shoulder: [88, -35, 0]
       left_elbow: [0, 0, 0]
       chest: [0, 0, -20]
   - frame: 62
     rotations_deg:
-      left_shoulder: [40, 15, -20]
+      left_shoulder: [40, -15, -20]
       left_elbow: [110, 0, 0]
-      right_shoulder: [20, -10, 20]
+      right_shoulder: [20, 15, 20]
       right_elbow: [120, 0, 0]
       chest: [0, 0, 0]
   - frame: 78
@@ -50,12 +50,12 @@ keyframes:
       left_hip: [5, 0, 0]
       left_knee: [-10, 0, 0]
       left_ankle: [5, 0, 0]
-      right_hip: [22, 22, 0]
+      right_hip: [22, 32, 0]
       right_knee: [-25, 0, 0]
       right_ankle: [5, 0, 0]
   - frame: 92
     rotations_deg:
-      right_hip: [10, 18, 0]
+      right_hip: [10, 30, 0]
       right_knee: [-8, 0, 0]
       right_ankle: [0, 0, 0]
   - frame: 104
@@ -66,17 +66,17 @@ keyframes:
       right_hip: [0, 0, 0]
       right_knee: [0, 0, 0]
       right_ankle: [0, 0, 0]
-      left_shoulder: [40, 15, -20]
+      left_shoulder: [40, -15, -20]
       left_elbow: [110, 0, 0]
-      right_shoulder: [20, -10, 20]
+      right_shoulder: [20, 15, 20]
       right_elbow: [120, 0, 0]
   - frame: 118
     rotations_deg:
       left_hip: [10, 45, 0]
       left_knee: [-100, 0, 0]
       spine: [0, 12, 0]
-      left_shoulder: [30, 20, -30]
-      right_shoulder: [10, -40, 0]
+      left_shoulder: [30, -5, -30]
+      right_shoulder: [10, -20, 0]
   - frame: 126
     rotations_deg:
       left_hip: [5, 65, 0]
@@ -104,17 +104,17 @@ keyframes:
       left_hip: [75, 0, 0]
       left_knee: [-100, 0, 0]
       left_ankle: [-20, 0, 0]
-      left_shoulder: [0, 100, 0]
-      right_shoulder: [0, -100, 0]
+      left_shoulder: [0, 65, 0]
+      right_shoulder: [0, -65, 0]
       left_elbow: [10, 0, 0]
       right_elbow: [10, 0, 0]
   - frame: 186
     rotations_deg:
-      left_hip: [-10, -20, 0]
+      left_hip: [-10, -30, 0]
       left_knee: [-20, 0, 0]
       left_ankle: [0, 0, 0]
-      left_shoulder: [20, 30, 0]
-      right_shoulder: [20, -30, 0]
+      left_shoulder: [20, 0, 0]
+      right_shoulder: [20, 0, 0]
   - frame: 199
     ease: in_out
     rest: true

@@ -9,54 +9,54 @@ keyframes:
     rest: true
   - frame: 12
     rotations_deg:
-      left_shoulder: [35, 10, -20]
+      left_shoulder: [35, -20, -20]
       left_elbow: [120, 0, 0]
-      right_shoulder: [35, -10, 20]
+      right_shoulder: [35, 20, 20]
       right_elbow: [120, 0, 0]
       chest: [0, 0, 0]
   - frame: 20
     rotations_deg:
-      right_shoulder: [85, 8, 0]
+      right_shoulder: [85, 35, 0]
       right_elbow: [5, 0, 0]
       chest: [0, 0, 15]
   - frame: 28
     rotations_deg:
-      left_shoulder: [35, 10, -20]
+      left_shoulder: [35, -20, -20]
       left_elbow: [120, 0, 0]
-      right_shoulder: [35, -10, 20]
+      right_shoulder: [35, 20, 20]
       right_elbow: [120, 0, 0]
       chest: [0, 0, 0]
   - frame: 36
     rotations_deg:
-      left_shoulder: [85, -8, 0]
+      left_shoulder: [85, -35, 0]
       left_elbow: [5, 0, 0]
       chest: [0, 0, -15]
   - frame: 44
     rotations_deg:
-      left_shoulder: [35, 10, -20]
+      left_shoulder: [35, -20, -20]
       left_elbow: [120, 0, 0]
-      right_shoulder: [35, -10, 20]
+      right_shoulder: [35, 20, 20]
       right_elbow: [120, 0, 0]
       chest: [0, 0, 0]
   - frame: 52
     rotations_deg:
-      right_shoulder: [75, 35, 60]
+      right_shoulder: [75, 60, 60]
       right_elbow: [70, 0, 0]
       chest: [0, 0, 25]
   - frame: 58
     rotations_deg:
-      left_shoulder: [35, 10, -20]
+      left_shoulder: [35, -20, -20]
       left_elbow: [120, 0, 0]
-      right_shoulder: [35, -10, 20]
+      right_shoulder: [35, 20, 20]
       right_elbow: [120, 0, 0]
       chest: [0, 0, 0]
   - frame: 65
     rotations_deg:
-      left_shoulder: [25, 0, -80]
-      left_elbow: [100, 0, 0]
-      right_shoulder: [20, -10, 10]
+      left_shoulder: {axis: [-0.0868, -0.0868, -0.9924], angle_deg: 90.44}
+      left_elbow: [125, 0, 0]
+      right_shoulder: [20, 15, 10]
       right_elbow: [60, 0, 0]
   - frame: 71
     rotations_deg:
-      left_shoulder: [22, 0, -80]
-      left_elbow: [105, 0, 0]
+      left_shoulder: {axis: [-0.117, -0.083, -0.9897], angle_deg: 95.19}
+      left_elbow: [128, 0, 0]

@@ -9,9 +9,9 @@ keyframes:
     rest: true
   - frame: 30
     rotations_deg:
-      left_shoulder: [60, 25, -30]
+      left_shoulder: [60, -5, -30]
       left_elbow: [80, 0, 0]
-      right_shoulder: [45, -20, 20]
+      right_shoulder: [45, 10, 20]
       right_elbow: [95, 0, 0]
       spine: [0, 5, 0]
   - frame: 60
@@ -30,13 +30,13 @@ keyframes:
       left_knee: [-8, 0, 0]
       left_hip: [4, 0, 0]
       left_ankle: [4, 0, 0]
-      right_hip: [18, 20, 0]
+      right_hip: [18, 32, 0]
       right_knee: [-20, 0, 0]
       right_ankle: [2, 0, 0]
   - frame: 125
     root_rotation_deg: [0, 0, 80]
     rotations_deg:
-      right_hip: [6, 16, 0]
+      right_hip: [6, 30, 0]
       right_knee: [-6, 0, 0]
       right_ankle: [0, 0, 0]
       left_knee: [0, 0, 0]
@@ -52,7 +52,7 @@ keyframes:
     root_translation_m: [-0.03, 0, 0]
     root_rotation_deg: [0, 0, 35]
     rotations_deg:
-      left_hip: [-12, -18, 0]
+      left_hip: [-12, -30, 0]
       left_knee: [-25, 0, 0]
       right_knee: [-10, 0, 0]
       right_hip: [5, 0, 0]
@@ -68,13 +68,13 @@ keyframes:
       right_hip: [0, 0, 0]
       right_ankle: [0, 0, 0]
       spine: [0, 0, 0]
-      left_shoulder: [70, 30, -40]
+      left_shoulder: [70, 0, -40]
       left_elbow: [70, 0, 0]
   - frame: 240
     rotations_deg:
-      left_shoulder: [60, 25, -30]
+      left_shoulder: [60, -5, -30]
       left_elbow: [80, 0, 0]
-      right_shoulder: [45, -20, 20]
+      right_shoulder: [45, 10, 20]
       right_elbow: [95, 0, 0]
       spine: [0, 5, 0]
   - frame: 269

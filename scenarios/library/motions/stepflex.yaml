@@ -12,15 +12,15 @@ keyframes:
       spine: [-30, 0, 0]
       chest: [-15, 0, 0]
       neck: [10, 0, 0]
-      left_shoulder: [25, 5, 0]
-      right_shoulder: [25, -5, 0]
+      left_shoulder: [25, -20, 0]
+      right_shoulder: [25, 20, 0]
   - frame: 28
     rotations_deg:
       spine: [-50, 0, 0]
       chest: [-20, 0, 0]
       neck: [20, 0, 0]
-      left_shoulder: [55, 5, 0]
-      right_shoulder: [55, -5, 0]
+      left_shoulder: [55, -25, 0]
+      right_shoulder: [55, 25, 0]
       left_elbow: [10, 0, 0]
       right_elbow: [10, 0, 0]
   - frame: 42
@@ -48,7 +48,7 @@ keyframes:
     rotations_deg:
       spine: [0, 20, 0]
       chest: [0, 10, 0]
-      left_shoulder: [0, 150, 0]
+      left_shoulder: [0, 125, 0]
       left_elbow: [15, 0, 0]
   - frame: 89
     ease: in_out

@@ -9,9 +9,9 @@ keyframes:
     rest: true
   - frame: 30
     rotations_deg:
-      right_shoulder: [-10, -85, -85]
+      right_shoulder: [-10, -55, -85]
       right_elbow: [95, 0, 0]
-      left_shoulder: [60, 20, 0]
+      left_shoulder: [60, -10, 0]
       left_elbow: [30, 0, 0]
       chest: [0, 0, -30]
       spine: [5, 0, 0]
@@ -21,14 +21,14 @@ keyframes:
   - frame: 42
     hold_frames: 6
     rotations_deg:
-      right_shoulder: [-15, -90, -95]
+      right_shoulder: [-15, -60, -95]
       right_elbow: [100, 0, 0]
   - frame: 60
     root_translation_m: [0, 0, -0.03]
     rotations_deg:
-      right_shoulder: [110, -30, 0]
+      right_shoulder: [110, 0, 0]
       right_elbow: [35, 0, 0]
-      left_shoulder: [10, 30, 0]
+      left_shoulder: [10, 0, 0]
       left_elbow: [40, 0, 0]
       chest: [0, 0, 15]
       spine: [-10, 0, 0]
@@ -39,31 +39,31 @@ keyframes:
       right_ankle: [12, 0, 0]
   - frame: 68
     rotations_deg:
-      right_shoulder: [70, 15, 0]
+      right_shoulder: [70, 40, 0]
       right_elbow: [10, 0, 0]
       chest: [0, 0, 25]
       spine: [-20, 0, 0]
   - frame: 82
     rotations_deg:
-      right_shoulder: [25, 0, 80]
-      right_elbow: [100, 0, 0]
+      right_shoulder: {axis: [-0.0868, 0.0868, 0.9924], angle_deg: 90.44}
+      right_elbow: [125, 0, 0]
       chest: [0, 0, 20]
       spine: [-15, 0, 0]
   - frame: 100
     hold_frames: 10
     rotations_deg:
-      right_shoulder: [22, 0, 82]
-      right_elbow: [105, 0, 0]
+      right_shoulder: {axis: [-0.117, 0.083, 0.9897], angle_deg: 95.19}
+      right_elbow: [128, 0, 0]
       chest: [0, 0, 10]
       spine: [-5, 0, 0]
   - frame: 130
     root_translation_m: [0, 0, 0]
     rotations_deg:
-      right_shoulder: [5, 0, 20]
+      right_shoulder: [5, 10, 20]
       right_elbow: [20, 0, 0]
       chest: [0, 0, 0]
       spine: [0, 0, 0]
-      left_shoulder: [0, 5, 0]
+      left_shoulder: [0, -5, 0]
       left_elbow: [10, 0, 0]
       left_hip: [0, 0, 0]
       left_knee: [0, 0, 0]
