@@ -18,6 +18,19 @@
 //   gt/labels/<cam>/000000.png  8-bit part id per pixel (0 = background)
 //   gt/depth/<cam>/000000.png   16-bit depth along the optical axis, millimetres (0 = none)
 //
+// File details (format "sfsat-gt-skeleton" version 1):
+//  - skeleton.json: {"format", "version", "num_frames",
+//      "joints": [{"name", "parent", "role", "part" (part name),
+//                  "parent_from_joint_rest": {"q_wxyz": [w,x,y,z], "t_m": [x,y,z]}}],
+//      "reference_pose": {"root_translation_m": [..], "local_rotations_wxyz": [[..], ..]},
+//      "parts": [{"id", "name", "root_role", "end_role", "parent", "root_joint"}]}
+//  - CSV: a header line, then rows ordered by frame, then joint / part / tracker joint
+//    in skeleton / PartTable / TrackerJointTable order; "part" columns hold part names,
+//    "role" may be empty. Numbers use the shortest text that reads back bit-exactly.
+//  - Readers check headers, row order and names against skeleton.json, unit
+//    quaternions, and that the degree columns agree with the quaternion; errors are
+//    "file:line:column (column name): what was expected".
+//
 // Part motion and joint angle (the tracker's parameterisation, Cheung et al.
 // Part II eqs. 1-3): with D_p(t) = world_from_part(t) * world_from_part(ref)^-1 the
 // motion of part p, the joint angle between parent a and child b is

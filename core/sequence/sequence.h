@@ -46,12 +46,21 @@ std::string FrameFileName(int frame);
 class SequenceWriter {
  public:
   // Creates dir (and parents). Fails if dir holds a complete sequence unless
-  // overwrite is true. Writes intri.yml / extri.yml right away.
+  // overwrite is true. Writes intri.yml / extri.yml right away. When dir already
+  // holds a sequence (it has sequence.json), that file and the images/ and masks/
+  // folders are removed first so no stale frame survives; gt/ is left alone.
+  // Creates every images/<cam> and masks/<cam> folder, so WriteImage and WriteMask
+  // may be called concurrently from several threads (each writes its own file).
+  // Camera names must match the calibration's, in order, and every camera's
+  // intrinsics must have the sequence's width x height.
   static StatusOr<SequenceWriter> Create(const std::string& dir, const SequenceInfo& info,
                                          const CameraRig& calibration, bool overwrite = true);
+  // Both validate the indices, the type (CV_8UC3; CV_8UC1 with values 0 / 255 only)
+  // and the size; errors name the file.
   Status WriteImage(int camera, int frame, const cv::Mat& bgr) const;
   Status WriteMask(int camera, int frame, const cv::Mat& mask) const;
-  // Checks every image and mask file exists, then writes sequence.json.
+  // Checks every image and mask file exists, then writes sequence.json (atomically,
+  // through a temporary file and a rename).
   Status Finalize() const;
   const std::string& dir() const { return dir_; }
   const SequenceInfo& info() const { return info_; }
