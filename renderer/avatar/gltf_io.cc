@@ -40,6 +40,11 @@ double LinearToSrgb(double c) {
 }
 
 std::string Str(int64_t v) { return std::to_string(v); }
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
 
 // ---------------------------------------------------------------------------
 // Writer.
@@ -322,8 +327,8 @@ Status PrimitiveTriangles(const GltfReader& reader, const tinygltf::Primitive& p
     idx.resize(raw.size());
     for (size_t i = 0; i < raw.size(); ++i) {
       if (raw[i] < 0 || raw[i] >= num_vertices)
-        return reader.Error(where, "index " + Str(static_cast<int64_t>(raw[i])) +
-                                       " out of range (" + Str(num_vertices) + " vertices)");
+        return reader.Error(
+            where, "index " + Num(raw[i]) + " out of range (" + Str(num_vertices) + " vertices)");
       idx[i] = static_cast<uint32_t>(raw[i]);
     }
   } else {
@@ -899,11 +904,12 @@ StatusOr<Avatar> LoadGltfAvatar(const std::string& path, const RoleMap* roles,
             for (int i = 0; i < 4; ++i) {
               const double wgt = ws[v * 4 + i];
               if (!(wgt > 0)) continue;
-              const int local = static_cast<int>(js[v * 4 + i]);
-              if (local < 0 || local >= static_cast<int>(skin_matrix.size()))
-                return reader.Error(where, "JOINTS_" + Str(set) + " value " + Str(local) +
+              const double local_value = js[v * 4 + i];
+              if (!(local_value >= 0 && local_value < static_cast<double>(skin_matrix.size())))
+                return reader.Error(where, "JOINTS_" + Str(set) + " value " + Num(local_value) +
                                                " at vertex " + Str(v) + " out of range (skin has " +
                                                Str(skin_matrix.size()) + " joints)");
+              const int local = static_cast<int>(local_value);
               influences.emplace_back(wgt, local);
             }
           }
