@@ -72,7 +72,7 @@ TEST(GlProjectionTest, WindowCoordinatesAreOpenCvPixelsPlusHalf) {
   const Camera camera = ObliqueCamera();
   const double near_m = 0.1, far_m = 10.0;
   const Eigen::Matrix4d clip_from_cam = GlClipFromCamera(camera.intrinsics, near_m, far_m);
-  for (const Eigen::Vector3d p_in_cam :
+  for (const Eigen::Vector3d& p_in_cam :
        {Eigen::Vector3d(0.1, -0.2, 2.0), Eigen::Vector3d(-0.7, 0.5, 3.3),
         Eigen::Vector3d(0.0, 0.0, 0.5)}) {
     const Eigen::Vector4d clip = clip_from_cam * p_in_cam.homogeneous();
