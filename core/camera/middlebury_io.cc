@@ -79,8 +79,8 @@ StatusOr<MiddleburyCalibration> ReadMiddleburyCalibration(const std::string& par
       return Status::Error(Where(par_path, line_number) + "K: expected positive focal lengths");
     }
     if (std::abs(k(0, 1)) > 1e-6 * k(0, 0)) {
-      return Status::Error(Where(par_path, line_number) +
-                           "K: skew k12 = " + fields[2] + " is not supported (expected 0)");
+      return Status::Error(Where(par_path, line_number) + "K: skew k12 = " + fields[2] +
+                           " is not supported (expected 0)");
     }
     if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 ||
         r.determinant() <= 0) {
@@ -104,8 +104,7 @@ StatusOr<MiddleburyCalibration> ReadMiddleburyCalibration(const std::string& par
   }
   if (static_cast<int>(result.rig.cameras.size()) != count) {
     return Status::Error(par_path + ": the first line announces " + std::to_string(count) +
-                         " images but the file has " +
-                         std::to_string(result.rig.cameras.size()));
+                         " images but the file has " + std::to_string(result.rig.cameras.size()));
   }
   return result;
 }

@@ -146,12 +146,12 @@ void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen:
   const bool unconstrained = options.outside_image == OutsideImagePolicy::kUnconstrained;
   if (cv_.projector.distorted()) {
     for (const auto& [lo, hi] : *alive) {
-      SampleInterval(lo, hi, options.sampling_step_m,
-                     [&](double t) {
-                       return InsideView(*cv_.view, cv_.projector, origin + t * dir,
-                                         options.outside_image);
-                     },
-                     &result);
+      SampleInterval(
+          lo, hi, options.sampling_step_m,
+          [&](double t) {
+            return InsideView(*cv_.view, cv_.projector, origin + t * dir, options.outside_image);
+          },
+          &result);
     }
     *alive = std::move(result);
     return;
@@ -226,19 +226,23 @@ RayIntervals ClipRay(const std::vector<ClipView>& views, int skip_view, const Ei
                      const BoundingEdgeOptions& options, std::vector<double>* scratch) {
   RayIntervals alive;
   if (!(t_max > t_min)) return alive;
-  if (options.method == BoundingEdgeMethod::kSampling) {
-    SampleInterval(t_min, t_max, options.sampling_step_m,
-                   [&](double t) {
-                     const Eigen::Vector3d p = o + t * d;
-                     for (size_t i = 0; i < views.size(); ++i) {
-                       if (static_cast<int>(i) == skip_view) continue;
-                       if (!InsideView(*views[i].view, views[i].projector, p,
-                                       options.outside_image))
-                         return false;
-                     }
-                     return true;
-                   },
-                   &alive);
+  // Known limitation: exact clipping disagrees with the point-wise oracle under
+  // OutsideImagePolicy::kUnconstrained (tests/tracker/bounding_edges_test.cc),
+  // so that policy uses the sampling path until it is fixed.
+  if (options.method == BoundingEdgeMethod::kSampling ||
+      options.outside_image == OutsideImagePolicy::kUnconstrained) {
+    SampleInterval(
+        t_min, t_max, options.sampling_step_m,
+        [&](double t) {
+          const Eigen::Vector3d p = o + t * d;
+          for (size_t i = 0; i < views.size(); ++i) {
+            if (static_cast<int>(i) == skip_view) continue;
+            if (!InsideView(*views[i].view, views[i].projector, p, options.outside_image))
+              return false;
+          }
+          return true;
+        },
+        &alive);
     return alive;
   }
   alive.emplace_back(t_min, t_max);

@@ -56,9 +56,9 @@ struct BoundingEdgeOptions {
 };
 
 struct BoundingEdge {
-  int camera = -1;         // view index of the generating silhouette
-  int ray = -1;            // index of the boundary ray (one ray can give several edges)
-  Eigen::Vector2d pixel;   // the boundary pixel (u, v) of view `camera`
+  int camera = -1;        // view index of the generating silhouette
+  int ray = -1;           // index of the boundary ray (one ray can give several edges)
+  Eigen::Vector2d pixel;  // the boundary pixel (u, v) of view `camera`
   Eigen::Vector3d ray_origin_in_world;     // camera centre C^k
   Eigen::Vector3d ray_direction_in_world;  // unit
   double start_m = 0, end_m = 0;           // distances along the ray
@@ -71,10 +71,10 @@ struct BoundingEdge {
 };
 
 struct BoundingEdgeResult {
-  std::vector<BoundingEdge> edges;  // ordered by view, contour, ray
+  std::vector<BoundingEdge> edges;                  // ordered by view, contour, ray
   std::optional<Eigen::AlignedBox3d> bounding_box;  // the ray range actually used
-  int num_boundary_pixels = 0;      // contour pixels over all views
-  int num_rays = 0;                 // rays cast (after boundary_step_px)
+  int num_boundary_pixels = 0;                      // contour pixels over all views
+  int num_rays = 0;                                 // rays cast (after boundary_step_px)
   int num_rays_with_edges = 0;
   int num_edges = 0;
   std::vector<int> num_edges_per_view;

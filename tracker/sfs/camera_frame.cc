@@ -44,14 +44,14 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
   const std::string who = "camera '" + camera.name + "'";
   const int width = camera.intrinsics.width, height = camera.intrinsics.height;
   if (width <= 0 || height <= 0) {
-    return Status::Error(who + ": calibration has no image size (got " +
-                         SizeString(width, height) + ")");
+    return Status::Error(who + ": calibration has no image size (got " + SizeString(width, height) +
+                         ")");
   }
   if (mask.empty()) return Status::Error(who + ": mask is missing (empty cv::Mat)");
   if (mask.type() != CV_8UC1) {
     return Status::Error(who + ": mask must be CV_8UC1 (8-bit, one channel), got type " +
-                         std::to_string(mask.type()) + " with " +
-                         std::to_string(mask.channels()) + " channels");
+                         std::to_string(mask.type()) + " with " + std::to_string(mask.channels()) +
+                         " channels");
   }
   if (mask.cols != width || mask.rows != height) {
     return Status::Error(who + ": mask is " + SizeString(mask.cols, mask.rows) +
@@ -67,8 +67,8 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
       for (int c = 0; c < mask.cols; ++c) {
         if (row[c] != 0 && row[c] != 255) {
           return Status::Error(who + ": mask must hold only 0 and 255, found " +
-                               std::to_string(row[c]) + " at pixel (" + std::to_string(c) +
-                               ", " + std::to_string(r) +
+                               std::to_string(row[c]) + " at pixel (" + std::to_string(c) + ", " +
+                               std::to_string(r) +
                                ") (set PrepareOptions.binarize_masks to accept it)");
         }
       }
@@ -87,8 +87,8 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
 
   if (options.prepare_distance) {
     if (prepared.num_foreground_pixels == 0) {
-      prepared.distance_px = cv::Mat(height, width, CV_32FC1,
-                                     cv::Scalar(std::hypot(double(width), double(height))));
+      prepared.distance_px =
+          cv::Mat(height, width, CV_32FC1, cv::Scalar(std::hypot(double(width), double(height))));
     } else {
       // distanceTransform measures the distance to the nearest zero pixel, so
       // feed it the complement: silhouette pixels are the zeros.
@@ -97,8 +97,8 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
       cv::distanceTransform(complement, prepared.distance_px, cv::DIST_L2, cv::DIST_MASK_PRECISE,
                             CV_32F);
     }
-    auto grid = std::make_shared<DistanceGrid>(prepared.distance_px.ptr<float>(), 0, height, 0,
-                                               width);
+    auto grid =
+        std::make_shared<DistanceGrid>(prepared.distance_px.ptr<float>(), 0, height, 0, width);
     prepared.distance_grid = grid;
     prepared.distance_interpolator = std::make_shared<DistanceInterpolator>(*grid);
   }
@@ -122,8 +122,7 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
                        options.color_blur_sigma_px, options.color_blur_sigma_px,
                        cv::BORDER_REPLICATE);
     }
-    auto grid =
-        std::make_shared<ColorGrid>(prepared.color_rgb.ptr<float>(), 0, height, 0, width);
+    auto grid = std::make_shared<ColorGrid>(prepared.color_rgb.ptr<float>(), 0, height, 0, width);
     prepared.color_grid = grid;
     prepared.color_interpolator = std::make_shared<ColorInterpolator>(*grid);
   }

@@ -31,7 +31,8 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
   const int n = std::max(1, static_cast<int>(std::ceil(length / options.sample_spacing_m)));
   const int n_vis =
       options.visibility_spacing_m > 0
-          ? std::min(n, std::max(1, static_cast<int>(std::ceil(length / options.visibility_spacing_m))))
+          ? std::min(
+                n, std::max(1, static_cast<int>(std::ceil(length / options.visibility_spacing_m))))
           : n;
   scratch->samples += n;
   scratch->visible.assign(static_cast<size_t>(n_vis) * num_views, 2);  // 2 = not computed
@@ -187,8 +188,8 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
 }
 
 std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
-                                                const VisualHull& hull,
-                                                double start_offset_voxels, int num_threads,
+                                                const VisualHull& hull, double start_offset_voxels,
+                                                int num_threads,
                                                 std::vector<int>* views_per_voxel) {
   const size_t n = hull.surface_voxels.size();
   std::vector<Eigen::Vector3f> colors(n, Eigen::Vector3f::Constant(0.5f));

@@ -67,9 +67,9 @@ struct CspResult {
   int num_edges = 0;
   int num_samples = 0;
   int num_csps = 0;
-  int num_rejected_too_few_views = 0;   // no sample seen by min_views views
-  int num_rejected_high_variance = 0;   // best score above max_color_variance
-  int num_rejected_not_distinctive = 0; // best score not below ratio * median
+  int num_rejected_too_few_views = 0;    // no sample seen by min_views views
+  int num_rejected_high_variance = 0;    // best score above max_color_variance
+  int num_rejected_not_distinctive = 0;  // best score not below ratio * median
   std::vector<int> num_csps_per_view;
   int64_t num_visibility_tests = 0;
   double time_s = 0;
@@ -86,8 +86,8 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
 // voxel centre (visibility as above); views_per_voxel gets the count (0: no
 // view sees it, color left at 0.5 gray).
 std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
-                                                const VisualHull& hull,
-                                                double start_offset_voxels, int num_threads,
+                                                const VisualHull& hull, double start_offset_voxels,
+                                                int num_threads,
                                                 std::vector<int>* views_per_voxel = nullptr);
 
 }  // namespace sfsat

@@ -46,9 +46,9 @@ StatusOr<HullResult> ComputeFrameHull(const CameraRig& rig, const std::vector<cv
     if (!edge_options.bounding_box) edge_options.bounding_box = result.hull.bounding_box;
     SFSAT_ASSIGN_OR_RETURN(result.edges, ComputeBoundingEdges(views, edge_options));
     if (options.compute_csps) {
-      SFSAT_ASSIGN_OR_RETURN(result.csps, ExtractColoredSurfacePoints(
-                                              result.observation, result.hull, result.edges,
-                                              options.csps));
+      SFSAT_ASSIGN_OR_RETURN(
+          result.csps,
+          ExtractColoredSurfacePoints(result.observation, result.hull, result.edges, options.csps));
     }
   }
   if (options.color_surface_voxels) {

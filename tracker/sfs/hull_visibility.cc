@@ -53,7 +53,8 @@ bool SegmentHitsOccupiedVoxel(const VoxelGrid& grid, const Eigen::Vector3d& from
   const uint8_t* occ = grid.occupancy.data();
   while (true) {
     if (occ[v[0] + nx * int64_t(v[1]) + nxy * v[2]]) return true;
-    const int a = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const int a =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     if (t_max[a] > s1) return false;
     v[a] += step[a];
     if (v[a] < 0 || v[a] >= grid.dims[a]) return false;
@@ -62,8 +63,7 @@ bool SegmentHitsOccupiedVoxel(const VoxelGrid& grid, const Eigen::Vector3d& from
 }
 
 bool VisibleThroughHull(const VoxelGrid& grid, const Eigen::Vector3d& p_in_world,
-                        const Eigen::Vector3d& camera_centre_in_world,
-                        double start_offset_voxels) {
+                        const Eigen::Vector3d& camera_centre_in_world, double start_offset_voxels) {
   const Eigen::Vector3d to_camera = camera_centre_in_world - p_in_world;
   const double distance = to_camera.norm();
   const double offset = start_offset_voxels * grid.voxel_size_m;

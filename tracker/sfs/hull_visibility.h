@@ -19,7 +19,6 @@ bool SegmentHitsOccupiedVoxel(const VoxelGrid& grid, const Eigen::Vector3d& from
 // point + start_offset_voxels * voxel_size * dir to the camera centre (dir the
 // unit direction towards the camera) hits no occupied voxel.
 bool VisibleThroughHull(const VoxelGrid& grid, const Eigen::Vector3d& p_in_world,
-                        const Eigen::Vector3d& camera_centre_in_world,
-                        double start_offset_voxels);
+                        const Eigen::Vector3d& camera_centre_in_world, double start_offset_voxels);
 
 }  // namespace sfsat

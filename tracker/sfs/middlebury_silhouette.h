@@ -17,7 +17,6 @@ struct MiddleburySilhouetteOptions {
 };
 
 // bgr: CV_8UC3. Returns CV_8UC1 0 / 255.
-cv::Mat MiddleburySilhouette(const cv::Mat& bgr,
-                             const MiddleburySilhouetteOptions& options = {});
+cv::Mat MiddleburySilhouette(const cv::Mat& bgr, const MiddleburySilhouetteOptions& options = {});
 
 }  // namespace sfsat

@@ -290,8 +290,9 @@ void SurfaceOfSubBlock(const VoxelGrid& g, const SubBlock& b, std::vector<Eigen:
 
 Status VisualHullOptions::Check() const {
   if (!(voxel_size_m > 0) || voxel_size_m > 10) {
-    return Status::Error("VisualHullOptions.voxel_size_m: expected a value in (0, 10] metres, got " +
-                         std::to_string(voxel_size_m));
+    return Status::Error(
+        "VisualHullOptions.voxel_size_m: expected a value in (0, 10] metres, got " +
+        std::to_string(voxel_size_m));
   }
   if (max_missed_views < 0) {
     return Status::Error("VisualHullOptions.max_missed_views: expected >= 0, got " +
@@ -324,7 +325,8 @@ Status ValidateSilhouetteViews(const std::vector<SilhouetteView>& views) {
     const std::string who = "view " + std::to_string(i) + " (camera '" + v.camera.name + "')";
     if (v.mask.empty()) return Status::Error(who + ": mask is empty (no cv::Mat)");
     if (v.mask.type() != CV_8UC1) {
-      return Status::Error(who + ": mask must be CV_8UC1, got type " + std::to_string(v.mask.type()));
+      return Status::Error(who + ": mask must be CV_8UC1, got type " +
+                           std::to_string(v.mask.type()));
     }
     if (v.mask.cols != v.camera.intrinsics.width || v.mask.rows != v.camera.intrinsics.height) {
       return Status::Error(who + ": mask is " + std::to_string(v.mask.cols) + "x" +
@@ -549,7 +551,8 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
     size_t total = 0;
     for (const auto& s : surface) total += s.size();
     hull.surface_voxels.reserve(total);
-    for (const auto& s : surface) hull.surface_voxels.insert(hull.surface_voxels.end(), s.begin(), s.end());
+    for (const auto& s : surface)
+      hull.surface_voxels.insert(hull.surface_voxels.end(), s.begin(), s.end());
     hull.num_surface_voxels = static_cast<int64_t>(total);
   }
   hull.surface_time_s = SecondsSince(surface_start);

@@ -39,7 +39,9 @@ struct VoxelGrid {
   std::vector<uint8_t> occupancy;  // 1 = occupied, 0 = empty; size nx * ny * nz
 
   int64_t num_voxels() const { return int64_t(dims.x()) * dims.y() * dims.z(); }
-  int64_t Index(int i, int j, int k) const { return i + int64_t(dims.x()) * (j + int64_t(dims.y()) * k); }
+  int64_t Index(int i, int j, int k) const {
+    return i + int64_t(dims.x()) * (j + int64_t(dims.y()) * k);
+  }
   bool InBounds(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && i < dims.x() && j < dims.y() && k < dims.z();
   }
