@@ -1,0 +1,166 @@
+#include "apps/pipeline/render_scenario.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "apps/pipeline/subject.h"
+#include "renderer/gl/gl_context.h"
+#include "scenarios/scenario/scenario.h"
+
+namespace sfsat {
+namespace fs = std::filesystem;
+
+#ifndef SFSAT_GIT_COMMIT
+#define SFSAT_GIT_COMMIT "unknown"
+#endif
+
+void AddRenderOverrideOptions(CLI::App& cmd, RenderOverrides* o) {
+  cmd.add_option("--frames", o->frames, "Render only the first N frames");
+  cmd.add_option("--cameras", o->cameras, "Use N cameras on the scenario's ring");
+  cmd.add_option("--size", o->size, "Image size WIDTHxHEIGHT (the field of view is kept)");
+  cmd.add_option("--backend", o->backend, "GL backend: osmesa or egl")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"osmesa", "egl"}));
+  cmd.add_option("--noise", o->noise, "Noise profile: clean, realistic or harsh");
+  cmd.add_option("--seed", o->seed, "Seed of sensor noise and calibration error");
+  cmd.add_option("--sheet-frame", o->contact_sheet_frame,
+                 "Frame shown in contact_sheet.png (-1 = middle, -2 = none)")
+      ->capture_default_str();
+  cmd.add_option("--posed-mesh-every", o->posed_mesh_every,
+                 "Write gt/meshes/<frame>.ply every N frames (0 = none)")
+      ->capture_default_str();
+  cmd.add_option("--msaa", o->msaa, "Anti-aliasing samples of the color image (1 or 4)")
+      ->capture_default_str();
+  cmd.add_flag("-q,--quiet", o->quiet, "No progress output");
+}
+
+namespace {
+
+Status WriteJson(const fs::path& path, const nlohmann::json& json) {
+  std::ofstream out(path);
+  out << json.dump(2) << "\n";
+  if (!out) return Status::Error(path.string() + ": cannot write");
+  return Status::Ok();
+}
+
+Status ToScenarioOverrides(const RenderOverrides& o, ScenarioOverrides* s) {
+  s->num_frames = o.frames;
+  s->num_cameras = o.cameras;
+  s->noise_profile = o.noise;
+  s->seed = o.seed;
+  if (!o.size.empty()) {
+    int w = 0, h = 0;
+    SFSAT_RETURN_IF_ERROR(ParseImageSize(o.size, &w, &h).WithContext("--size"));
+    s->width = w;
+    s->height = h;
+  }
+  return Status::Ok();
+}
+
+Status ApplyLighting(const std::map<std::string, double>& lighting, LightingOptions* options) {
+  for (const auto& [key, value] : lighting) {
+    if (key == "ambient") {
+      options->ambient = static_cast<float>(value);
+    } else if (key == "intensity_scale") {
+      for (auto& light : options->lights) light.intensity *= static_cast<float>(value);
+    } else {
+      return Status::Error("lighting." + key + ": unknown key (expected ambient, intensity_scale)");
+    }
+  }
+  return options->Check().WithContext("lighting");
+}
+
+StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::string& out_dir,
+                                      const RenderOverrides& o) {
+  SFSAT_ASSIGN_OR_RETURN(Avatar avatar, BuildAvatar(spec.avatar));
+  SFSAT_ASSIGN_OR_RETURN(std::vector<SkeletonPose> poses,
+                         GenerateMotion(spec, avatar.skeleton));
+  const CameraRig rig = MakeRingRig(spec.rig);
+
+  SequenceRenderOptions options;
+  SFSAT_ASSIGN_OR_RETURN(options.render.backend, ParseGlBackend(o.backend));
+  options.render.color_samples = o.msaa;
+  SFSAT_RETURN_IF_ERROR(ApplyLighting(spec.lighting, &options.render.lighting)
+                            .WithContext(spec.source_path));
+  options.noise_profile = spec.noise_profile;
+  options.seed = spec.seed;
+  options.contact_sheet_frame = o.contact_sheet_frame;
+  options.posed_mesh_every = o.posed_mesh_every;
+  options.show_progress = !o.quiet;
+
+  SequenceInfo info;
+  info.fps = spec.fps;
+  info.scenario = spec.name;
+  nlohmann::json config = ScenarioToJson(spec);
+  config["render"] = {{"backend", o.backend},
+                      {"msaa", o.msaa},
+                      {"posed_mesh_every", o.posed_mesh_every},
+                      {"contact_sheet_frame", o.contact_sheet_frame}};
+  info.provenance = {{"generator", "sfsat render"},
+                     {"commit", SFSAT_GIT_COMMIT},
+                     {"avatar", avatar.name},
+                     {"avatar_vertices", avatar.mesh.num_vertices()},
+                     {"avatar_triangles", avatar.mesh.num_triangles()},
+                     {"config", config}};
+
+  SFSAT_ASSIGN_OR_RETURN(
+      SequenceRenderSummary summary,
+      RenderSequence(avatar, rig, poses, SkeletonPose::Rest(avatar.skeleton.num_joints()), info,
+                     out_dir, options));
+  config["timing"] = {{"total_s", summary.total_seconds},
+                      {"render_s", summary.render_seconds},
+                      {"skin_s", summary.skin_seconds},
+                      {"render_camera_frames_per_s", summary.render_camera_frames_per_s},
+                      {"total_camera_frames_per_s", summary.total_camera_frames_per_s}};
+  SFSAT_RETURN_IF_ERROR(WriteJson(fs::path(out_dir) / "config.json", config));
+  if (!o.quiet) {
+    std::cerr << "rendered " << spec.name << ": " << summary.num_frames << " frames x "
+              << summary.num_cameras << " cameras in " << summary.total_seconds << " s ("
+              << summary.render_camera_frames_per_s << " camera-frames/s rendering, "
+              << summary.total_camera_frames_per_s << " overall) -> " << out_dir << "\n";
+  }
+  return RenderedSequence{spec.name, out_dir, summary};
+}
+
+}  // namespace
+
+StatusOr<RenderedSequence> RenderScenarioByName(const std::string& name_or_path,
+                                                const std::string& out_dir,
+                                                const RenderOverrides& o) {
+  SFSAT_ASSIGN_OR_RETURN(const std::string path, ResolveScenario(name_or_path));
+  SFSAT_ASSIGN_OR_RETURN(ScenarioSpec spec, ReadScenario(path));
+  ScenarioOverrides overrides;
+  SFSAT_RETURN_IF_ERROR(ToScenarioOverrides(o, &overrides));
+  SFSAT_RETURN_IF_ERROR(ApplyOverrides(overrides, &spec));
+  return RenderSpec(spec, out_dir, o);
+}
+
+StatusOr<std::vector<RenderedSequence>> RenderSuite(const std::string& name_or_path,
+                                                    const std::string& out_dir,
+                                                    const RenderOverrides& o) {
+  SFSAT_ASSIGN_OR_RETURN(const std::string path, ResolveSuite(name_or_path));
+  SFSAT_ASSIGN_OR_RETURN(const SuiteSpec suite, ReadSuite(path));
+  ScenarioOverrides overrides;
+  SFSAT_RETURN_IF_ERROR(ToScenarioOverrides(o, &overrides));
+  std::vector<RenderedSequence> out;
+  int index = 0;
+  for (const std::string& scenario_path : suite.scenario_paths) {
+    ++index;
+    SFSAT_ASSIGN_OR_RETURN(ScenarioSpec spec, ReadScenario(scenario_path));
+    SFSAT_RETURN_IF_ERROR(ApplyOverrides(suite.overrides, &spec).WithContext(suite.source_path));
+    SFSAT_RETURN_IF_ERROR(ApplyOverrides(overrides, &spec));
+    if (!o.quiet) {
+      std::cerr << "suite " << suite.name << ": [" << index << "/" << suite.scenario_paths.size()
+                << "] " << spec.name << "\n";
+    }
+    SFSAT_ASSIGN_OR_RETURN(RenderedSequence seq,
+                           RenderSpec(spec, (fs::path(out_dir) / spec.name).string(), o));
+    out.push_back(std::move(seq));
+  }
+  nlohmann::json suite_json = SuiteToJson(suite);
+  SFSAT_RETURN_IF_ERROR(WriteJson(fs::path(out_dir) / "suite.json", suite_json));
+  return out;
+}
+
+}  // namespace sfsat

@@ -1,0 +1,42 @@
+// Rendering scenarios and suites: the glue between scenarios/ and renderer/.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/util/status.h"
+#include "renderer/sequence/render_sequence.h"
+
+namespace sfsat {
+
+// Command-line overrides of a scenario, for quick runs. Unset = keep the scenario's.
+struct RenderOverrides {
+  std::optional<int> frames;
+  std::optional<int> cameras;
+  std::string size;  // "WxH"
+  std::string backend = "osmesa";
+  std::optional<std::string> noise;
+  std::optional<uint64_t> seed;
+  int contact_sheet_frame = -1;
+  int posed_mesh_every = 1;
+  int msaa = 4;
+  bool quiet = false;
+};
+void AddRenderOverrideOptions(CLI::App& cmd, RenderOverrides* overrides);
+
+struct RenderedSequence {
+  std::string name;
+  std::string dir;
+  SequenceRenderSummary summary;
+};
+
+StatusOr<RenderedSequence> RenderScenarioByName(const std::string& name_or_path,
+                                                const std::string& out_dir,
+                                                const RenderOverrides& overrides);
+StatusOr<std::vector<RenderedSequence>> RenderSuite(const std::string& name_or_path,
+                                                    const std::string& out_dir,
+                                                    const RenderOverrides& overrides);
+
+}  // namespace sfsat
