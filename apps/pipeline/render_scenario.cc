@@ -74,15 +74,14 @@ Status ApplyLighting(const std::map<std::string, double>& lighting, LightingOpti
 StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::string& out_dir,
                                       const RenderOverrides& o) {
   SFSAT_ASSIGN_OR_RETURN(Avatar avatar, BuildAvatar(spec.avatar));
-  SFSAT_ASSIGN_OR_RETURN(std::vector<SkeletonPose> poses,
-                         GenerateMotion(spec, avatar.skeleton));
+  SFSAT_ASSIGN_OR_RETURN(std::vector<SkeletonPose> poses, GenerateMotion(spec, avatar.skeleton));
   const CameraRig rig = MakeRingRig(spec.rig);
 
   SequenceRenderOptions options;
   SFSAT_ASSIGN_OR_RETURN(options.render.backend, ParseGlBackend(o.backend));
   options.render.color_samples = o.msaa;
-  SFSAT_RETURN_IF_ERROR(ApplyLighting(spec.lighting, &options.render.lighting)
-                            .WithContext(spec.source_path));
+  SFSAT_RETURN_IF_ERROR(
+      ApplyLighting(spec.lighting, &options.render.lighting).WithContext(spec.source_path));
   options.noise_profile = spec.noise_profile;
   options.seed = spec.seed;
   options.contact_sheet_frame = o.contact_sheet_frame;

@@ -21,8 +21,8 @@ Status WritePosedMeshPly(const std::string& path, const Avatar& avatar,
     // Texture colors are not baked in: the vertex color is what the mesh carries.
     for (size_t i = 0; i < positions.size(); ++i) {
       for (int c = 0; c < 3; ++c) {
-        ply.colors[i][c] = static_cast<uint8_t>(
-            std::lround(std::clamp(mesh.colors[i][c], 0.0f, 1.0f) * 255.0f));
+        ply.colors[i][c] =
+            static_cast<uint8_t>(std::lround(std::clamp(mesh.colors[i][c], 0.0f, 1.0f) * 255.0f));
       }
     }
   }
@@ -30,7 +30,8 @@ Status WritePosedMeshPly(const std::string& path, const Avatar& avatar,
   for (size_t i = 0; i < positions.size(); ++i) ply.labels[i] = static_cast<int>(vertex_parts[i]);
   ply.triangles.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) {
-    ply.triangles.push_back({static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
+    ply.triangles.push_back(
+        {static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
   }
   PlyWriteOptions options;
   options.comments = {"sfsat ground truth: avatar " + avatar.name + ", world frame Z up, metres"};

@@ -120,8 +120,8 @@ StatusOr<SequenceRenderSummary> RenderSequence(const Avatar& avatar, const Camer
 
   std::vector<Eigen::Vector3f> positions, normals;
   SkinMesh(avatar.mesh, SkinMatrices(skeleton, reference_pose), &positions, &normals);
-  SFSAT_RETURN_IF_ERROR(WritePosedMeshPly((gt_dir / "mesh_reference.ply").string(), avatar,
-                                          vertex_parts, positions));
+  SFSAT_RETURN_IF_ERROR(
+      WritePosedMeshPly((gt_dir / "mesh_reference.ply").string(), avatar, vertex_parts, positions));
 
   const int sheet_frame = options.contact_sheet_frame == -1   ? num_frames / 2
                           : options.contact_sheet_frame == -2 ? -1

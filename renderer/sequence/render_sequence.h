@@ -51,9 +51,9 @@ struct SequenceRenderOptions {
 struct SequenceRenderSummary {
   int num_frames = 0;
   int num_cameras = 0;
-  double skin_seconds = 0;    // CPU skinning, all frames
-  double render_seconds = 0;  // GL draw + readback, all camera-frames
-  double total_seconds = 0;   // wall time including PNG writing and ground truth
+  double skin_seconds = 0;                // CPU skinning, all frames
+  double render_seconds = 0;              // GL draw + readback, all camera-frames
+  double total_seconds = 0;               // wall time including PNG writing and ground truth
   double render_camera_frames_per_s = 0;  // camera-frames / render_seconds
   double total_camera_frames_per_s = 0;   // camera-frames / total_seconds
 };

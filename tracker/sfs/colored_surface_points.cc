@@ -39,8 +39,8 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
   scratch->variances.clear();
   double best = 1e300;
   int best_views = 0;
-  Eigen::Vector3d best_position;
-  Eigen::Vector3f best_color;
+  Eigen::Vector3d best_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3f best_color = Eigen::Vector3f::Zero();
   for (int i = 0; i < n; ++i) {
     const double t = edge.start_m + (i + 0.5) * length / n;
     const Eigen::Vector3d p = edge.PointAt(t);

@@ -1,0 +1,109 @@
+// sfsat demo: the built-in default job (README command 1).
+//
+// Renders the demo suite (scenarios/library/demo_suite.yaml: the turntable and
+// KICK, 8 cameras), then builds and scores the visual hull and colored surface
+// points of one KICK frame against ground truth, and writes a summary
+// (summary.md, summary.json) of what was done, how long it took and how accurate
+// it was.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "apps/command_registry.h"
+#include "apps/pipeline/evaluate_hull.h"
+#include "apps/pipeline/render_scenario.h"
+
+namespace sfsat {
+namespace {
+namespace fs = std::filesystem;
+
+struct DemoOptions {
+  std::string output = "demo-out";
+  std::string suite = "demo_suite";
+  std::string hull_sequence = "kick";
+  int hull_frame = 30;
+  RenderOverrides render;
+};
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+Status RunDemo(const DemoOptions& o) {
+  std::cerr << "sfsat demo: rendering suite '" << o.suite << "' into " << o.output << "\n";
+  SFSAT_ASSIGN_OR_RETURN(const std::vector<RenderedSequence> sequences,
+                         RenderSuite(o.suite, o.output, o.render));
+
+  nlohmann::json summary;
+  summary["suite"] = o.suite;
+  std::ostringstream md;
+  md << "# sfsat demo\n\n## Rendered sequences\n\n"
+     << "| sequence | frames | cameras | total s | render camera-frames/s |\n"
+     << "|---|---|---|---|---|\n";
+  const RenderedSequence* hull_sequence = nullptr;
+  for (const RenderedSequence& seq : sequences) {
+    summary["sequences"].push_back(
+        {{"name", seq.name},
+         {"dir", seq.dir},
+         {"frames", seq.summary.num_frames},
+         {"cameras", seq.summary.num_cameras},
+         {"total_s", seq.summary.total_seconds},
+         {"render_camera_frames_per_s", seq.summary.render_camera_frames_per_s}});
+    md << "| " << seq.name << " | " << seq.summary.num_frames << " | " << seq.summary.num_cameras
+       << " | " << Fixed(seq.summary.total_seconds, 1) << " | "
+       << Fixed(seq.summary.render_camera_frames_per_s, 0) << " |\n";
+    if (seq.name == o.hull_sequence) hull_sequence = &seq;
+  }
+  if (hull_sequence == nullptr) {
+    return Status::Error("the suite has no sequence named '" + o.hull_sequence + "'");
+  }
+
+  EvalHullOptions hull;
+  hull.sequence = hull_sequence->dir;
+  hull.frame = std::min(o.hull_frame, hull_sequence->summary.num_frames - 1);
+  hull.output = (fs::path(hull_sequence->dir) / "eval_hull").string();
+  std::cerr << "sfsat demo: visual hull + CSPs of " << o.hull_sequence << " frame " << hull.frame
+            << "\n";
+  SFSAT_ASSIGN_OR_RETURN(const HullEvaluationRun run, RunHullEvaluation(hull));
+  summary["hull_evaluation"] = run.metrics;
+  md << "\n## Shape from silhouette, " << o.hull_sequence << " frame " << hull.frame << "\n\n"
+     << "```\n"
+     << run.table << "```\n";
+
+  const fs::path out(o.output);
+  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  std::ofstream md_file(out / "summary.md");
+  md_file << md.str();
+  if (!md_file) return Status::Error((out / "summary.md").string() + ": cannot write");
+  std::cout << md.str();
+  std::cerr << "sfsat demo: done; see " << (out / "summary.md").string() << " and the contact "
+            << "sheets " << o.output << "/<sequence>/contact_sheet.png\n";
+  return Status::Ok();
+}
+
+void SetUp(CLI::App& cmd, CommandAction* action) {
+  auto o = std::make_shared<DemoOptions>();
+  cmd.add_option("-o,--output", o->output, "Output directory")->capture_default_str();
+  cmd.add_option("--suite", o->suite, "Suite to render (file or library name)")
+      ->capture_default_str();
+  cmd.add_option("--hull-sequence", o->hull_sequence, "Sequence whose hull is scored")
+      ->capture_default_str();
+  cmd.add_option("--hull-frame", o->hull_frame, "Frame whose hull is scored")
+      ->capture_default_str();
+  AddRenderOverrideOptions(cmd, &o->render);
+  *action = [o]() { return RunDemo(*o); };
+}
+
+}  // namespace
+}  // namespace sfsat
+
+SFSAT_REGISTER_COMMAND(demo,
+                       "The built-in default job: render the demo suite, build and score a "
+                       "visual hull against ground truth",
+                       sfsat::SetUp);

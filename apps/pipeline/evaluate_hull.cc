@@ -1,0 +1,116 @@
+#include "apps/pipeline/evaluate_hull.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "core/sequence/sequence.h"
+#include "metrics/report/metrics_json.h"
+#include "metrics/shape/hull_evaluation.h"
+#include "metrics/shape/reference_mesh.h"
+#include "tracker/sfs/frame_hull.h"
+
+namespace sfsat {
+
+StatusOr<HullEvaluationRun> RunHullEvaluation(const EvalHullOptions& o) {
+  HullEvaluationRun run;
+  HullPipelineOptions pipeline;
+  pipeline.hull.voxel_size_m = o.voxel_size_mm * 1e-3;
+  pipeline.hull.max_missed_views = o.max_missed_views;
+  pipeline.hull.num_threads = o.threads;
+  pipeline.edges.boundary_step_px = o.boundary_step_px;
+  pipeline.edges.num_threads = o.threads;
+  pipeline.csps.num_threads = o.threads;
+  pipeline.compute_csps = !o.no_csps;
+  pipeline.color_surface_voxels = false;  // not scored
+  SFSAT_RETURN_IF_ERROR(pipeline.Check().WithContext("sfsat eval hull options"));
+  HullEvaluationOptions evaluation_options;
+  evaluation_options.mesh_sampling.spacing_m = o.mesh_spacing_mm * 1e-3;
+  evaluation_options.inside.tolerance_voxels = o.inside_tolerance_voxels;
+  SFSAT_RETURN_IF_ERROR(evaluation_options.Check().WithContext("sfsat eval hull options"));
+
+  SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(o.sequence));
+  if (o.frame < 0 || o.frame >= reader.info().num_frames) {
+    return Status::Error("--frame " + std::to_string(o.frame) + " is out of range: " + o.sequence +
+                         " has " + std::to_string(reader.info().num_frames) + " frames");
+  }
+  // Ground truth first: fail before the expensive part when it is missing.
+  ReferenceMesh reference;
+  if (!o.mesh.empty()) {
+    reference.path = o.mesh;
+    SFSAT_ASSIGN_OR_RETURN(reference.mesh, ReadTriangleMeshPly(o.mesh));
+  } else {
+    SFSAT_ASSIGN_OR_RETURN(reference, LoadReferenceMeshForFrame(o.sequence, o.frame));
+  }
+  std::cerr << "eval hull: reference " << reference.path << " ("
+            << ReferenceMeshSourceName(reference.source) << ", " << reference.mesh.triangles.size()
+            << " triangles)\n";
+  if (reference.source == ReferenceMeshSource::kPosedByPartMotion) {
+    std::cerr << "eval hull: warning: no per-frame mesh; the reference pose mesh is moved part "
+                 "by part, approximate near joints\n";
+  }
+
+  SFSAT_ASSIGN_OR_RETURN(const HullResult hull, ComputeFrameHull(reader, o.frame, pipeline));
+  if (hull.hull.num_occupied_voxels == 0) {
+    return Status::Error("the visual hull of frame " + std::to_string(o.frame) +
+                         " is empty (nothing to score)" +
+                         (hull.hull.empty_because_of_silhouettes
+                              ? std::string(": a silhouette is empty or the cones do not meet")
+                              : std::string()));
+  }
+
+  // Adapt the tracker's grid (origin = centre of voxel 0) to metrics' view
+  // (origin = its minimum corner); both index i + nx (j + ny k).
+  const VoxelGrid& grid = hull.hull.grid;
+  HullEvaluationInput input;
+  input.hull.geometry.origin_m =
+      grid.origin_in_world - Eigen::Vector3d::Constant(0.5 * grid.voxel_size_m);
+  input.hull.geometry.voxel_size_m = grid.voxel_size_m;
+  input.hull.geometry.dims = grid.dims;
+  input.hull.occupancy = grid.occupancy.data();
+  input.surface_points_m.reserve(hull.hull.surface_voxels.size());
+  for (const Eigen::Vector3i& v : hull.hull.surface_voxels) {
+    input.surface_points_m.push_back(grid.Center(v));
+  }
+  for (const ColoredSurfacePoint& csp : hull.csps.points) {
+    input.csp_positions_m.push_back(csp.position_in_world);
+    input.csp_colors_rgb.push_back(csp.color_rgb.cast<double>());
+  }
+  SFSAT_ASSIGN_OR_RETURN(const HullEvaluation evaluation,
+                         EvaluateHull(reference.mesh, input, evaluation_options));
+
+  nlohmann::json metrics = HullEvaluationToJson(evaluation);
+  metrics["sequence"] = o.sequence;
+  metrics["frame"] = o.frame;
+  metrics["voxel_size_mm"] = o.voxel_size_mm;
+  metrics["reference"]["mesh_path"] = reference.path;
+  metrics["reference"]["mesh_source"] = ReferenceMeshSourceName(reference.source);
+  metrics["hull"]["hull_time_s"] = hull.hull.total_time_s;
+  metrics["hull"]["pipeline_time_s"] = hull.total_time_s;
+  if (evaluation.has_csps) metrics["csp"]["csp_time_s"] = hull.csps.time_s;
+
+  run.table = FormatMetricTable(o.sequence + "  frame " + std::to_string(o.frame) + "  voxel " +
+                                    FormatFixed(o.voxel_size_mm, 1) + " mm",
+                                HullEvaluationRows(evaluation));
+  if (evaluation.iou.reference_exceeds_grid) {
+    std::cerr << "eval hull: warning: the reference mesh extends beyond the hull's grid\n";
+  }
+  if (!o.output.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.output, ec);
+    if (ec) return Status::Error(o.output + ": cannot create directory: " + ec.message());
+    const std::string metrics_path = o.output + "/metrics.json";
+    std::ofstream out(metrics_path);
+    out << metrics.dump(2) << "\n";
+    if (!out) return Status::Error(metrics_path + ": cannot write");
+    nlohmann::json summary = HullSummaryJson(hull, pipeline);
+    summary["sequence"] = o.sequence;
+    std::ofstream summary_out(o.output + "/summary.json");
+    summary_out << summary.dump(2) << "\n";
+    if (!summary_out) return Status::Error(o.output + "/summary.json: cannot write");
+    std::cerr << "eval hull: wrote " << metrics_path << "\n";
+  }
+  run.metrics = std::move(metrics);
+  return run;
+}
+}  // namespace sfsat
