@@ -26,7 +26,8 @@ void ProgressBar::Increment(int amount) {
 
 void ProgressBar::Set(int done) {
   done_.store(done);
-  MaybePrint(false);
+  // The completed state is printed once, by Finish(), with the total time.
+  if (done < total_) MaybePrint(false);
 }
 
 void ProgressBar::Finish() {
