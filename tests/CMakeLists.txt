@@ -27,3 +27,21 @@ foreach(dir ${module_dirs})
   sfsat_set_warnings(sfsat_${module}_tests)
   gtest_discover_tests(sfsat_${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# End-to-end CLI runs on a tiny rendered sequence: render -> hull -> eval against gt/.
+set(cli_dir ${CMAKE_BINARY_DIR}/test_tmp/cli)
+add_test(NAME cli.render_kick_small
+         COMMAND sfsat render ci/kick_small -o ${cli_dir}/kick_small --cameras 8 --size 320x240
+                 --frames 4 --quiet)
+set_tests_properties(cli.render_kick_small PROPERTIES FIXTURES_SETUP cli_kick_small TIMEOUT 300)
+add_test(NAME cli.hull_kick_small
+         COMMAND sfsat hull ${cli_dir}/kick_small --frame 2 -o ${cli_dir}/kick_small_hull)
+set_tests_properties(cli.hull_kick_small PROPERTIES FIXTURES_REQUIRED cli_kick_small TIMEOUT 300)
+add_test(NAME cli.eval_hull_kick_small
+         COMMAND sfsat eval hull ${cli_dir}/kick_small --frame 2 -o ${cli_dir}/kick_small_eval)
+set_tests_properties(cli.eval_hull_kick_small PROPERTIES FIXTURES_REQUIRED cli_kick_small
+                     TIMEOUT 300 PASS_REGULAR_EXPRESSION "hull IoU +0\\.[6-9]")
+add_test(NAME cli.render_rejects_unknown_scenario
+         COMMAND sfsat render no_such_scenario -o ${cli_dir}/none)
+set_tests_properties(cli.render_rejects_unknown_scenario PROPERTIES
+                     PASS_REGULAR_EXPRESSION "scenario 'no_such_scenario' not found")
