@@ -24,8 +24,8 @@
 namespace sfsat {
 
 struct CameraIntrinsics {
-  int width = 0;   // pixels
-  int height = 0;  // pixels
+  int width = 0;                          // pixels
+  int height = 0;                         // pixels
   double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels
   double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
 

@@ -29,14 +29,14 @@ struct CameraRig {
 // Names are "cam00", "cam01", ... (overhead: "top00", ...).
 struct RingRigOptions {
   int num_cameras = 8;
-  double radius_m = 3.5;          // ring radius about the world Z axis
-  double height_m = 1.4;          // camera centre height above the ground plane
+  double radius_m = 3.5;  // ring radius about the world Z axis
+  double height_m = 1.4;  // camera centre height above the ground plane
   Eigen::Vector3d target_in_world = Eigen::Vector3d(0.0, 0.0, 0.95);
-  double start_angle_deg = 0.0;   // azimuth of camera 0, from +Y, counter-clockwise
-  int width = 640;                // pixels
-  int height = 480;               // pixels
+  double start_angle_deg = 0.0;      // azimuth of camera 0, from +Y, counter-clockwise
+  int width = 640;                   // pixels
+  int height = 480;                  // pixels
   double horizontal_fov_deg = 50.0;  // sets fx = fy; principal point at the centre
-  int num_overhead_cameras = 0;   // extra cameras above the ring looking down
+  int num_overhead_cameras = 0;      // extra cameras above the ring looking down
   double overhead_height_m = 3.5;
   double overhead_radius_m = 1.0;
 

@@ -50,9 +50,9 @@
 namespace sfsat {
 
 struct GroundTruthFrame {
-  std::vector<Rigid3d> world_from_joint;                 // per skeleton joint
-  std::array<Rigid3d, kNumBodyParts> part_motion;        // index part id - 1
-  std::array<Eigen::Quaterniond, 8> joint_angle;         // TrackerJointTable() order
+  std::vector<Rigid3d> world_from_joint;           // per skeleton joint
+  std::array<Rigid3d, kNumBodyParts> part_motion;  // index part id - 1
+  std::array<Eigen::Quaterniond, 8> joint_angle;   // TrackerJointTable() order
 };
 
 struct GroundTruth {

@@ -34,8 +34,8 @@ struct SequenceInfo {
   double fps = 30.0;
   int num_frames = 0;
   std::vector<std::string> camera_names;
-  int width = 0;   // pixels, same for every camera
-  int height = 0;  // pixels
+  int width = 0;              // pixels, same for every camera
+  int height = 0;             // pixels
   std::string scenario;       // scenario name, e.g. "kick"
   nlohmann::json provenance;  // generator, commit, seed, options, noise profile
 };

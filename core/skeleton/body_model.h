@@ -29,10 +29,10 @@ namespace sfsat {
 // Every canonical role, in parents-first order.
 inline const std::vector<std::string>& CanonicalRoles() {
   static const std::vector<std::string> kRoles = {
-      "pelvis",         "spine",          "chest",          "neck",           "head",
-      "left_clavicle",  "left_shoulder",  "left_elbow",     "left_wrist",     "right_clavicle",
-      "right_shoulder", "right_elbow",    "right_wrist",    "left_hip",       "left_knee",
-      "left_ankle",     "left_toe",       "right_hip",      "right_knee",     "right_ankle",
+      "pelvis",         "spine",         "chest",       "neck",       "head",
+      "left_clavicle",  "left_shoulder", "left_elbow",  "left_wrist", "right_clavicle",
+      "right_shoulder", "right_elbow",   "right_wrist", "left_hip",   "left_knee",
+      "left_ankle",     "left_toe",      "right_hip",   "right_knee", "right_ankle",
       "right_toe"};
   return kRoles;
 }
@@ -54,10 +54,10 @@ constexpr int kNumBodyParts = 9;  // excluding background
 
 struct PartInfo {
   BodyPart part;
-  const char* name;        // "left_upper_arm"
-  const char* root_role;   // joint that attaches it to its parent ("" for torso)
-  const char* end_role;    // joint at its far end ("left_elbow"; "" for torso)
-  BodyPart parent;         // kBackground for the torso
+  const char* name;       // "left_upper_arm"
+  const char* root_role;  // joint that attaches it to its parent ("" for torso)
+  const char* end_role;   // joint at its far end ("left_elbow"; "" for torso)
+  BodyPart parent;        // kBackground for the torso
 };
 // The 9 parts, indexed by part id - 1.
 const std::array<PartInfo, kNumBodyParts>& PartTable();

@@ -32,7 +32,7 @@ struct Joint {
 
 struct SkeletonPose {
   Eigen::Vector3d root_translation = Eigen::Vector3d::Zero();  // metres, world
-  std::vector<Eigen::Quaterniond> local_rotations;              // one per joint
+  std::vector<Eigen::Quaterniond> local_rotations;             // one per joint
 
   static SkeletonPose Rest(int num_joints) {
     SkeletonPose p;

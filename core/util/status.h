@@ -41,7 +41,7 @@ class [[nodiscard]] Status {
 template <typename T>
 class [[nodiscard]] StatusOr {
  public:
-  StatusOr(T value) : data_(std::move(value)) {}  // NOLINT: implicit by design
+  StatusOr(T value) : data_(std::move(value)) {}        // NOLINT: implicit by design
   StatusOr(Status status) : data_(std::move(status)) {  // NOLINT
     assert(!std::get<Status>(data_).ok() && "StatusOr needs an error status");
   }
@@ -66,9 +66,9 @@ class [[nodiscard]] StatusOr {
 }  // namespace sfsat
 
 // Early-return helpers for functions that return Status or StatusOr<T>.
-#define SFSAT_RETURN_IF_ERROR(expr)             \
-  do {                                          \
-    ::sfsat::Status sfsat_status_ = (expr);     \
+#define SFSAT_RETURN_IF_ERROR(expr)                \
+  do {                                             \
+    ::sfsat::Status sfsat_status_ = (expr);        \
     if (!sfsat_status_.ok()) return sfsat_status_; \
   } while (0)
 

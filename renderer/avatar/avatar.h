@@ -33,10 +33,10 @@ struct AvatarMesh {
   std::vector<Eigen::Vector3f> normals;    // rest pose, unit
   std::vector<Eigen::Vector3f> colors;     // RGB in [0, 1]
   std::vector<Eigen::Vector2f> uvs;        // empty when untextured; glTF convention (v down)
-  std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from outside
+  std::vector<std::array<uint32_t, 3>> triangles;            // counter-clockwise seen from outside
   std::vector<std::array<uint16_t, kMaxInfluences>> joints;  // skeleton joint indices
   std::vector<std::array<float, kMaxInfluences>> weights;    // sum to 1
-  cv::Mat texture;  // CV_8UC3 BGR, empty when untextured
+  cv::Mat texture;                                           // CV_8UC3 BGR, empty when untextured
 
   int num_vertices() const { return static_cast<int>(positions.size()); }
   int num_triangles() const { return static_cast<int>(triangles.size()); }
@@ -51,7 +51,8 @@ struct Avatar {
   std::vector<BodyPart> VertexParts() const;
 };
 
-// Role map: canonical role -> the avatar's own joint name (YAML: `left_elbow: mixamorig:LeftForeArm`).
+// Role map: canonical role -> the avatar's own joint name (YAML: `left_elbow:
+// mixamorig:LeftForeArm`).
 using RoleMap = std::map<std::string, std::string>;
 // Reads a role map YAML; errors name the file and the key.
 StatusOr<RoleMap> ReadRoleMap(const std::string& path);
