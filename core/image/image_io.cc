@@ -46,6 +46,17 @@ Status WritePng(const std::string& path, const cv::Mat& image) {
   return Status::Ok();
 }
 
+Status CheckSize(const std::string& path, const cv::Mat& image, cv::Size expected) {
+  if (expected.area() > 0 && image.size() != expected) {
+    return Status::Error(path + ": image is " + std::to_string(image.cols) + "x" +
+                         std::to_string(image.rows) + ", expected " +
+                         std::to_string(expected.width) + "x" + std::to_string(expected.height));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return Status::Error(path + ": missing file");
@@ -58,17 +69,6 @@ StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path) {
   if (image.empty()) return Status::Error(path + ": cannot decode PNG (truncated or corrupt file)");
   return image;
 }
-
-Status CheckSize(const std::string& path, const cv::Mat& image, cv::Size expected) {
-  if (expected.area() > 0 && image.size() != expected) {
-    return Status::Error(path + ": image is " + std::to_string(image.cols) + "x" +
-                         std::to_string(image.rows) + ", expected " +
-                         std::to_string(expected.width) + "x" + std::to_string(expected.height));
-  }
-  return Status::Ok();
-}
-
-}  // namespace
 
 Status WriteDepthPng(const std::string& path, const cv::Mat& depth_mm) {
   if (depth_mm.type() != CV_16UC1)

@@ -21,6 +21,10 @@ cv::Mat DepthMetresToMillimetres(const cv::Mat& depth_m);
 // CV_16UC1 mm -> CV_32FC1 metres (0 stays 0 = none).
 cv::Mat DepthMillimetresToMetres(const cv::Mat& depth_mm);
 
+// Reads a PNG as stored (any depth and channel count); errors name the file
+// (missing, truncated or corrupt).
+StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path);
+
 Status WriteDepthPng(const std::string& path, const cv::Mat& depth_mm);  // CV_16UC1
 // Errors name the file: missing, undecodable (truncated), wrong type, or a size
 // other than expected_size (when it is not empty).

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/camera/calibration_io.h"
+#include "core/image/image_io.h"
 
 namespace sfsat {
 namespace fs = std::filesystem;
@@ -340,27 +341,10 @@ std::string SequenceReader::MaskPath(int camera, int frame) const {
   return FramePath(dir_, "masks", info_.camera_names.at(camera), frame);
 }
 
-namespace {
-
-StatusOr<cv::Mat> ReadPng(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return Status::Error(path + ": missing file");
-  cv::Mat image;
-  try {
-    image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    return Status::Error(path + ": cannot decode PNG: " + e.msg);
-  }
-  if (image.empty()) return Status::Error(path + ": cannot decode PNG (truncated or corrupt file)");
-  return image;
-}
-
-}  // namespace
-
 StatusOr<cv::Mat> SequenceReader::ReadImage(int camera, int frame) const {
   SFSAT_RETURN_IF_ERROR(CheckFrameIndex(info_, camera, frame));
   const std::string path = ImagePath(camera, frame);
-  SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPng(path));
+  SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path));
   if (image.depth() != CV_8U || image.channels() != 3) {
     return Status::Error(path + ": expected an 8-bit RGB image, got " +
                          std::to_string(image.channels()) + " channel(s) of " +
@@ -376,7 +360,7 @@ StatusOr<cv::Mat> SequenceReader::ReadImage(int camera, int frame) const {
 StatusOr<cv::Mat> SequenceReader::ReadMask(int camera, int frame) const {
   SFSAT_RETURN_IF_ERROR(CheckFrameIndex(info_, camera, frame));
   const std::string path = MaskPath(camera, frame);
-  SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, ReadPng(path));
+  SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, ReadPngUnchanged(path));
   if (mask.type() != CV_8UC1) {
     return Status::Error(path + ": expected an 8-bit single-channel mask, got " +
                          std::to_string(mask.channels()) + " channel(s)");
