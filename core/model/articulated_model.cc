@@ -129,6 +129,21 @@ Status ArticulatedModel::Validate() const {
   if (!IsFinite(torso_pivot_in_reference_m)) {
     return Status::Error("torso_pivot_m: expected finite values");
   }
+  for (size_t i = 0; i < end_sites.size(); ++i) {
+    const ModelEndSite& site = end_sites[i];
+    if (site.role.empty()) return Status::Error(Field("end_sites", i, "role") + ": expected a name");
+    if (!roles.insert(site.role).second) {
+      return Status::Error(Field("end_sites", i, "role") + ": duplicate role '" + site.role +
+                           "' (joints and end sites share one name space)");
+    }
+    if (FindPart(site.part_id) < 0) {
+      return Status::Error(Field("end_sites", i, "part") + ": " + std::to_string(site.part_id) +
+                           " is not a part id");
+    }
+    if (!IsFinite(site.position_in_reference_m)) {
+      return Status::Error(Field("end_sites", i, "position_m") + ": expected finite values");
+    }
+  }
   for (size_t i = 0; i < points.size(); ++i) {
     const ModelPoint& p = points[i];
     if (!IsFinite(p.position_in_reference_m)) {

@@ -73,6 +73,15 @@ struct DofBlock {
   int size = 0;
 };
 
+// A point carried by a part that is not a joint (a wrist, an ankle, the head top):
+// tracked and scored like a joint position, never a DOF. Optional; the oracle writes
+// the wrists, ankles and head so end-effector error can be measured.
+struct ModelEndSite {
+  std::string role;  // canonical role ("left_wrist")
+  int part_id = 0;   // the part that carries it
+  Eigen::Vector3d position_in_reference_m = Eigen::Vector3d::Zero();
+};
+
 struct ModelPoint {
   Eigen::Vector3d position_in_reference_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d color_rgb = Eigen::Vector3d::Zero();  // [0, 1]
@@ -85,6 +94,7 @@ struct ArticulatedModel {
   // The torso rotates about this point (reference frame); the torso translation
   // DOFs move it. The paper's eq. (1) is the special case pivot = origin.
   Eigen::Vector3d torso_pivot_in_reference_m = Eigen::Vector3d::Zero();
+  std::vector<ModelEndSite> end_sites;  // optional
   std::vector<ModelPoint> points;
 
   // Reference views: one image and mask per camera of reference_cameras, same order.

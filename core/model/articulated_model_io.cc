@@ -97,6 +97,13 @@ json ModelToJson(const ArticulatedModel& model) {
   }
   j["joints"] = joints;
   j["torso_pivot_m"] = Vec3ToJson(model.torso_pivot_in_reference_m);
+  json end_sites = json::array();
+  for (const ModelEndSite& site : model.end_sites) {
+    end_sites.push_back({{"role", site.role},
+                         {"part", site.part_id},
+                         {"position_m", Vec3ToJson(site.position_in_reference_m)}});
+  }
+  j["end_sites"] = end_sites;
   json layout = json::array();
   for (const DofBlock& block : model.DofLayout()) {
     layout.push_back({{"name", block.name}, {"offset", block.offset}, {"size", block.size}});
@@ -167,12 +174,26 @@ Status ParseModelJson(const std::string& file, const json& j, ArticulatedModel* 
   }
   SFSAT_RETURN_IF_ERROR(
       r.Vec3(j, "torso_pivot_m", "torso_pivot_m", &model->torso_pivot_in_reference_m));
+  if (j.contains("end_sites")) {
+    const json* end_sites = nullptr;
+    SFSAT_RETURN_IF_ERROR(r.Array(j, "end_sites", "end_sites", &end_sites));
+    for (size_t i = 0; i < end_sites->size(); ++i) {
+      const json& e = (*end_sites)[i];
+      ModelEndSite site;
+      SFSAT_RETURN_IF_ERROR(r.String(e, "role", Indexed("end_sites", i, "role"), &site.role));
+      SFSAT_RETURN_IF_ERROR(r.Int(e, "part", Indexed("end_sites", i, "part"), &site.part_id));
+      SFSAT_RETURN_IF_ERROR(r.Vec3(e, "position_m", Indexed("end_sites", i, "position_m"),
+                                   &site.position_in_reference_m));
+      model->end_sites.push_back(site);
+    }
+  }
 
   // Structure first, so the DOF layout below is derived from a valid tree.
   {
     ArticulatedModel structure;
     structure.parts = model->parts;
     structure.joints = model->joints;
+    structure.end_sites = model->end_sites;
     const Status status = structure.Validate();
     if (!status.ok()) return Status::Error(file + ": " + status.message());
   }

@@ -133,6 +133,20 @@ StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int
       joint.hinge_axis_in_reference = (motion * Eigen::Vector3d::UnitX()).normalized();
     }
   }
+  // End sites: the tracked model has no DOF for them, but their error shows what the
+  // hinge angles do to the limb ends.
+  const std::pair<const char*, int> kEndSites[] = {{"pelvis", 1}, {"head", 1}, {"left_wrist", 3},
+                                                   {"right_wrist", 5}, {"left_ankle", 7},
+                                                   {"right_ankle", 9}};
+  for (const auto& [role, part_id] : kEndSites) {
+    const int j = skeleton.FindRole(role);
+    if (j < 0) continue;
+    ModelEndSite site;
+    site.role = role;
+    site.part_id = part_id;
+    site.position_in_reference_m = truth.world_from_joint[j].translation;
+    model.end_sites.push_back(site);
+  }
   const int pelvis = skeleton.FindRole("pelvis");
   model.torso_pivot_in_reference_m = truth.world_from_joint[pelvis >= 0 ? pelvis : 0].translation;
 
@@ -143,10 +157,22 @@ StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int
     model.reference_images.push_back(image);
     model.reference_masks.push_back(mask);
   }
+  // The true part motions (from the avatar's rest pose) at the reference frame: what
+  // metrics needs to put the tracker's angles (relative to this frame) next to the
+  // ground truth's (relative to the rest pose). The tracker never reads provenance.
+  nlohmann::json reference_part_motions = nlohmann::json::array();
+  for (int part = 1; part <= kNumBodyParts; ++part) {
+    const Rigid3d& m = truth.part_motion[part - 1];
+    reference_part_motions.push_back(
+        {{"part", part},
+         {"q_wxyz", {m.rotation.w(), m.rotation.x(), m.rotation.y(), m.rotation.z()}},
+         {"t_m", {m.translation.x(), m.translation.y(), m.translation.z()}}});
+  }
   model.provenance = {
       {"builder", "oracle"},  {"sequence", sequence_dir},
       {"frame", frame},       {"spacing_m", options.spacing_m},
-      {"seed", options.seed}, {"source", "gt/mesh_reference.ply, gt/skeleton.json, gt/poses.csv"}};
+      {"seed", options.seed}, {"source", "gt/mesh_reference.ply, gt/skeleton.json, gt/poses.csv"},
+      {"reference_part_motions", reference_part_motions}};
   SFSAT_RETURN_IF_ERROR(model.Validate().WithContext("BuildOracleModel"));
   return model;
 }
