@@ -1,13 +1,14 @@
 // The alignment cost functors (tracker/track/alignment_costs.h): values at known
-// pixels and gradient checks of every functor against numeric differentiation.
+// pixels and gradient checks of every functor against central differences
+// (numeric_jacobian_check.h).
 #include <ceres/ceres.h>
-#include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "core/camera/rig.h"
+#include "tests/tracker/numeric_jacobian_check.h"
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/track/alignment_costs.h"
 #include "tracker/track/kinematic_chain.h"
@@ -73,21 +74,61 @@ Eigen::Vector3d PointAtPixel(const Camera& camera, double u, double v, double de
   return camera.cam_from_world.Inverse() * in_cam;
 }
 
-// Runs ceres::GradientChecker and also insists that the gradient is not zero,
-// so the check cannot pass vacuously. GradientChecker differentiates with
-// Ridders' method, whose default first step (1e-2 relative) spans several
-// bicubic cells of the distance transform, where the interpolant is only C1 and
-// the extrapolation breaks down (measured: 115 % error at 1e-2, 1e-11 at 1e-4).
+// Checks the analytic Jacobians against central differences (relative
+// precision 1e-5, numeric_jacobian_check.h) and also insists that the gradient
+// is not zero, so the check cannot pass vacuously. The step (1e-4 relative)
+// stays within one bicubic cell of the distance transform, where the
+// interpolant is smooth; a 1e-2 step spans several cells, where it is only C1
+// (measured with Ridders' method: 115 % error at 1e-2, 1e-11 at 1e-4).
 void ExpectGradientsMatch(const ceres::CostFunction* cost, std::vector<double*> blocks) {
-  ceres::NumericDiffOptions numeric;
-  numeric.ridders_relative_initial_step_size = 1e-4;
-  ceres::GradientChecker checker(
-      cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
-  ceres::GradientChecker::ProbeResults results;
-  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-5, &results)) << results.error_log;
-  double norm = 0;
-  for (const auto& jacobian : results.jacobians) norm += jacobian.norm();
-  EXPECT_GT(norm, 1e-3);
+  const std::vector<const double*> values(blocks.begin(), blocks.end());
+  testing_jacobian::NumericJacobianCheckOptions options;
+  options.relative_step = 1e-4;
+  options.relative_precision = 1e-5;
+  const testing_jacobian::NumericJacobianCheckResult result =
+      testing_jacobian::CheckJacobiansNumerically(*cost, values, options);
+  EXPECT_TRUE(result.ok) << result.error_log;
+  EXPECT_GT(result.AnalyticNorm(), 1e-3);
+}
+
+// The check itself must fail on a wrong Jacobian: f(x, y) = (x^2 y, sin y)
+// with one analytic entry off by 1e-4 relative.
+class SlightlyWrongCost : public ceres::SizedCostFunction<2, 1, 1> {
+ public:
+  explicit SlightlyWrongCost(double error) : error_(error) {}
+  bool Evaluate(double const* const* p, double* r, double** j) const override {
+    const double x = p[0][0], y = p[1][0];
+    r[0] = x * x * y;
+    r[1] = std::sin(y);
+    if (j != nullptr) {
+      if (j[0] != nullptr) {
+        j[0][0] = 2 * x * y * (1.0 + error_);
+        j[0][1] = 0.0;
+      }
+      if (j[1] != nullptr) {
+        j[1][0] = x * x;
+        j[1][1] = std::cos(y);
+      }
+    }
+    return true;
+  }
+
+ private:
+  double error_;
+};
+
+TEST(NumericJacobianCheckTest, AcceptsExactAndRejectsSlightlyWrongJacobians) {
+  const double x = 0.7, y = -1.3;
+  const std::vector<const double*> values = {&x, &y};
+  const SlightlyWrongCost exact(0.0), wrong(1e-4);
+  const auto good = testing_jacobian::CheckJacobiansNumerically(exact, values);
+  EXPECT_TRUE(good.ok) << good.error_log;
+  EXPECT_LT(good.max_relative_error, 1e-8);
+  EXPECT_NEAR(good.numeric[1](1, 0), std::cos(y), 1e-9);
+  const auto bad = testing_jacobian::CheckJacobiansNumerically(wrong, values);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.error_log.find("block 0 row 0 col 0"), std::string::npos) << bad.error_log;
+  EXPECT_NEAR(bad.max_relative_error, 1e-4, 1e-6);
 }
 
 class CostFunctorsTest : public ::testing::Test {
