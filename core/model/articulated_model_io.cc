@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/camera/calibration_io.h"
+#include "core/io/json_fields.h"
 #include "core/model/model_points_ply.h"
 
 namespace sfsat {
@@ -17,64 +18,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json Vec3ToJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-// Reads model.json fields with messages "<file>: field '<path>': expected ...".
-class JsonFieldReader {
- public:
-  explicit JsonFieldReader(std::string file) : file_(std::move(file)) {}
-
-  Status Error(const std::string& field, const std::string& expected) const {
-    return Status::Error(file_ + ": field '" + field + "': expected " + expected);
-  }
-
-  Status Get(const json& object, const char* key, const std::string& path, const json** out) const {
-    if (!object.is_object() || !object.contains(key)) return Error(path, "a value (missing)");
-    *out = &object.at(key);
-    return Status::Ok();
-  }
-  Status Int(const json& object, const char* key, const std::string& path, int* out) const {
-    const json* v = nullptr;
-    SFSAT_RETURN_IF_ERROR(Get(object, key, path, &v));
-    if (!v->is_number_integer()) return Error(path, "an integer");
-    const auto value = v->get<long long>();
-    if (value < -(1LL << 30) || value > (1LL << 30)) return Error(path, "an integer in range");
-    *out = static_cast<int>(value);
-    return Status::Ok();
-  }
-  Status String(const json& object, const char* key, const std::string& path,
-                std::string* out) const {
-    const json* v = nullptr;
-    SFSAT_RETURN_IF_ERROR(Get(object, key, path, &v));
-    if (!v->is_string()) return Error(path, "a string");
-    *out = v->get<std::string>();
-    return Status::Ok();
-  }
-  Status Vec3(const json& object, const char* key, const std::string& path,
-              Eigen::Vector3d* out) const {
-    const json* v = nullptr;
-    SFSAT_RETURN_IF_ERROR(Get(object, key, path, &v));
-    if (!v->is_array() || v->size() != 3) return Error(path, "an array of 3 numbers");
-    for (int i = 0; i < 3; ++i) {
-      if (!(*v)[i].is_number()) return Error(path, "an array of 3 numbers");
-      (*out)[i] = (*v)[i].get<double>();
-    }
-    if (!out->allFinite()) return Error(path, "finite numbers");
-    return Status::Ok();
-  }
-  Status Array(const json& object, const char* key, const std::string& path,
-               const json** out) const {
-    SFSAT_RETURN_IF_ERROR(Get(object, key, path, out));
-    if (!(*out)->is_array()) return Error(path, "an array");
-    return Status::Ok();
-  }
-
- private:
-  std::string file_;
-};
-
-std::string Indexed(const char* name, size_t i, const char* member) {
-  return std::string(name) + "[" + std::to_string(i) + "]." + member;
-}
 
 json ModelToJson(const ArticulatedModel& model) {
   json j;
@@ -139,9 +82,9 @@ Status ParseModelJson(const std::string& file, const json& j, ArticulatedModel* 
   for (size_t i = 0; i < parts->size(); ++i) {
     const json& p = (*parts)[i];
     ModelPart part;
-    SFSAT_RETURN_IF_ERROR(r.Int(p, "id", Indexed("parts", i, "id"), &part.id));
-    SFSAT_RETURN_IF_ERROR(r.String(p, "name", Indexed("parts", i, "name"), &part.name));
-    SFSAT_RETURN_IF_ERROR(r.Int(p, "parent", Indexed("parts", i, "parent"), &part.parent_id));
+    SFSAT_RETURN_IF_ERROR(r.Int(p, "id", IndexedField("parts", i, "id"), &part.id));
+    SFSAT_RETURN_IF_ERROR(r.String(p, "name", IndexedField("parts", i, "name"), &part.name));
+    SFSAT_RETURN_IF_ERROR(r.Int(p, "parent", IndexedField("parts", i, "parent"), &part.parent_id));
     model->parts.push_back(part);
   }
   const json* joints = nullptr;
@@ -149,25 +92,25 @@ Status ParseModelJson(const std::string& file, const json& j, ArticulatedModel* 
   for (size_t i = 0; i < joints->size(); ++i) {
     const json& jj = (*joints)[i];
     ModelJoint joint;
-    SFSAT_RETURN_IF_ERROR(r.String(jj, "role", Indexed("joints", i, "role"), &joint.role));
+    SFSAT_RETURN_IF_ERROR(r.String(jj, "role", IndexedField("joints", i, "role"), &joint.role));
     SFSAT_RETURN_IF_ERROR(
-        r.Int(jj, "child_part", Indexed("joints", i, "child_part"), &joint.child_part_id));
+        r.Int(jj, "child_part", IndexedField("joints", i, "child_part"), &joint.child_part_id));
     std::string type;
-    SFSAT_RETURN_IF_ERROR(r.String(jj, "type", Indexed("joints", i, "type"), &type));
+    SFSAT_RETURN_IF_ERROR(r.String(jj, "type", IndexedField("joints", i, "type"), &type));
     if (type == "ball") {
       joint.type = JointType::kBall;
     } else if (type == "hinge") {
       joint.type = JointType::kHinge;
     } else {
-      return r.Error(Indexed("joints", i, "type"), "\"ball\" or \"hinge\", got \"" + type + "\"");
+      return r.Error(IndexedField("joints", i, "type"), "\"ball\" or \"hinge\", got \"" + type + "\"");
     }
-    SFSAT_RETURN_IF_ERROR(r.Vec3(jj, "position_m", Indexed("joints", i, "position_m"),
+    SFSAT_RETURN_IF_ERROR(r.Vec3(jj, "position_m", IndexedField("joints", i, "position_m"),
                                  &joint.position_in_reference_m));
     if (joint.type == JointType::kHinge) {
-      SFSAT_RETURN_IF_ERROR(r.Vec3(jj, "hinge_axis", Indexed("joints", i, "hinge_axis"),
+      SFSAT_RETURN_IF_ERROR(r.Vec3(jj, "hinge_axis", IndexedField("joints", i, "hinge_axis"),
                                    &joint.hinge_axis_in_reference));
       if (std::abs(joint.hinge_axis_in_reference.norm() - 1.0) > 1e-6) {
-        return r.Error(Indexed("joints", i, "hinge_axis"), "a unit vector");
+        return r.Error(IndexedField("joints", i, "hinge_axis"), "a unit vector");
       }
     }
     model->joints.push_back(joint);
@@ -180,9 +123,9 @@ Status ParseModelJson(const std::string& file, const json& j, ArticulatedModel* 
     for (size_t i = 0; i < end_sites->size(); ++i) {
       const json& e = (*end_sites)[i];
       ModelEndSite site;
-      SFSAT_RETURN_IF_ERROR(r.String(e, "role", Indexed("end_sites", i, "role"), &site.role));
-      SFSAT_RETURN_IF_ERROR(r.Int(e, "part", Indexed("end_sites", i, "part"), &site.part_id));
-      SFSAT_RETURN_IF_ERROR(r.Vec3(e, "position_m", Indexed("end_sites", i, "position_m"),
+      SFSAT_RETURN_IF_ERROR(r.String(e, "role", IndexedField("end_sites", i, "role"), &site.role));
+      SFSAT_RETURN_IF_ERROR(r.Int(e, "part", IndexedField("end_sites", i, "part"), &site.part_id));
+      SFSAT_RETURN_IF_ERROR(r.Vec3(e, "position_m", IndexedField("end_sites", i, "position_m"),
                                    &site.position_in_reference_m));
       model->end_sites.push_back(site);
     }
@@ -211,11 +154,11 @@ Status ParseModelJson(const std::string& file, const json& j, ArticulatedModel* 
   for (size_t i = 0; i < expected.size(); ++i) {
     DofBlock block;
     SFSAT_RETURN_IF_ERROR(
-        r.String((*layout)[i], "name", Indexed("dof_layout", i, "name"), &block.name));
+        r.String((*layout)[i], "name", IndexedField("dof_layout", i, "name"), &block.name));
     SFSAT_RETURN_IF_ERROR(
-        r.Int((*layout)[i], "offset", Indexed("dof_layout", i, "offset"), &block.offset));
+        r.Int((*layout)[i], "offset", IndexedField("dof_layout", i, "offset"), &block.offset));
     SFSAT_RETURN_IF_ERROR(
-        r.Int((*layout)[i], "size", Indexed("dof_layout", i, "size"), &block.size));
+        r.Int((*layout)[i], "size", IndexedField("dof_layout", i, "size"), &block.size));
     if (block.name != expected[i].name || block.offset != expected[i].offset ||
         block.size != expected[i].size) {
       return r.Error(

@@ -1,6 +1,5 @@
 #include "core/sequence/ground_truth.h"
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +7,8 @@
 #include <sstream>
 
 #include "core/geometry/rotation.h"
+#include "core/io/csv_table.h"
+#include "core/io/text_file.h"
 
 namespace sfsat {
 namespace fs = std::filesystem;
@@ -70,26 +71,8 @@ GroundTruthFrame ComputeGroundTruthFrame(const Skeleton& skeleton,
 
 namespace {
 
-// Shortest text that reads back to the same double.
-std::string Num(double v) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  return std::string(buffer, result.ptr);
-}
-
 nlohmann::json QuatJson(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
 nlohmann::json VecJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-bool IsCsvSafe(const std::string& s) { return s.find_first_of(",\"\n\r") == std::string::npos; }
-
-Status WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Status::Error(path + ": cannot open for writing");
-  out << text;
-  out.flush();
-  if (!out) return Status::Error(path + ": write failed");
-  return Status::Ok();
-}
 
 }  // namespace
 
@@ -151,7 +134,7 @@ Status WriteGroundTruthTables(const std::string& gt_dir, const GroundTruth& gt) 
                           {"root_joint", roots[p] >= 0 ? skeleton.joint(roots[p]).name : ""}});
   }
   j["num_frames"] = gt.frames.size();
-  SFSAT_RETURN_IF_ERROR(WriteFile((fs::path(gt_dir) / "skeleton.json").string(), j.dump(2) + "\n"));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(gt_dir) / "skeleton.json").string(), j.dump(2) + "\n"));
 
   std::ostringstream poses, motions, angles;
   poses << kPosesHeader << "\n";
@@ -171,139 +154,34 @@ Status WriteGroundTruthTables(const std::string& gt_dir, const GroundTruth& gt) 
                                      .normalized();
       if (local.w() < 0) local.coeffs() = -local.coeffs();
       poses << f << ',' << joint.name << ',' << joint.role << ',' << PartName(parts[i]) << ','
-            << Num(w.translation.x()) << ',' << Num(w.translation.y()) << ','
-            << Num(w.translation.z()) << ',' << Num(w.rotation.w()) << ',' << Num(w.rotation.x())
-            << ',' << Num(w.rotation.y()) << ',' << Num(w.rotation.z()) << ',' << Num(local.w())
-            << ',' << Num(local.x()) << ',' << Num(local.y()) << ',' << Num(local.z()) << "\n";
+            << FormatShortest(w.translation.x()) << ',' << FormatShortest(w.translation.y()) << ','
+            << FormatShortest(w.translation.z()) << ',' << FormatShortest(w.rotation.w()) << ',' << FormatShortest(w.rotation.x())
+            << ',' << FormatShortest(w.rotation.y()) << ',' << FormatShortest(w.rotation.z()) << ',' << FormatShortest(local.w())
+            << ',' << FormatShortest(local.x()) << ',' << FormatShortest(local.y()) << ',' << FormatShortest(local.z()) << "\n";
     }
     for (int p = 0; p < kNumBodyParts; ++p) {
       const Rigid3d& m = frame.part_motion[p];
-      motions << f << ',' << PartTable()[p].name << ',' << Num(m.rotation.w()) << ','
-              << Num(m.rotation.x()) << ',' << Num(m.rotation.y()) << ',' << Num(m.rotation.z())
-              << ',' << Num(m.translation.x()) << ',' << Num(m.translation.y()) << ','
-              << Num(m.translation.z()) << "\n";
+      motions << f << ',' << PartTable()[p].name << ',' << FormatShortest(m.rotation.w()) << ','
+              << FormatShortest(m.rotation.x()) << ',' << FormatShortest(m.rotation.y()) << ',' << FormatShortest(m.rotation.z())
+              << ',' << FormatShortest(m.translation.x()) << ',' << FormatShortest(m.translation.y()) << ','
+              << FormatShortest(m.translation.z()) << "\n";
     }
     for (int k = 0; k < 8; ++k) {
       const Eigen::Quaterniond& q = frame.joint_angle[k];
       const Eigen::Vector3d aa = AngleAxisFromQuaternion(q);
-      angles << f << ',' << TrackerJointTable()[k].role << ',' << Num(q.w()) << ',' << Num(q.x())
-             << ',' << Num(q.y()) << ',' << Num(q.z()) << ',' << Num(RadToDeg(aa.x())) << ','
-             << Num(RadToDeg(aa.y())) << ',' << Num(RadToDeg(aa.z())) << ','
-             << Num(RadToDeg(aa.norm())) << "\n";
+      angles << f << ',' << TrackerJointTable()[k].role << ',' << FormatShortest(q.w()) << ',' << FormatShortest(q.x())
+             << ',' << FormatShortest(q.y()) << ',' << FormatShortest(q.z()) << ',' << FormatShortest(RadToDeg(aa.x())) << ','
+             << FormatShortest(RadToDeg(aa.y())) << ',' << FormatShortest(RadToDeg(aa.z())) << ','
+             << FormatShortest(RadToDeg(aa.norm())) << "\n";
     }
   }
-  SFSAT_RETURN_IF_ERROR(WriteFile((fs::path(gt_dir) / "poses.csv").string(), poses.str()));
-  SFSAT_RETURN_IF_ERROR(WriteFile((fs::path(gt_dir) / "part_motions.csv").string(), motions.str()));
-  SFSAT_RETURN_IF_ERROR(WriteFile((fs::path(gt_dir) / "joint_angles.csv").string(), angles.str()));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(gt_dir) / "poses.csv").string(), poses.str()));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(gt_dir) / "part_motions.csv").string(), motions.str()));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(gt_dir) / "joint_angles.csv").string(), angles.str()));
   return Status::Ok();
 }
 
 namespace {
-
-// A CSV file read row by row; every error names file:line:column.
-class CsvTable {
- public:
-  static StatusOr<CsvTable> Open(const std::string& path, const std::string& header) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Status::Error(path + ": cannot open (missing or unreadable file)");
-    CsvTable table;
-    table.path_ = path;
-    std::string line;
-    if (!std::getline(in, line)) return Status::Error(path + ":1: empty file (expected a header)");
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line != header) {
-      return Status::Error(path + ":1: unexpected header '" + line + "' (expected '" + header +
-                           "')");
-    }
-    table.columns_ = Split(header);
-    while (std::getline(in, line)) {
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      table.rows_.push_back(line);
-    }
-    // A trailing empty line is the file's final newline... only if it is the last one.
-    while (!table.rows_.empty() && table.rows_.back().empty()) table.rows_.pop_back();
-    return table;
-  }
-
-  int num_rows() const { return static_cast<int>(rows_.size()); }
-
-  // Splits row r (0-based, after the header) and checks the field count.
-  StatusOr<std::vector<std::string>> Row(int r) const {
-    std::vector<std::string> fields = Split(rows_[r]);
-    if (fields.size() != columns_.size()) {
-      return Status::Error(Where(r, 0) + ": expected " + std::to_string(columns_.size()) +
-                           " comma-separated fields, got " + std::to_string(fields.size()));
-    }
-    return fields;
-  }
-
-  // "file:line:column (name)" for row r, field c (0-based).
-  std::string Where(int r, int c) const {
-    return path_ + ":" + std::to_string(r + 2) + ":" + std::to_string(c + 1) +
-           (c < static_cast<int>(columns_.size()) ? " (" + columns_[c] + ")" : "");
-  }
-
-  StatusOr<double> Number(int r, const std::vector<std::string>& fields, int c) const {
-    const std::string& s = fields[c];
-    double value = 0;
-    const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
-    if (s.empty() || result.ec != std::errc() || result.ptr != s.data() + s.size() ||
-        !std::isfinite(value)) {
-      return Status::Error(Where(r, c) + ": expected a finite number, got '" + s + "'");
-    }
-    return value;
-  }
-
-  Status Expect(int r, const std::vector<std::string>& fields, int c,
-                const std::string& expected) const {
-    if (fields[c] != expected) {
-      return Status::Error(Where(r, c) + ": expected '" + expected + "', got '" + fields[c] + "'");
-    }
-    return Status::Ok();
-  }
-
-  StatusOr<Eigen::Quaterniond> Quaternion(int r, const std::vector<std::string>& fields,
-                                          int c) const {
-    double q[4];
-    for (int k = 0; k < 4; ++k) {
-      SFSAT_ASSIGN_OR_RETURN(q[k], Number(r, fields, c + k));
-    }
-    const Eigen::Quaterniond out(q[0], q[1], q[2], q[3]);
-    if (std::abs(out.norm() - 1.0) > 1e-6) {
-      return Status::Error(Where(r, c) + ": quaternion (w, x, y, z) is not unit (norm " +
-                           std::to_string(out.norm()) + ")");
-    }
-    return out.normalized();
-  }
-
-  StatusOr<Eigen::Vector3d> Vector(int r, const std::vector<std::string>& fields, int c) const {
-    Eigen::Vector3d v;
-    for (int k = 0; k < 3; ++k) {
-      SFSAT_ASSIGN_OR_RETURN(v[k], Number(r, fields, c + k));
-    }
-    return v;
-  }
-
-  const std::string& path() const { return path_; }
-
- private:
-  static std::vector<std::string> Split(const std::string& line) {
-    std::vector<std::string> fields;
-    size_t start = 0;
-    while (true) {
-      const size_t comma = line.find(',', start);
-      fields.push_back(
-          line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-    return fields;
-  }
-
-  std::string path_;
-  std::vector<std::string> columns_;
-  std::vector<std::string> rows_;
-};
 
 StatusOr<Eigen::Quaterniond> JsonQuat(const std::string& where, const nlohmann::json& v) {
   if (!v.is_array() || v.size() != 4) return Status::Error(where + ": expected [w, x, y, z]");
@@ -447,6 +325,7 @@ StatusOr<GroundTruth> ReadGroundTruthTables(const std::string& gt_dir) {
     Rigid3d w;
     SFSAT_ASSIGN_OR_RETURN(w.translation, poses.Vector(r, row, 4));
     SFSAT_ASSIGN_OR_RETURN(w.rotation, poses.Quaternion(r, row, 7));
+    w.rotation.normalize();
     SFSAT_ASSIGN_OR_RETURN(const Eigen::Quaterniond local, poses.Quaternion(r, row, 11));
     (void)local;  // redundant with the world rotations; validated only
     gt.frames[f].world_from_joint.push_back(w);
@@ -467,6 +346,7 @@ StatusOr<GroundTruth> ReadGroundTruthTables(const std::string& gt_dir) {
     SFSAT_RETURN_IF_ERROR(motions.Expect(r, row, 1, PartTable()[p].name));
     Rigid3d m;
     SFSAT_ASSIGN_OR_RETURN(m.rotation, motions.Quaternion(r, row, 2));
+    m.rotation.normalize();
     SFSAT_ASSIGN_OR_RETURN(m.translation, motions.Vector(r, row, 6));
     gt.frames[f].part_motion[p] = m;
   }
@@ -499,7 +379,7 @@ StatusOr<GroundTruth> ReadGroundTruthTables(const std::string& gt_dir) {
       return Status::Error(angles.Where(r, 6) +
                            ": the angle-axis columns disagree with the quaternion");
     }
-    gt.frames[f].joint_angle[k] = q;
+    gt.frames[f].joint_angle[k] = q.normalized();
   }
   return gt;
 }

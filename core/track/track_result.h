@@ -5,7 +5,7 @@
 // format cannot drift between them.
 //
 //   <dir>/track.json           format, version, model and sequence paths, parts, joints,
-//                              end sites, DOF layout, model provenance, summary,
+//                              end sites, torso pivot, DOF layout, model provenance, summary,
 //                              "complete": true (written last)
 //   <dir>/config.json          the effective tracking options
 //   <dir>/state.csv            frame, one column per DOF (names from the DOF layout)
@@ -67,11 +67,15 @@ struct TrackFrameRecord {
 struct TrackResult {
   std::string model_dir;
   std::string sequence_dir;
-  // The model's structure (joint positions are not needed to read the motions).
+  // The model's structure as in its model.json: parts, joints (with their centres
+  // and hinge axes in the reference frame), end sites, DOF layout, torso pivot.
   std::vector<ModelPart> parts;
   std::vector<ModelJoint> joints;
   std::vector<ModelEndSite> end_sites;
   std::vector<DofBlock> dof_layout;
+  // The point the torso rotates about (reference frame); the torso translation DOFs
+  // move it. Metrics scores the torso translation at this point.
+  Eigen::Vector3d torso_pivot_in_reference_m = Eigen::Vector3d::Zero();
   nlohmann::json model_provenance;  // copied from the model
   nlohmann::json options;           // effective tracking options (also config.json)
   std::vector<TrackFrameRecord> frames;  // increasing frame numbers
@@ -80,10 +84,24 @@ struct TrackResult {
   std::vector<std::string> PositionRoles() const;
   // Column names of state.csv after "frame" (docs/track_format.md).
   std::vector<std::string> StateColumnNames() const;
+  // Sum of the DOF block sizes.
+  int NumDof() const;
+  // Index into parts / joints / PositionRoles(), or -1.
+  int FindPart(int part_id) const;
+  int FindJoint(const std::string& role) const;
+  int FindPositionRole(const std::string& role) const;
 };
 
-// Writes every file above; track.json last with "complete": true. Checks that every
-// frame has the sizes the structure implies.
+// A TrackResult with the model's structure, pivot and provenance filled in (no
+// frames, no options): what the tracker starts from.
+TrackResult TrackResultForModel(const ArticulatedModel& model, const std::string& model_dir,
+                                const std::string& sequence_dir);
+
+// Writes every file above; track.json last with "complete": true (an existing
+// track.json is removed first, so an interrupted overwrite never reads as complete).
+// Checks the structure (ArticulatedModel::Validate rules), that there is at least one
+// frame, that frame numbers increase, and that every frame has the sizes the
+// structure implies, finite values and unit quaternions.
 Status WriteTrackResult(const std::string& dir, const TrackResult& result);
 // Reads and validates a complete track directory; errors name the file, line and
 // column (or JSON field) and what was expected.
