@@ -72,8 +72,9 @@ double Median(std::vector<double> values) {
 Status CheckForWriting(const TrackResult& result) {
   SFSAT_RETURN_IF_ERROR(StructureOf(result).Validate());
   if (!SameLayout(result.dof_layout, StructureOf(result).DofLayout())) {
-    return Status::Error("dof_layout: does not match the joints (expected the layout of "
-                         "ArticulatedModel::DofLayout())");
+    return Status::Error(
+        "dof_layout: does not match the joints (expected the layout of "
+        "ArticulatedModel::DofLayout())");
   }
   for (const ModelPart& part : result.parts) {
     if (!IsCsvSafe(part.name)) {
@@ -90,8 +91,8 @@ Status CheckForWriting(const TrackResult& result) {
   const size_t num_positions = result.PositionRoles().size();
   for (size_t i = 0; i < result.frames.size(); ++i) {
     const TrackFrameRecord& f = result.frames[i];
-    const std::string where = "frames[" + std::to_string(i) + "] (frame " +
-                              std::to_string(f.frame) + ")";
+    const std::string where =
+        "frames[" + std::to_string(i) + "] (frame " + std::to_string(f.frame) + ")";
     if (f.frame < 0 || f.frame > kMaxFrame) {
       return Status::Error(where + ": frame number out of range");
     }
@@ -111,8 +112,9 @@ Status CheckForWriting(const TrackResult& result) {
     }
     for (const Rigid3d& m : f.part_motions) {
       if (!IsUnit(m.rotation) || !m.translation.allFinite()) {
-        return Status::Error(where + ": part motion is not a finite rigid motion (unit "
-                                     "quaternion, finite translation)");
+        return Status::Error(where +
+                             ": part motion is not a finite rigid motion (unit "
+                             "quaternion, finite translation)");
       }
     }
     if (f.joint_positions.size() != num_positions) {
@@ -181,8 +183,8 @@ json TrackJson(const TrackResult& result, bool complete) {
     layout.push_back({{"name", block.name}, {"offset", block.offset}, {"size", block.size}});
   }
   j["dof_layout"] = layout;
-  j["model_provenance"] = result.model_provenance.is_null() ? json::object()
-                                                            : result.model_provenance;
+  j["model_provenance"] =
+      result.model_provenance.is_null() ? json::object() : result.model_provenance;
   int num_reinitialised = 0, num_failed = 0;
   double total_ms = 0;
   std::vector<double> frame_ms;
@@ -476,11 +478,10 @@ Status ParseTrackJson(const std::string& path, const json& j, TrackResult* resul
         r.Int((*layout)[i], "size", IndexedField("dof_layout", i, "size"), &block.size));
     if (block.name != expected[i].name || block.offset != expected[i].offset ||
         block.size != expected[i].size) {
-      return r.Error(IndexedField("dof_layout", i, ""),
-                     "{name: \"" + expected[i].name +
-                         "\", offset: " + std::to_string(expected[i].offset) +
-                         ", size: " + std::to_string(expected[i].size) +
-                         "} (derived from the joints)");
+      return r.Error(
+          IndexedField("dof_layout", i, ""),
+          "{name: \"" + expected[i].name + "\", offset: " + std::to_string(expected[i].offset) +
+              ", size: " + std::to_string(expected[i].size) + "} (derived from the joints)");
     }
     result->dof_layout.push_back(block);
   }
@@ -493,12 +494,10 @@ Status ParseTrackJson(const std::string& path, const json& j, TrackResult* resul
   SFSAT_RETURN_IF_ERROR(
       r.Int(*s, "num_reinitialised", "summary.num_reinitialised", &summary->num_reinitialised));
   SFSAT_RETURN_IF_ERROR(r.Int(*s, "num_failed", "summary.num_failed", &summary->num_failed));
-  if (summary->num_frames < 1 ||
-      summary->num_frames > frame_range[1] - frame_range[0] + 1) {
-    return r.Error("summary.num_frames",
-                   "between 1 and the length of 'frames' (" +
-                       std::to_string(frame_range[1] - frame_range[0] + 1) + "), got " +
-                       std::to_string(summary->num_frames));
+  if (summary->num_frames < 1 || summary->num_frames > frame_range[1] - frame_range[0] + 1) {
+    return r.Error("summary.num_frames", "between 1 and the length of 'frames' (" +
+                                             std::to_string(frame_range[1] - frame_range[0] + 1) +
+                                             "), got " + std::to_string(summary->num_frames));
   }
   return Status::Ok();
 }
@@ -525,9 +524,8 @@ StatusOr<TrackResult> ReadTrackResult(const std::string& dir) {
 
   const int num_frames = summary.num_frames;
   const int num_dof = result.NumDof();
-  SFSAT_ASSIGN_OR_RETURN(
-      const CsvTable state,
-      CsvTable::Open((root / "state.csv").string(), Header(result.StateColumnNames())));
+  SFSAT_ASSIGN_OR_RETURN(const CsvTable state, CsvTable::Open((root / "state.csv").string(),
+                                                              Header(result.StateColumnNames())));
   if (state.num_rows() != num_frames) {
     return Status::Error(state.path() + ": expected " + std::to_string(num_frames) +
                          " rows (summary.num_frames of track.json), got " +
@@ -540,8 +538,9 @@ StatusOr<TrackResult> ReadTrackResult(const std::string& dir) {
     TrackFrameRecord& record = result.frames[r];
     record.frame = static_cast<int>(frame);
     if (r == 0 && record.frame != frame_range[0]) {
-      return Status::Error(state.Where(r, 0) + ": expected the first frame of track.json's "
-                                               "'frames' (" +
+      return Status::Error(state.Where(r, 0) +
+                           ": expected the first frame of track.json's "
+                           "'frames' (" +
                            std::to_string(frame_range[0]) + "), got " + row[0]);
     }
     if (r > 0 && record.frame <= result.frames[r - 1].frame) {
@@ -550,8 +549,9 @@ StatusOr<TrackResult> ReadTrackResult(const std::string& dir) {
                            " (rows are ordered by frame), got " + row[0]);
     }
     if (r == num_frames - 1 && record.frame != frame_range[1]) {
-      return Status::Error(state.Where(r, 0) + ": expected the last frame of track.json's "
-                                               "'frames' (" +
+      return Status::Error(state.Where(r, 0) +
+                           ": expected the last frame of track.json's "
+                           "'frames' (" +
                            std::to_string(frame_range[1]) + "), got " + row[0]);
     }
     record.state.resize(num_dof);
@@ -586,10 +586,10 @@ StatusOr<TrackResult> ReadTrackResult(const std::string& dir) {
       const CsvTable positions,
       CsvTable::Open((root / "joint_positions.csv").string(), kJointPositionsHeader));
   if (positions.num_rows() != num_frames * num_roles) {
-    return Status::Error(positions.path() + ": expected " +
-                         std::to_string(num_frames * num_roles) + " rows (" +
-                         std::to_string(num_frames) + " frames x " + std::to_string(num_roles) +
-                         " joints and end sites), got " + std::to_string(positions.num_rows()));
+    return Status::Error(positions.path() + ": expected " + std::to_string(num_frames * num_roles) +
+                         " rows (" + std::to_string(num_frames) + " frames x " +
+                         std::to_string(num_roles) + " joints and end sites), got " +
+                         std::to_string(positions.num_rows()));
   }
   for (int r = 0; r < positions.num_rows(); ++r) {
     const int f = r / num_roles, k = r % num_roles;
@@ -619,8 +619,8 @@ StatusOr<TrackResult> ReadTrackResult(const std::string& dir) {
     num_failed += f.status == TrackFrameStatus::kFailed;
     SFSAT_ASSIGN_OR_RETURN(f.initial_cost, frames.Number(r, row, 2));
     SFSAT_ASSIGN_OR_RETURN(f.final_cost, frames.Number(r, row, 3));
-    int* counts[] = {&f.lm_iterations, &f.outer_iterations, &f.num_csps,
-                     &f.num_forward_residuals, &f.num_backward_residuals};
+    int* counts[] = {&f.lm_iterations, &f.outer_iterations, &f.num_csps, &f.num_forward_residuals,
+                     &f.num_backward_residuals};
     for (int k = 0; k < 5; ++k) {
       SFSAT_ASSIGN_OR_RETURN(const long long v, frames.Integer(r, row, 4 + k, 0, kMaxCount));
       *counts[k] = static_cast<int>(v);
@@ -649,8 +649,8 @@ StatusOr<TrackResult> ReadTrackResult(const std::string& dir) {
   if (num_reinitialised != summary.num_reinitialised || num_failed != summary.num_failed) {
     return Status::Error(json_path + ": field 'summary': expected num_reinitialised " +
                          std::to_string(num_reinitialised) + " and num_failed " +
-                         std::to_string(num_failed) + " (counted in " + frames.path() +
-                         "), got " + std::to_string(summary.num_reinitialised) + " and " +
+                         std::to_string(num_failed) + " (counted in " + frames.path() + "), got " +
+                         std::to_string(summary.num_reinitialised) + " and " +
                          std::to_string(summary.num_failed));
   }
   return result;

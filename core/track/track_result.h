@@ -19,11 +19,10 @@
 // these files are written by the tracker's app, not here.
 #pragma once
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/geometry/rigid3.h"
 #include "core/model/articulated_model.h"
@@ -44,24 +43,24 @@ const char* TrackFrameStatusName(TrackFrameStatus status);  // "ok" / "reinitial
 // One tracked frame.
 struct TrackFrameRecord {
   int frame = 0;
-  std::vector<double> state;             // num_dof values
-  std::vector<Rigid3d> part_motions;     // one per part, model part order
+  std::vector<double> state;          // num_dof values
+  std::vector<Rigid3d> part_motions;  // one per part, model part order
   // One per position role (TrackResult::PositionRoles()): joints (moved by their
   // parent part), then end sites (moved by their part), world metres.
   std::vector<Eigen::Vector3d> joint_positions;
   TrackFrameStatus status = TrackFrameStatus::kOk;
-  std::vector<std::string> collisions;   // "left_lower_arm-torso", before any remedy
-  double initial_cost = 0;               // Ceres cost (1/2 sum of squares), first LM stage
-  double final_cost = 0;                 // last LM stage
+  std::vector<std::string> collisions;  // "left_lower_arm-torso", before any remedy
+  double initial_cost = 0;              // Ceres cost (1/2 sum of squares), first LM stage
+  double final_cost = 0;                // last LM stage
   int lm_iterations = 0;
   int outer_iterations = 0;
   int num_csps = 0;
   int num_forward_residuals = 0;
   int num_backward_residuals = 0;
-  double prepare_ms = 0;                 // image preparation
-  double sfs_ms = 0;                     // hull + bounding edges + CSPs
-  double align_ms = 0;                   // all alignment stages, any remedy included
-  double total_ms = 0;                   // the whole frame
+  double prepare_ms = 0;  // image preparation
+  double sfs_ms = 0;      // hull + bounding edges + CSPs
+  double align_ms = 0;    // all alignment stages, any remedy included
+  double total_ms = 0;    // the whole frame
 };
 
 struct TrackResult {
@@ -76,8 +75,8 @@ struct TrackResult {
   // The point the torso rotates about (reference frame); the torso translation DOFs
   // move it. Metrics scores the torso translation at this point.
   Eigen::Vector3d torso_pivot_in_reference_m = Eigen::Vector3d::Zero();
-  nlohmann::json model_provenance;  // copied from the model
-  nlohmann::json options;           // effective tracking options (also config.json)
+  nlohmann::json model_provenance;       // copied from the model
+  nlohmann::json options;                // effective tracking options (also config.json)
   std::vector<TrackFrameRecord> frames;  // increasing frame numbers
 
   // Joint roles, then end-site roles: the rows of joint_positions.csv per frame.

@@ -116,10 +116,10 @@ TEST(TrackResultTest, RoundTripIsBitExact) {
     EXPECT_EQ(r.joints[i].type, written.joints[i].type);
     EXPECT_EQ(r.joints[i].child_part_id, written.joints[i].child_part_id);
     for (int k = 0; k < 3; ++k) {
-      EXPECT_TRUE(
-          SameBits(r.joints[i].position_in_reference_m[k], written.joints[i].position_in_reference_m[k]));
-      EXPECT_TRUE(
-          SameBits(r.joints[i].hinge_axis_in_reference[k], written.joints[i].hinge_axis_in_reference[k]));
+      EXPECT_TRUE(SameBits(r.joints[i].position_in_reference_m[k],
+                           written.joints[i].position_in_reference_m[k]));
+      EXPECT_TRUE(SameBits(r.joints[i].hinge_axis_in_reference[k],
+                           written.joints[i].hinge_axis_in_reference[k]));
     }
   }
   ASSERT_EQ(r.end_sites.size(), 2u);

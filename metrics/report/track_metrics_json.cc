@@ -1,0 +1,176 @@
+#include "metrics/report/track_metrics_json.h"
+
+#include <cmath>
+
+namespace sfsat {
+namespace {
+
+using nlohmann::json;
+
+json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json Series(const std::vector<double>& values) {
+  json out = json::array();
+  for (double v : values) out.push_back(Number(v));
+  return out;
+}
+
+// {<prefix>rms_<unit>, <prefix>mean_<unit>, <prefix>median_<unit>, <prefix>max_<unit>}
+void AddStats(const ErrorStats& s, const std::string& prefix, const std::string& unit, json* out) {
+  (*out)[prefix + "rms_" + unit] = s.rms;
+  (*out)[prefix + "mean_" + unit] = s.mean_abs;
+  (*out)[prefix + "median_" + unit] = s.median_abs;
+  (*out)[prefix + "max_" + unit] = s.max;
+}
+
+std::string Fixed(double v, int decimals) {
+  return std::isfinite(v) ? FormatFixed(v, decimals) : std::string("n/a");
+}
+
+}  // namespace
+
+json TrackEvaluationToJson(const TrackEvaluation& e) {
+  json j;
+  j["frames"] = e.frames;
+  int num_intervals = 0, num_lost = 0;
+  for (const LimbLostResult& limb : e.limbs) {
+    num_intervals += static_cast<int>(limb.intervals.size());
+    num_lost += limb.num_lost_frames;
+  }
+  json summary = {{"num_frames", e.frames.size()}};
+  AddStats(e.joint_geodesic_stats, "joint_geodesic_", "deg", &summary);
+  if (!e.rotations.empty()) {
+    summary["torso_geodesic_rms_deg"] = e.rotations[0].geodesic_stats.rms;
+    summary["torso_geodesic_max_deg"] = e.rotations[0].geodesic_stats.max;
+  }
+  summary["torso_pivot_error_mean_mm"] = e.torso_pivot_stats.mean_abs;
+  summary["torso_pivot_error_max_mm"] = e.torso_pivot_stats.max;
+  summary["mpjpe_mean_mm"] = e.mpjpe_stats.mean_abs;
+  summary["mpjpe_median_mm"] = e.mpjpe_stats.median_abs;
+  summary["mpjpe_max_mm"] = e.mpjpe_stats.max;
+  summary["pa_mpjpe_mean_mm"] = e.pa_mpjpe_stats.mean_abs;
+  summary["pa_mpjpe_median_mm"] = e.pa_mpjpe_stats.median_abs;
+  summary["pa_mpjpe_max_mm"] = e.pa_mpjpe_stats.max;
+  summary["num_lost_intervals"] = num_intervals;
+  summary["num_lost_frames"] = num_lost;
+  j["summary"] = summary;
+
+  json rotation = json::object();
+  for (const JointRotationError& r : e.rotations) {
+    json item = {{"type", r.type}};
+    AddStats(r.geodesic_stats, "geodesic_", "deg", &item);
+    item["geodesic_deg"] = Series(r.geodesic_error_deg);
+    rotation[r.role] = item;
+  }
+  j["rotation"] = rotation;
+  json dof = json::object();
+  for (const DofSeries& d : e.dofs) {
+    json item = {{"block", d.block}, {"unit", d.unit}};
+    item["error_rms_" + d.unit] = d.error_stats.rms;
+    item["error_mean_" + d.unit] = d.error_stats.mean;
+    item["error_mean_abs_" + d.unit] = d.error_stats.mean_abs;
+    item["error_max_" + d.unit] = d.error_stats.max;
+    dof[d.name] = item;
+  }
+  j["dof"] = dof;
+  j["torso_pivot"] = {{"error_mean_mm", e.torso_pivot_stats.mean_abs},
+                      {"error_median_mm", e.torso_pivot_stats.median_abs},
+                      {"error_max_mm", e.torso_pivot_stats.max},
+                      {"error_mm", Series(e.torso_pivot_error_mm)}};
+  json position = json::object();
+  for (const PositionError& p : e.positions) {
+    position[p.role] = {{"error_mean_mm", p.stats.mean_abs},
+                        {"error_median_mm", p.stats.median_abs},
+                        {"error_max_mm", p.stats.max}};
+  }
+  j["position"] = position;
+  j["unmatched_roles"] = e.unmatched_roles;
+  j["mpjpe"] = {{"mean_mm", e.mpjpe_stats.mean_abs},
+                {"median_mm", e.mpjpe_stats.median_abs},
+                {"max_mm", e.mpjpe_stats.max},
+                {"per_frame_mm", Series(e.mpjpe_mm)}};
+  j["pa_mpjpe"] = {{"mean_mm", e.pa_mpjpe_stats.mean_abs},
+                   {"median_mm", e.pa_mpjpe_stats.median_abs},
+                   {"max_mm", e.pa_mpjpe_stats.max},
+                   {"num_frames", e.pa_mpjpe_stats.count},
+                   {"per_frame_mm", Series(e.pa_mpjpe_mm)}};
+  json lost = json::object();
+  for (const LimbLostResult& limb : e.limbs) {
+    json intervals = json::array();
+    for (const LostInterval& interval : limb.intervals) {
+      intervals.push_back(
+          {{"first_frame", interval.first_frame},
+           {"last_frame", interval.last_frame},
+           {"num_frames", interval.num_frames},
+           {"recovery_frame",
+            interval.recovery_frame ? json(*interval.recovery_frame) : json(nullptr)}});
+    }
+    lost[limb.limb] = {
+        {"roles", limb.roles}, {"num_lost_frames", limb.num_lost_frames}, {"intervals", intervals}};
+  }
+  j["lost"] = lost;
+  const TrackTiming& t = e.timing;
+  j["timing"] = {{"num_frames", t.num_frames},
+                 {"num_ok", t.num_ok},
+                 {"num_reinitialised", t.num_reinitialised},
+                 {"num_failed", t.num_failed},
+                 {"median_total_ms", t.median_total_ms},
+                 {"median_prepare_ms", t.median_prepare_ms},
+                 {"median_sfs_ms", t.median_sfs_ms},
+                 {"median_align_ms", t.median_align_ms},
+                 {"total_s", t.total_s},
+                 {"median_lm_iterations", t.median_lm_iterations},
+                 {"median_final_cost", t.median_final_cost}};
+  j["options"] = {{"lost_position_error_mm", e.options.lost_position_error_mm},
+                  {"lost_rotation_error_deg", e.options.lost_rotation_error_deg},
+                  {"lost_min_frames", e.options.lost_min_frames}};
+  return j;
+}
+
+std::vector<MetricRow> TrackEvaluationRows(const TrackEvaluation& e) {
+  std::vector<MetricRow> rows;
+  rows.push_back({"frames", std::to_string(e.frames.size()), ""});
+  rows.push_back({"joint rotation RMS", Fixed(e.joint_geodesic_stats.rms, 2), "deg (geodesic)"});
+  rows.push_back({"joint rotation max", Fixed(e.joint_geodesic_stats.max, 2), "deg"});
+  for (const JointRotationError& r : e.rotations) {
+    std::string label = "  ";
+    label += r.role;
+    label += " RMS / max";
+    rows.push_back(
+        {label, Fixed(r.geodesic_stats.rms, 2) + " / " + Fixed(r.geodesic_stats.max, 2), "deg"});
+  }
+  rows.push_back({"torso pivot error mean", Fixed(e.torso_pivot_stats.mean_abs, 1), "mm"});
+  rows.push_back({"MPJPE mean / median / max",
+                  Fixed(e.mpjpe_stats.mean_abs, 1) + " / " + Fixed(e.mpjpe_stats.median_abs, 1) +
+                      " / " + Fixed(e.mpjpe_stats.max, 1),
+                  "mm (" + std::to_string(e.positions.size()) + " roles)"});
+  rows.push_back({"PA-MPJPE mean / median / max",
+                  Fixed(e.pa_mpjpe_stats.mean_abs, 1) + " / " +
+                      Fixed(e.pa_mpjpe_stats.median_abs, 1) + " / " +
+                      Fixed(e.pa_mpjpe_stats.max, 1),
+                  "mm"});
+  for (const LimbLostResult& limb : e.limbs) {
+    std::string text;
+    for (const LostInterval& interval : limb.intervals) {
+      if (!text.empty()) text += ", ";
+      text += '[';
+      text += std::to_string(interval.first_frame);
+      text += '-';
+      text += std::to_string(interval.last_frame);
+      text += "] -> ";
+      text += interval.recovery_frame ? std::to_string(*interval.recovery_frame) : "never";
+    }
+    rows.push_back({limb.limb + " lost frames", std::to_string(limb.num_lost_frames),
+                    text.empty() ? "" : "intervals " + text});
+  }
+  const TrackTiming& t = e.timing;
+  rows.push_back({"reinitialised / failed frames",
+                  std::to_string(t.num_reinitialised) + " / " + std::to_string(t.num_failed), ""});
+  rows.push_back({"median frame time", Fixed(t.median_total_ms, 1),
+                  "ms (prepare " + Fixed(t.median_prepare_ms, 1) + ", SFS " +
+                      Fixed(t.median_sfs_ms, 1) + ", align " + Fixed(t.median_align_ms, 1) + ")"});
+  rows.push_back({"total tracking time", Fixed(t.total_s, 2), "s"});
+  return rows;
+}
+
+}  // namespace sfsat

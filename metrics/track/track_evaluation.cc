@@ -1,0 +1,412 @@
+#include "metrics/track/track_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "core/geometry/rotation.h"
+#include "core/geometry/swing_twist.h"
+#include "metrics/track/similarity_alignment.h"
+
+namespace sfsat {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  double m = values[mid];
+  if (values.size() % 2 == 0)
+    m = 0.5 * (m + *std::max_element(values.begin(), values.begin() + mid));
+  return m;
+}
+
+double WrapDeg(double deg) { return RadToDeg(WrapAngleRad(DegToRad(deg))); }
+
+Eigen::Vector3d AngleAxisDeg(const Eigen::Quaterniond& q) {
+  return AngleAxisFromQuaternion(q) * (180.0 / kPi);
+}
+
+// The state's angle-axis as the true values are given: angle in [0, pi] (a state may
+// wander past pi; the same rotation then has another angle-axis).
+Eigen::Vector3d CanonicalAngleAxisDeg(const double* aa) {
+  return AngleAxisDeg(QuaternionFromAngleAxis(Eigen::Vector3d(aa[0], aa[1], aa[2])));
+}
+
+DofSeries NewDof(const std::string& block, const std::string& name, const std::string& unit) {
+  DofSeries dof;
+  dof.block = block;
+  dof.name = name;
+  dof.unit = unit;
+  return dof;
+}
+
+void AddSample(DofSeries* dof, double estimated, double truth, bool is_angle) {
+  dof->estimated.push_back(estimated);
+  dof->truth.push_back(truth);
+  dof->error.push_back(is_angle ? WrapDeg(estimated - truth) : estimated - truth);
+}
+
+}  // namespace
+
+Status TrackEvaluationOptions::Check() const {
+  if (!(lost_position_error_mm > 0) || !std::isfinite(lost_position_error_mm)) {
+    return Status::Error("lost_position_error_mm: expected a positive number");
+  }
+  if (!(lost_rotation_error_deg > 0) || !std::isfinite(lost_rotation_error_deg)) {
+    return Status::Error("lost_rotation_error_deg: expected a positive number");
+  }
+  if (lost_min_frames < 1) return Status::Error("lost_min_frames: expected at least 1");
+  return Status::Ok();
+}
+
+ErrorStats ComputeErrorStats(const std::vector<double>& values) {
+  ErrorStats stats;
+  std::vector<double> abs_values;
+  double sum = 0, sum_abs = 0, sum_sq = 0;
+  for (double v : values) {
+    if (!std::isfinite(v)) continue;
+    ++stats.count;
+    sum += v;
+    sum_abs += std::abs(v);
+    sum_sq += v * v;
+    stats.max = std::max(stats.max, std::abs(v));
+    abs_values.push_back(std::abs(v));
+  }
+  if (stats.count == 0) return stats;
+  stats.mean = sum / stats.count;
+  stats.mean_abs = sum_abs / stats.count;
+  stats.rms = std::sqrt(sum_sq / stats.count);
+  stats.median_abs = Median(abs_values);
+  return stats;
+}
+
+const std::vector<LimbDefinition>& CanonicalLimbs() {
+  static const std::vector<LimbDefinition> kLimbs = {
+      {"left_arm", {"left_shoulder", "left_elbow", "left_wrist"}},
+      {"right_arm", {"right_shoulder", "right_elbow", "right_wrist"}},
+      {"left_leg", {"left_hip", "left_knee", "left_ankle"}},
+      {"right_leg", {"right_hip", "right_knee", "right_ankle"}},
+  };
+  return kLimbs;
+}
+
+StatusOr<std::vector<std::pair<int, Rigid3d>>> ReferencePartMotions(
+    const nlohmann::json& provenance) {
+  const std::string field = "model_provenance.reference_part_motions";
+  if (!provenance.is_object() || !provenance.contains("reference_part_motions")) {
+    return Status::Error(field +
+                         ": missing. Scoring needs a model whose reference pose is known "
+                         "relative to the ground truth's rest pose (the oracle model of "
+                         "metrics/oracle records it); this model does not say");
+  }
+  const nlohmann::json& list = provenance["reference_part_motions"];
+  if (!list.is_array()) return Status::Error(field + ": expected an array");
+  std::vector<std::pair<int, Rigid3d>> motions;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const nlohmann::json& item = list[i];
+    const std::string where = field + "[" + std::to_string(i) + "]";
+    if (!item.is_object() || !item.contains("part") || !item["part"].is_number_integer()) {
+      return Status::Error(where + ".part: expected an integer part id");
+    }
+    const nlohmann::json q = item.value("q_wxyz", nlohmann::json());
+    const nlohmann::json t = item.value("t_m", nlohmann::json());
+    if (!q.is_array() || q.size() != 4 || !t.is_array() || t.size() != 3) {
+      return Status::Error(where + ": expected q_wxyz [w, x, y, z] and t_m [x, y, z]");
+    }
+    for (const auto& v : q) {
+      if (!v.is_number()) return Status::Error(where + ".q_wxyz: expected numbers");
+    }
+    for (const auto& v : t) {
+      if (!v.is_number()) return Status::Error(where + ".t_m: expected numbers");
+    }
+    Rigid3d m(Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(),
+                                 q[3].get<double>()),
+              Eigen::Vector3d(t[0].get<double>(), t[1].get<double>(), t[2].get<double>()));
+    if (!m.rotation.coeffs().allFinite() || std::abs(m.rotation.norm() - 1.0) > 1e-6) {
+      return Status::Error(where + ".q_wxyz: expected a unit quaternion");
+    }
+    if (!m.translation.allFinite()) return Status::Error(where + ".t_m: expected finite numbers");
+    m.rotation.normalize();
+    motions.emplace_back(item["part"].get<int>(), m);
+  }
+  return motions;
+}
+
+StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTruth& gt,
+                                        const TrackEvaluationOptions& options) {
+  SFSAT_RETURN_IF_ERROR(options.Check().WithContext("track evaluation options"));
+  TrackEvaluation eval;
+  eval.options = options;
+  const int num_parts = static_cast<int>(track.parts.size());
+  if (num_parts == 0 || track.dof_layout.size() != track.joints.size() + 1) {
+    return Status::Error(
+        "track result: expected parts and a DOF layout of the torso + one "
+        "block per joint");
+  }
+
+  // Parts of the track -> body parts of the ground truth, and their D_p(ref).
+  SFSAT_ASSIGN_OR_RETURN(const auto reference_motions,
+                         ReferencePartMotions(track.model_provenance));
+  std::vector<Rigid3d> reference_inverse(num_parts);
+  for (int p = 0; p < num_parts; ++p) {
+    const ModelPart& part = track.parts[p];
+    if (part.id < 1 || part.id > kNumBodyParts || part.name != PartTable()[part.id - 1].name) {
+      return Status::Error("track part '" + part.name + "' (id " + std::to_string(part.id) +
+                           ") is not a body part of the ground truth (core/skeleton/"
+                           "body_model.h ids and names)");
+    }
+    const auto it = std::find_if(reference_motions.begin(), reference_motions.end(),
+                                 [&](const auto& m) { return m.first == part.id; });
+    if (it == reference_motions.end()) {
+      return Status::Error("model_provenance.reference_part_motions: no entry for part " +
+                           std::to_string(part.id) + " (" + part.name + ")");
+    }
+    reference_inverse[p] = it->second.Inverse();
+  }
+  for (const TrackFrameRecord& record : track.frames) {
+    if (record.frame < 0 || record.frame >= static_cast<int>(gt.frames.size())) {
+      return Status::Error("tracked frame " + std::to_string(record.frame) +
+                           " is not a frame of the ground truth (" +
+                           std::to_string(gt.frames.size()) + " frames)");
+    }
+    if (static_cast<int>(record.part_motions.size()) != num_parts ||
+        static_cast<int>(record.state.size()) != track.NumDof() ||
+        record.joint_positions.size() != track.PositionRoles().size()) {
+      return Status::Error("tracked frame " + std::to_string(record.frame) +
+                           ": sizes do not match the track's structure");
+    }
+  }
+
+  // The rotation blocks and their DOFs, in state order.
+  const std::string torso_name = track.dof_layout[0].name;
+  {
+    JointRotationError torso;
+    torso.role = torso_name;
+    torso.type = "torso";
+    for (const char* axis : {"x", "y", "z"}) {
+      torso.dofs.push_back(static_cast<int>(eval.dofs.size()));
+      eval.dofs.push_back(NewDof(torso_name, torso_name + "_aa_" + axis, "deg"));
+    }
+    for (const char* axis : {"x", "y", "z"}) {
+      torso.dofs.push_back(static_cast<int>(eval.dofs.size()));
+      eval.dofs.push_back(NewDof(torso_name, torso_name + "_t_" + axis, "mm"));
+    }
+    eval.rotations.push_back(torso);
+  }
+  struct PartPair {
+    int child = 0, parent = 0;  // part indices
+  };
+  std::vector<PartPair> joint_parts;
+  for (const ModelJoint& joint : track.joints) {
+    JointRotationError r;
+    r.role = joint.role;
+    r.type = JointTypeName(joint.type);
+    if (joint.type == JointType::kBall) {
+      for (const char* axis : {"x", "y", "z"}) {
+        r.dofs.push_back(static_cast<int>(eval.dofs.size()));
+        eval.dofs.push_back(NewDof(joint.role, joint.role + "_aa_" + axis, "deg"));
+      }
+    } else {
+      r.dofs.push_back(static_cast<int>(eval.dofs.size()));
+      eval.dofs.push_back(NewDof(joint.role, joint.role + "_angle", "deg"));
+    }
+    eval.rotations.push_back(r);
+    const int child = track.FindPart(joint.child_part_id);
+    const int parent = child >= 0 ? track.FindPart(track.parts[child].parent_id) : -1;
+    if (child < 0 || parent < 0) {
+      return Status::Error("track joint '" + joint.role + "': its parts are not in the track");
+    }
+    joint_parts.push_back({child, parent});
+  }
+
+  // Position roles that the ground truth has.
+  const std::vector<std::string> roles = track.PositionRoles();
+  std::vector<std::pair<int, int>> matched;  // (index into roles, skeleton joint)
+  for (size_t k = 0; k < roles.size(); ++k) {
+    const int joint = gt.skeleton.FindRole(roles[k]);
+    if (joint < 0) {
+      eval.unmatched_roles.push_back(roles[k]);
+      continue;
+    }
+    matched.emplace_back(static_cast<int>(k), joint);
+    PositionError position;
+    position.role = roles[k];
+    eval.positions.push_back(position);
+  }
+
+  const Eigen::Vector3d pivot = track.torso_pivot_in_reference_m;
+  std::vector<Rigid3d> truth(num_parts);
+  for (const TrackFrameRecord& record : track.frames) {
+    eval.frames.push_back(record.frame);
+    const GroundTruthFrame& g = gt.frames[record.frame];
+    for (int p = 0; p < num_parts; ++p) {
+      truth[p] = g.part_motion[track.parts[p].id - 1] * reference_inverse[p];
+    }
+    const std::vector<Rigid3d>& estimate = record.part_motions;
+
+    // Torso.
+    {
+      JointRotationError& torso = eval.rotations[0];
+      torso.geodesic_error_deg.push_back(
+          RadToDeg(GeodesicAngleRad(estimate[0].rotation, truth[0].rotation)));
+      const Eigen::Vector3d true_aa = AngleAxisDeg(truth[0].rotation);
+      const Eigen::Vector3d true_t_mm = 1000.0 * (truth[0] * pivot - pivot);
+      const Eigen::Vector3d est_aa = CanonicalAngleAxisDeg(record.state.data());
+      for (int k = 0; k < 3; ++k) {
+        AddSample(&eval.dofs[torso.dofs[k]], est_aa[k], true_aa[k], true);
+      }
+      for (int k = 0; k < 3; ++k) {
+        AddSample(&eval.dofs[torso.dofs[3 + k]], 1000.0 * record.state[3 + k], true_t_mm[k], false);
+      }
+      eval.torso_pivot_error_mm.push_back(1000.0 * (estimate[0] * pivot - truth[0] * pivot).norm());
+    }
+    // Joints.
+    for (size_t j = 0; j < track.joints.size(); ++j) {
+      const ModelJoint& joint = track.joints[j];
+      JointRotationError& r = eval.rotations[j + 1];
+      const auto [child, parent] = joint_parts[j];
+      const Eigen::Quaterniond q_est =
+          (estimate[parent].rotation.conjugate() * estimate[child].rotation).normalized();
+      const Eigen::Quaterniond q_true =
+          (truth[parent].rotation.conjugate() * truth[child].rotation).normalized();
+      r.geodesic_error_deg.push_back(RadToDeg(GeodesicAngleRad(q_est, q_true)));
+      const int offset = track.dof_layout[j + 1].offset;
+      if (joint.type == JointType::kBall) {
+        const Eigen::Vector3d true_aa = AngleAxisDeg(q_true);
+        const Eigen::Vector3d est_aa = CanonicalAngleAxisDeg(record.state.data() + offset);
+        for (int k = 0; k < 3; ++k) {
+          AddSample(&eval.dofs[r.dofs[k]], est_aa[k], true_aa[k], true);
+        }
+      } else {
+        const double true_angle =
+            RadToDeg(TwistAngleRad(q_true, joint.hinge_axis_in_reference.normalized()));
+        AddSample(&eval.dofs[r.dofs[0]], RadToDeg(WrapAngleRad(record.state[offset])), true_angle,
+                  true);
+      }
+    }
+    // Positions.
+    std::vector<Eigen::Vector3d> est_points, true_points;
+    double sum_mm = 0;
+    for (size_t m = 0; m < matched.size(); ++m) {
+      const Eigen::Vector3d& est = record.joint_positions[matched[m].first];
+      const Eigen::Vector3d& tru = g.world_from_joint[matched[m].second].translation;
+      const double error_mm = 1000.0 * (est - tru).norm();
+      eval.positions[m].error_mm.push_back(error_mm);
+      sum_mm += error_mm;
+      est_points.push_back(est);
+      true_points.push_back(tru);
+    }
+    eval.mpjpe_mm.push_back(matched.empty() ? kNaN : sum_mm / matched.size());
+    const std::optional<SimilarityTransform> align = AlignSimilarity(est_points, true_points);
+    if (align) {
+      double sum = 0;
+      for (size_t m = 0; m < est_points.size(); ++m) {
+        sum += 1000.0 * ((*align) * est_points[m] - true_points[m]).norm();
+      }
+      eval.pa_mpjpe_mm.push_back(sum / est_points.size());
+    } else {
+      eval.pa_mpjpe_mm.push_back(kNaN);
+    }
+  }
+
+  std::vector<double> all_joint_errors;
+  for (size_t r = 0; r < eval.rotations.size(); ++r) {
+    JointRotationError& rotation = eval.rotations[r];
+    rotation.geodesic_stats = ComputeErrorStats(rotation.geodesic_error_deg);
+    if (r > 0) {
+      all_joint_errors.insert(all_joint_errors.end(), rotation.geodesic_error_deg.begin(),
+                              rotation.geodesic_error_deg.end());
+    }
+  }
+  eval.joint_geodesic_stats = ComputeErrorStats(all_joint_errors);
+  for (DofSeries& dof : eval.dofs) dof.error_stats = ComputeErrorStats(dof.error);
+  eval.torso_pivot_stats = ComputeErrorStats(eval.torso_pivot_error_mm);
+  for (PositionError& position : eval.positions) {
+    position.stats = ComputeErrorStats(position.error_mm);
+  }
+  eval.mpjpe_stats = ComputeErrorStats(eval.mpjpe_mm);
+  eval.pa_mpjpe_stats = ComputeErrorStats(eval.pa_mpjpe_mm);
+
+  // Lost intervals per limb.
+  const int num_frames = static_cast<int>(eval.frames.size());
+  for (const LimbDefinition& definition : CanonicalLimbs()) {
+    LimbLostResult limb;
+    limb.limb = definition.name;
+    limb.over.assign(num_frames, false);
+    for (const std::string& role : definition.roles) {
+      bool scored = false;
+      for (const PositionError& position : eval.positions) {
+        if (position.role != role) continue;
+        scored = true;
+        for (int i = 0; i < num_frames; ++i) {
+          if (position.error_mm[i] > options.lost_position_error_mm) limb.over[i] = true;
+        }
+      }
+      for (size_t r = 1; r < eval.rotations.size(); ++r) {
+        if (eval.rotations[r].role != role) continue;
+        scored = true;
+        for (int i = 0; i < num_frames; ++i) {
+          if (eval.rotations[r].geodesic_error_deg[i] > options.lost_rotation_error_deg) {
+            limb.over[i] = true;
+          }
+        }
+      }
+      if (scored) limb.roles.push_back(role);
+    }
+    if (limb.roles.empty()) continue;
+    limb.intervals = FindLostIntervals(eval.frames, limb.over, options.lost_min_frames);
+    for (const LostInterval& interval : limb.intervals) limb.num_lost_frames += interval.num_frames;
+    eval.limbs.push_back(limb);
+  }
+
+  // Timing and status.
+  TrackTiming& timing = eval.timing;
+  std::vector<double> total, prepare, sfs, align, iterations, cost;
+  for (const TrackFrameRecord& record : track.frames) {
+    ++timing.num_frames;
+    timing.num_ok += record.status == TrackFrameStatus::kOk;
+    timing.num_reinitialised += record.status == TrackFrameStatus::kReinitialised;
+    timing.num_failed += record.status == TrackFrameStatus::kFailed;
+    total.push_back(record.total_ms);
+    prepare.push_back(record.prepare_ms);
+    sfs.push_back(record.sfs_ms);
+    align.push_back(record.align_ms);
+    iterations.push_back(record.lm_iterations);
+    cost.push_back(record.final_cost);
+    timing.total_s += record.total_ms / 1000.0;
+  }
+  timing.median_total_ms = Median(total);
+  timing.median_prepare_ms = Median(prepare);
+  timing.median_sfs_ms = Median(sfs);
+  timing.median_align_ms = Median(align);
+  timing.median_lm_iterations = Median(iterations);
+  timing.median_final_cost = Median(cost);
+  return eval;
+}
+
+StatusOr<TrackEvaluation> EvaluateTrackDirectory(const std::string& track_dir,
+                                                 const std::string& sequence_dir,
+                                                 const TrackEvaluationOptions& options) {
+  StatusOr<TrackResult> track = ReadTrackResult(track_dir);
+  if (!track.ok()) {
+    return Status::Error(
+        track_dir + " is not a complete track output (sfsat track -o DIR): " + track.message());
+  }
+  const fs::path gt_dir = fs::path(sequence_dir) / "gt";
+  if (!fs::is_directory(gt_dir)) {
+    return Status::Error(gt_dir.string() +
+                         ": missing: the sequence has no ground truth (sequences written by "
+                         "sfsat render have gt/)");
+  }
+  SFSAT_ASSIGN_OR_RETURN(const GroundTruth gt, ReadGroundTruthTables(gt_dir.string()));
+  StatusOr<TrackEvaluation> eval = EvaluateTrack(*track, gt, options);
+  if (!eval.ok()) return eval.status().WithContext("scoring " + track_dir);
+  return eval;
+}
+
+}  // namespace sfsat

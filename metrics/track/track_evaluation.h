@@ -1,0 +1,166 @@
+// Scoring a tracked motion (core/track/track_result.h) against a sequence's
+// ground truth (core/sequence/ground_truth.h): DESIGN.md §7, issue 4.
+//
+// Frames. The tracker's motions M_p(t) map the model's reference frame to the world;
+// the ground truth's D_p(t) map the avatar's rest pose to the world. The model
+// knows D_p(ref), the true motion from rest to its reference frame
+// (model_provenance.reference_part_motions, written by the oracle model builder),
+// so the true motion in the tracker's terms is
+//   M_p_true(t) = D_p(t) * D_p(ref)^-1.
+// A model without reference_part_motions cannot be scored (its reference pose is
+// unknown relative to the ground truth): EvaluateTrack says so.
+//
+// What is measured, per tracked frame (frame numbers index gt/ frames):
+//  - joint rotation: Q_b = R(M_a)^-1 R(M_b) for each joint (parent a, child b),
+//    estimated (from part_motions) vs true: geodesic angle |log(Q_est^-1 Q_true)|;
+//    for the torso the geodesic angle between R(M_torso) estimated and true;
+//  - per DOF (for plots and per-axis errors), estimated from the state vector:
+//    ball joints the 3 angle-axis components of Q_b (reference world axes),
+//    hinges the signed angle about the hinge axis (the true value is the twist of
+//    the true Q_b about the model's hinge axis: core/geometry/swing_twist.h), the
+//    torso its angle-axis (3) and the translation of its pivot (3, M(c) - c);
+//    the estimate is put in the truth's canonical form (angle-axis with angle in
+//    [0, 180] deg, hinge angles wrapped to (-180, 180]) and errors are
+//    estimated - true, angles wrapped to (-180, 180] deg;
+//  - torso pivot position error |M_est(c) - M_true(c)| (mm);
+//  - positions of the position roles (joints moved by their parent part, end
+//    sites moved by their part) vs gt/poses.csv rows of that role: MPJPE per frame
+//    (mean over roles) and PA-MPJPE (the same after the similarity Procrustes
+//    alignment of the frame's estimated positions onto the true ones);
+//  - lost intervals per limb (metrics/track/lost_intervals.h): a limb is over
+//    threshold in a frame when any of its roles' position error exceeds
+//    lost_position_error_mm or any of its joints' geodesic error exceeds
+//    lost_rotation_error_deg;
+//  - timing and status counts from frames.csv.
+// Units: degrees and millimetres in the results (the `_deg` / `_mm` fields).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/sequence/ground_truth.h"
+#include "core/track/track_result.h"
+#include "core/util/status.h"
+#include "metrics/track/lost_intervals.h"
+
+namespace sfsat {
+
+struct TrackEvaluationOptions {
+  // A limb is over threshold in a frame when one of its roles is farther than this
+  // from the truth (DESIGN.md §7: 50 mm). Larger forgives more.
+  double lost_position_error_mm = 50.0;
+  // ... or one of its joints' geodesic rotation error exceeds this (30 deg).
+  double lost_rotation_error_deg = 30.0;
+  // A run of over-threshold frames counts as lost from this length on (3): shorter
+  // runs are glitches.
+  int lost_min_frames = 3;
+
+  Status Check() const;
+};
+
+// Summary of an error series, in the series' unit (only finite values count; all
+// zero when none). For non-negative errors (geodesic, distances) mean == mean_abs.
+struct ErrorStats {
+  int count = 0;
+  double mean = 0;  // signed: a bias shows here
+  double mean_abs = 0;
+  double rms = 0;
+  double median_abs = 0;
+  double max = 0;  // of absolute values
+};
+ErrorStats ComputeErrorStats(const std::vector<double>& values);
+
+// One DOF over time, in its display unit.
+struct DofSeries {
+  std::string block;  // DOF block name: "torso", "left_shoulder", "left_elbow"
+  std::string name;   // "torso_aa_x", "torso_t_z", "left_shoulder_aa_y", "left_elbow_angle"
+  std::string unit;   // "deg" or "mm"
+  std::vector<double> estimated;  // per tracked frame
+  std::vector<double> truth;
+  std::vector<double> error;  // estimated - truth (angles wrapped to (-180, 180])
+  ErrorStats error_stats;
+};
+
+// The rotation of one DOF block (the torso or a joint).
+struct JointRotationError {
+  std::string role;                        // "torso" (the root block) or the joint's role
+  std::string type;                        // "torso", "ball" or "hinge"
+  std::vector<double> geodesic_error_deg;  // per tracked frame
+  ErrorStats geodesic_stats;
+  std::vector<int> dofs;  // indices into TrackEvaluation::dofs
+};
+
+struct PositionError {
+  std::string role;
+  std::vector<double> error_mm;  // per tracked frame
+  ErrorStats stats;
+};
+
+struct LimbLostResult {
+  std::string limb;                // "left_arm"
+  std::vector<std::string> roles;  // the roles of the limb that were scored
+  std::vector<bool> over;          // per tracked frame
+  std::vector<LostInterval> intervals;
+  int num_lost_frames = 0;
+};
+
+struct TrackTiming {
+  int num_frames = 0;
+  int num_ok = 0;
+  int num_reinitialised = 0;
+  int num_failed = 0;
+  double median_total_ms = 0;
+  double median_prepare_ms = 0;
+  double median_sfs_ms = 0;
+  double median_align_ms = 0;
+  double total_s = 0;  // sum of total_ms
+  double median_lm_iterations = 0;
+  double median_final_cost = 0;
+};
+
+struct TrackEvaluation {
+  TrackEvaluationOptions options;
+  std::vector<int> frames;                    // tracked frame numbers
+  std::vector<JointRotationError> rotations;  // torso first, then joints in model order
+  std::vector<DofSeries> dofs;                // state order
+  std::vector<double> torso_pivot_error_mm;   // per frame
+  ErrorStats torso_pivot_stats;
+  std::vector<PositionError> positions;      // position roles found in the ground truth
+  std::vector<std::string> unmatched_roles;  // position roles the ground truth lacks
+  std::vector<double> mpjpe_mm;              // per frame
+  std::vector<double> pa_mpjpe_mm;           // per frame (NaN when < 3 roles)
+  ErrorStats mpjpe_stats;
+  ErrorStats pa_mpjpe_stats;
+  ErrorStats joint_geodesic_stats;    // all joints (not the torso), all frames
+  std::vector<LimbLostResult> limbs;  // limbs with at least one scored role
+  TrackTiming timing;
+};
+
+// The canonical limbs: left_arm (left_shoulder, left_elbow, left_wrist), right_arm,
+// left_leg (left_hip, left_knee, left_ankle), right_leg.
+struct LimbDefinition {
+  const char* name;
+  std::vector<std::string> roles;
+};
+const std::vector<LimbDefinition>& CanonicalLimbs();
+
+// D_p(ref) per part id from model_provenance.reference_part_motions
+// ([{"part", "q_wxyz", "t_m"}]); errors name the field.
+StatusOr<std::vector<std::pair<int, Rigid3d>>> ReferencePartMotions(
+    const nlohmann::json& model_provenance);
+
+// Scores `track` against `gt`. Fails when the model has no reference part motions,
+// a part is not a body part of the ground truth (ids and names of body_model.h),
+// or a tracked frame is beyond the ground truth's frames.
+StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTruth& gt,
+                                        const TrackEvaluationOptions& options);
+
+// Reads DIR (ReadTrackResult) and SEQUENCE/gt (ReadGroundTruthTables) and scores.
+// Errors say which of the two is wrong ("not a complete track output", "the
+// sequence has no gt/").
+StatusOr<TrackEvaluation> EvaluateTrackDirectory(const std::string& track_dir,
+                                                 const std::string& sequence_dir,
+                                                 const TrackEvaluationOptions& options);
+
+}  // namespace sfsat
