@@ -9,6 +9,7 @@
 #include "core/io/csv_table.h"
 #include "core/io/json_fields.h"
 #include "core/io/text_file.h"
+#include "core/model/model_structure_json.h"
 
 namespace sfsat {
 namespace {
@@ -23,8 +24,6 @@ constexpr const char* kFramesHeader =
     "num_forward_residuals,num_backward_residuals,collisions,prepare_ms,sfs_ms,align_ms,total_ms";
 constexpr long long kMaxFrame = 1LL << 30;
 constexpr long long kMaxCount = (1LL << 31) - 1;
-
-json Vec3Json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 // The structure as an ArticulatedModel, to reuse its validation.
 ArticulatedModel StructureOf(const TrackResult& result) {
@@ -153,36 +152,9 @@ json TrackJson(const TrackResult& result, bool complete) {
   j["model"] = result.model_dir;
   j["sequence"] = result.sequence_dir;
   j["frames"] = json::array({result.frames.front().frame, result.frames.back().frame});
-  json parts = json::array();
-  for (const ModelPart& part : result.parts) {
-    parts.push_back({{"id", part.id}, {"name", part.name}, {"parent", part.parent_id}});
-  }
-  j["parts"] = parts;
-  json joints = json::array();
-  for (const ModelJoint& joint : result.joints) {
-    const ModelPart& child = result.parts[result.FindPart(joint.child_part_id)];
-    json jj = {{"role", joint.role},
-               {"child_part", joint.child_part_id},
-               {"parent_part", child.parent_id},
-               {"type", JointTypeName(joint.type)},
-               {"position_m", Vec3Json(joint.position_in_reference_m)}};
-    if (joint.type == JointType::kHinge) jj["hinge_axis"] = Vec3Json(joint.hinge_axis_in_reference);
-    joints.push_back(jj);
-  }
-  j["joints"] = joints;
-  json end_sites = json::array();
-  for (const ModelEndSite& site : result.end_sites) {
-    end_sites.push_back({{"role", site.role},
-                         {"part", site.part_id},
-                         {"position_m", Vec3Json(site.position_in_reference_m)}});
-  }
-  j["end_sites"] = end_sites;
-  j["torso_pivot_m"] = Vec3Json(result.torso_pivot_in_reference_m);
-  json layout = json::array();
-  for (const DofBlock& block : result.dof_layout) {
-    layout.push_back({{"name", block.name}, {"offset", block.offset}, {"size", block.size}});
-  }
-  j["dof_layout"] = layout;
+  ModelStructureJsonOptions structure;
+  structure.joint_parent_part = true;
+  AddModelStructureJson(StructureOf(result), structure, &j);
   j["model_provenance"] =
       result.model_provenance.is_null() ? json::object() : result.model_provenance;
   int num_reinitialised = 0, num_failed = 0;
@@ -393,98 +365,15 @@ Status ParseTrackJson(const std::string& path, const json& j, TrackResult* resul
   frame_range[0] = (*frames)[0].get<int>();
   frame_range[1] = (*frames)[1].get<int>();
 
-  const json* parts = nullptr;
-  SFSAT_RETURN_IF_ERROR(r.Array(j, "parts", "parts", &parts));
-  for (size_t i = 0; i < parts->size(); ++i) {
-    const json& p = (*parts)[i];
-    ModelPart part;
-    SFSAT_RETURN_IF_ERROR(r.Int(p, "id", IndexedField("parts", i, "id"), &part.id));
-    SFSAT_RETURN_IF_ERROR(r.String(p, "name", IndexedField("parts", i, "name"), &part.name));
-    SFSAT_RETURN_IF_ERROR(r.Int(p, "parent", IndexedField("parts", i, "parent"), &part.parent_id));
-    result->parts.push_back(part);
-  }
-  const json* joints = nullptr;
-  SFSAT_RETURN_IF_ERROR(r.Array(j, "joints", "joints", &joints));
-  std::vector<int> parent_parts;
-  for (size_t i = 0; i < joints->size(); ++i) {
-    const json& jj = (*joints)[i];
-    ModelJoint joint;
-    SFSAT_RETURN_IF_ERROR(r.String(jj, "role", IndexedField("joints", i, "role"), &joint.role));
-    SFSAT_RETURN_IF_ERROR(
-        r.Int(jj, "child_part", IndexedField("joints", i, "child_part"), &joint.child_part_id));
-    int parent_part = 0;
-    SFSAT_RETURN_IF_ERROR(
-        r.Int(jj, "parent_part", IndexedField("joints", i, "parent_part"), &parent_part));
-    parent_parts.push_back(parent_part);
-    std::string type;
-    SFSAT_RETURN_IF_ERROR(r.String(jj, "type", IndexedField("joints", i, "type"), &type));
-    if (type == "ball") {
-      joint.type = JointType::kBall;
-    } else if (type == "hinge") {
-      joint.type = JointType::kHinge;
-    } else {
-      return r.Error(IndexedField("joints", i, "type"),
-                     "\"ball\" or \"hinge\", got \"" + type + "\"");
-    }
-    SFSAT_RETURN_IF_ERROR(r.Vec3(jj, "position_m", IndexedField("joints", i, "position_m"),
-                                 &joint.position_in_reference_m));
-    if (joint.type == JointType::kHinge) {
-      SFSAT_RETURN_IF_ERROR(r.Vec3(jj, "hinge_axis", IndexedField("joints", i, "hinge_axis"),
-                                   &joint.hinge_axis_in_reference));
-    }
-    result->joints.push_back(joint);
-  }
-  const json* end_sites = nullptr;
-  SFSAT_RETURN_IF_ERROR(r.Array(j, "end_sites", "end_sites", &end_sites));
-  for (size_t i = 0; i < end_sites->size(); ++i) {
-    const json& e = (*end_sites)[i];
-    ModelEndSite site;
-    SFSAT_RETURN_IF_ERROR(r.String(e, "role", IndexedField("end_sites", i, "role"), &site.role));
-    SFSAT_RETURN_IF_ERROR(r.Int(e, "part", IndexedField("end_sites", i, "part"), &site.part_id));
-    SFSAT_RETURN_IF_ERROR(r.Vec3(e, "position_m", IndexedField("end_sites", i, "position_m"),
-                                 &site.position_in_reference_m));
-    result->end_sites.push_back(site);
-  }
-  SFSAT_RETURN_IF_ERROR(
-      r.Vec3(j, "torso_pivot_m", "torso_pivot_m", &result->torso_pivot_in_reference_m));
-  {
-    const Status valid = StructureOf(*result).Validate();
-    if (!valid.ok()) return Status::Error(path + ": " + valid.message());
-  }
-  for (size_t i = 0; i < result->joints.size(); ++i) {
-    const ModelPart& child = result->parts[result->FindPart(result->joints[i].child_part_id)];
-    if (parent_parts[i] != child.parent_id) {
-      return r.Error(IndexedField("joints", i, "parent_part"),
-                     std::to_string(child.parent_id) + " (the parent of part " +
-                         std::to_string(child.id) + " in 'parts'), got " +
-                         std::to_string(parent_parts[i]));
-    }
-  }
-  const json* layout = nullptr;
-  SFSAT_RETURN_IF_ERROR(r.Array(j, "dof_layout", "dof_layout", &layout));
-  const std::vector<DofBlock> expected = StructureOf(*result).DofLayout();
-  if (layout->size() != expected.size()) {
-    return r.Error("dof_layout", std::to_string(expected.size()) +
-                                     " blocks (root + one per joint), got " +
-                                     std::to_string(layout->size()));
-  }
-  for (size_t i = 0; i < expected.size(); ++i) {
-    DofBlock block;
-    SFSAT_RETURN_IF_ERROR(
-        r.String((*layout)[i], "name", IndexedField("dof_layout", i, "name"), &block.name));
-    SFSAT_RETURN_IF_ERROR(
-        r.Int((*layout)[i], "offset", IndexedField("dof_layout", i, "offset"), &block.offset));
-    SFSAT_RETURN_IF_ERROR(
-        r.Int((*layout)[i], "size", IndexedField("dof_layout", i, "size"), &block.size));
-    if (block.name != expected[i].name || block.offset != expected[i].offset ||
-        block.size != expected[i].size) {
-      return r.Error(
-          IndexedField("dof_layout", i, ""),
-          "{name: \"" + expected[i].name + "\", offset: " + std::to_string(expected[i].offset) +
-              ", size: " + std::to_string(expected[i].size) + "} (derived from the joints)");
-    }
-    result->dof_layout.push_back(block);
-  }
+  ModelStructureJsonOptions options;
+  options.joint_parent_part = true;
+  ArticulatedModel structure;
+  SFSAT_RETURN_IF_ERROR(ParseModelStructureJson(r, j, options, &structure));
+  result->parts = structure.parts;
+  result->joints = structure.joints;
+  result->end_sites = structure.end_sites;
+  result->torso_pivot_in_reference_m = structure.torso_pivot_in_reference_m;
+  result->dof_layout = structure.DofLayout();
   const json* provenance = nullptr;
   SFSAT_RETURN_IF_ERROR(r.Object(j, "model_provenance", "model_provenance", &provenance));
   result->model_provenance = *provenance;

@@ -294,7 +294,7 @@ TEST_F(TrackResultHostileTest, BadTrackJsonFields) {
   j["joints"][3]["parent_part"] = 4;
   j["joints"][1]["hinge_axis"] = {2, 0, 0};
   WriteJson(j);
-  EXPECT_NE(Error().find("track.json: joints[1].hinge_axis: expected a unit vector"),
+  EXPECT_NE(Error().find("track.json: field 'joints[1].hinge_axis': expected a unit vector"),
             std::string::npos)
       << Error();
   j["joints"][1]["hinge_axis"] = {1, 0, 0};
