@@ -1,17 +1,19 @@
-// SFS stages on one 8-camera 640x480 frame (issue 3 §6). Until a rendered
-// avatar frame is wired in, the subject is an analytic "person" of 15
-// ellipsoids (torso, pelvis, head, limbs, feet; 1.75 m tall) with a procedural
-// texture, drawn exactly by casting each pixel-centre ray. Rig: core's default
-// ring (8 cameras, radius 3.5 m, height 1.4 m, 50 deg horizontal FOV).
+// SFS stages on one rendered 8-camera 640x480 frame of the default avatar
+// (issue 3 §6): the procedural avatar in its rest pose, rendered by the
+// renderer library (OSMesa, 4x MSAA color, as `sfsat render` does) on core's
+// default ring (8 cameras, radius 3.5 m, height 1.4 m, 50 deg horizontal FOV).
 //
 // Targets (2 cores): hull at 5 mm <= 10 ms; bounding edges + CSPs <= 30 ms.
+// Counters give the voxel, edge and CSP counts the times were measured at.
 #include <benchmark/benchmark.h>
 
-#include <cmath>
-#include <limits>
+#include <cstdio>
+#include <cstdlib>
 #include <opencv2/core.hpp>
 
 #include "core/camera/rig.h"
+#include "renderer/avatar/procedural_avatar.h"
+#include "renderer/render/frame_renderer.h"
 #include "tracker/sfs/bounding_edges.h"
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/sfs/colored_surface_points.h"
@@ -19,40 +21,6 @@
 
 namespace sfsat {
 namespace {
-
-struct Ellipsoid {
-  Eigen::Vector3d centre, radii;
-};
-
-std::vector<Ellipsoid> Person() {
-  std::vector<Ellipsoid> e = {
-      {{0, 0, 1.25}, {0.17, 0.11, 0.27}},     // torso
-      {{0, 0, 0.95}, {0.16, 0.10, 0.12}},     // pelvis
-      {{0, 0.01, 1.64}, {0.09, 0.10, 0.12}},  // head
-      {{0, 0, 1.52}, {0.05, 0.05, 0.06}},     // neck
-  };
-  for (double s : {-1.0, 1.0}) {
-    e.push_back({{s * 0.09, 0, 0.68}, {0.075, 0.075, 0.22}});   // thigh
-    e.push_back({{s * 0.09, 0, 0.26}, {0.055, 0.055, 0.22}});   // shank
-    e.push_back({{s * 0.09, 0.05, 0.03}, {0.05, 0.11, 0.03}});  // foot
-    e.push_back({{s * 0.23, 0, 1.30}, {0.05, 0.05, 0.16}});     // upper arm
-    e.push_back({{s * 0.25, 0.03, 1.00}, {0.04, 0.04, 0.15}});  // forearm
-  }
-  return e;
-}
-
-double Hit(const std::vector<Ellipsoid>& es, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Ellipsoid& e : es) {
-    const Eigen::Vector3d oc = (o - e.centre).cwiseQuotient(e.radii), dd = d.cwiseQuotient(e.radii);
-    const double a = dd.squaredNorm(), b = oc.dot(dd), c = oc.squaredNorm() - 1;
-    const double disc = b * b - a * c;
-    if (disc < 0) continue;
-    const double t = (-b - std::sqrt(disc)) / a;
-    if (t > 0) best = std::min(best, t);
-  }
-  return best;
-}
 
 struct BenchFrame {
   CameraRig rig;
@@ -62,42 +30,43 @@ struct BenchFrame {
   BoundingEdgeResult edges;
 };
 
+// The run-time settings of `sfsat hull` (boundary step 2).
+BoundingEdgeOptions EdgeOptions(const VisualHull& hull) {
+  BoundingEdgeOptions o;
+  o.boundary_step_px = 2;
+  o.bounding_box = hull.bounding_box;
+  return o;
+}
+
+template <typename T>
+T OrDie(StatusOr<T> value, const char* what) {
+  if (!value.ok()) {
+    std::fprintf(stderr, "sfs_benchmark: %s: %s\n", what, value.message().c_str());
+    std::exit(1);
+  }
+  return std::move(*value);
+}
+
 const BenchFrame& Frame() {
   static const BenchFrame* frame = [] {
     auto* f = new BenchFrame;
     f->rig = MakeRingRig(RingRigOptions());
-    const auto person = Person();
+    const Avatar avatar = OrDie(MakeProceduralAvatar(ProceduralAvatarParams()), "avatar");
+    RenderOptions options;  // 640x480, 4x MSAA color
+    auto renderer = OrDie(FrameRenderer::Create(options), "renderer");
+    const Status set = renderer->SetMesh(avatar.mesh, avatar.VertexParts());
+    if (!set.ok()) OrDie(StatusOr<int>(set), "mesh");
     for (const Camera& cam : f->rig.cameras) {
-      const auto& k = cam.intrinsics;
-      cv::Mat mask(k.height, k.width, CV_8UC1, cv::Scalar(0));
-      cv::Mat image(k.height, k.width, CV_8UC3, cv::Scalar(20, 20, 20));
-      const Eigen::Vector3d o = cam.CenterInWorld();
-      const Eigen::Matrix3d world_from_cam = cam.cam_from_world.RotationMatrix().transpose();
-      for (int r = 0; r < k.height; ++r) {
-        for (int c = 0; c < k.width; ++c) {
-          const Eigen::Vector3d d =
-              (world_from_cam * Eigen::Vector3d((c - k.cx) / k.fx, (r - k.cy) / k.fy, 1))
-                  .normalized();
-          const double t = Hit(person, o, d);
-          if (!std::isfinite(t)) continue;
-          const Eigen::Vector3d p = o + t * d;
-          const double w = 2 * M_PI / 0.08;
-          mask.at<uint8_t>(r, c) = 255;
-          image.at<cv::Vec3b>(r, c) = cv::Vec3b(
-              cv::saturate_cast<uint8_t>(128 + 100 * std::sin(w * p.x()) * std::cos(w * p.z())),
-              cv::saturate_cast<uint8_t>(128 + 100 * std::sin(w * (p.y() + 0.5 * p.z()))),
-              cv::saturate_cast<uint8_t>(128 + 100 * std::cos(w * (p.x() - p.y()))));
-        }
-      }
-      f->masks.push_back(mask);
-      f->images.push_back(image);
+      RenderedView view;
+      const Status s = renderer->Render(cam, avatar.mesh.positions, avatar.mesh.normals, &view);
+      if (!s.ok()) OrDie(StatusOr<int>(s), "render");
+      f->images.push_back(view.color_bgr.clone());
+      f->masks.push_back(view.mask.clone());
     }
-    f->observation = *PrepareFrame(f->rig, f->images, f->masks, PrepareOptions());
-    f->hull = *CarveVisualHull(f->observation, VisualHullOptions());
-    BoundingEdgeOptions edge_options;
-    edge_options.boundary_step_px = 2;
-    edge_options.bounding_box = f->hull.bounding_box;
-    f->edges = *ComputeBoundingEdges(SilhouetteViews(f->observation), edge_options);
+    f->observation = OrDie(PrepareFrame(f->rig, f->images, f->masks, PrepareOptions()), "prepare");
+    f->hull = OrDie(CarveVisualHull(f->observation, VisualHullOptions()), "hull");
+    f->edges =
+        OrDie(ComputeBoundingEdges(SilhouetteViews(f->observation), EdgeOptions(f->hull)), "edges");
     return f;
   }();
   return *frame;
@@ -117,6 +86,7 @@ void BM_CarveHull(benchmark::State& state) {
   VisualHullOptions options;
   options.voxel_size_m = state.range(0) * 1e-3;
   options.coarse_to_fine = state.range(1) != 0;
+  if (state.range(2) != 0) options.carving = CarvingMode::kConservative;
   int64_t occupied = 0, surface = 0, voxels = 0;
   for (auto _ : state) {
     auto hull = CarveVisualHull(f.observation, options);
@@ -129,17 +99,18 @@ void BM_CarveHull(benchmark::State& state) {
   state.counters["grid_voxels"] = voxels;
 }
 BENCHMARK(BM_CarveHull)
-    ->Args({5, 1})
-    ->Args({10, 1})
-    ->Args({5, 0})
+    ->ArgNames({"voxel_mm", "coarse_to_fine", "conservative"})
+    ->Args({5, 1, 0})
+    ->Args({10, 1, 0})
+    ->Args({5, 1, 1})
+    ->Args({5, 0, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 void BM_BoundingEdges(benchmark::State& state) {
   const BenchFrame& f = Frame();
-  BoundingEdgeOptions options;
+  BoundingEdgeOptions options = EdgeOptions(f.hull);
   options.boundary_step_px = static_cast<int>(state.range(0));
-  options.bounding_box = f.hull.bounding_box;
   const auto views = SilhouetteViews(f.observation);
   int edges = 0, rays = 0;
   for (auto _ : state) {
@@ -165,6 +136,24 @@ void BM_Csps(benchmark::State& state) {
   state.counters["csps"] = csps;
 }
 BENCHMARK(BM_Csps)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Bounding edges + CSPs together, as the issue's 30 ms target counts them.
+void BM_EdgesAndCsps(benchmark::State& state) {
+  const BenchFrame& f = Frame();
+  const auto views = SilhouetteViews(f.observation);
+  CspOptions csp_options;
+  csp_options.visibility_spacing_m = state.range(0) * 1e-3;
+  int edges = 0, csps = 0;
+  for (auto _ : state) {
+    auto e = ComputeBoundingEdges(views, EdgeOptions(f.hull));
+    auto c = ExtractColoredSurfacePoints(f.observation, f.hull, *e, csp_options);
+    edges = e->num_edges;
+    csps = c->num_csps;
+  }
+  state.counters["edges"] = edges;
+  state.counters["csps"] = csps;
+}
+BENCHMARK(BM_EdgesAndCsps)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace sfsat

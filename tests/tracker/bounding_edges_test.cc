@@ -11,17 +11,9 @@ namespace {
 
 using testing::Render;
 using testing::Scene;
+using testing::SceneByIndex;
 using testing::TestRing;
-
-std::vector<SilhouetteView> ViewsOf(const testing::RenderedFrame& f) {
-  std::vector<SilhouetteView> views;
-  for (int i = 0; i < f.rig.size(); ++i) views.push_back({f.rig.cameras[i], f.masks[i]});
-  return views;
-}
-
-Scene SceneByIndex(int i) {
-  return i == 0 ? testing::OneSphere() : i == 1 ? testing::TwoSpheres() : testing::OneBox();
-}
+using testing::ViewsOf;
 
 class EdgeSceneTest : public ::testing::TestWithParam<int> {};
 
@@ -63,17 +55,48 @@ TEST_P(EdgeSceneTest, EveryBoundingEdgeMeetsTheObject) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, EdgeSceneTest, ::testing::Values(0, 1, 2));
 
+// Ray parameters where o + t d lies in the box (slab test); false if it misses.
+bool RayBoxRange(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                 double* t0, double* t1) {
+  *t0 = 0;
+  *t1 = 1e300;
+  for (int a = 0; a < 3; ++a) {
+    double ta = (box.min()[a] - o[a]) / d[a], tb = (box.max()[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    *t0 = std::max(*t0, ta);
+    *t1 = std::min(*t1, tb);
+  }
+  return *t1 > *t0;
+}
+
+// Exact clipping against two oracles, under both outside-image policies: the
+// sampling method (total edge length) and, along each ray, the point-wise
+// inside test (a point inside every other view lies in a clipped interval and
+// vice versa). Under kUnconstrained the objects are moved so that they leave
+// some images across one side only: rays then cross free and blocked zones
+// outside those images.
 TEST(BoundingEdgesTest, ClippingEqualsSampling) {
   for (int scene_index = 0; scene_index < 3; ++scene_index) {
-    for (auto policy : {OutsideImagePolicy::kEmpty}) {
+    for (auto policy : {OutsideImagePolicy::kEmpty, OutsideImagePolicy::kUnconstrained}) {
       Scene scene = SceneByIndex(scene_index);
-      if (policy == OutsideImagePolicy::kUnconstrained)
-        scene.spheres.empty() ? scene.boxes[0].centre.x() += 0.5
-                              : scene.spheres[0].centre.x() += 0.4;
+      if (policy == OutsideImagePolicy::kUnconstrained) {
+        for (auto& s : scene.spheres) s.centre.x() += 0.45;
+        for (auto& b : scene.boxes) b.centre.x() += 0.45;
+      }
       const auto frame = Render(scene, TestRing());
       const auto views = ViewsOf(frame);
+      std::vector<int> sides;
+      int views_cut = 0;
+      for (const auto& v : views) {
+        sides.push_back(SilhouetteBorderSides(v.mask));
+        views_cut += sides.back() != 0;
+      }
+      if (policy == OutsideImagePolicy::kUnconstrained) {
+        ASSERT_GE(views_cut, 2) << "scene " << scene_index << " should leave some images";
+        ASSERT_LT(views_cut, 8);
+      }
       BoundingEdgeOptions clip;
-      clip.boundary_step_px = 7;
+      clip.boundary_step_px = 11;
       clip.outside_image = policy;
       BoundingEdgeOptions sample = clip;
       sample.method = BoundingEdgeMethod::kSampling;
@@ -83,20 +106,26 @@ TEST(BoundingEdgesTest, ClippingEqualsSampling) {
       ASSERT_TRUE(a.ok() && b.ok()) << a.message() << b.message();
       ASSERT_GT(a->num_edges, 20);
       EXPECT_EQ(a->num_rays, b->num_rays);
-      EXPECT_NEAR(a->total_edge_length_m, b->total_edge_length_m, 0.01 * a->total_edge_length_m);
-      // Point-wise oracle: along each clipped ray, a point is inside every
-      // other view exactly when it lies in a clipped interval.
+      EXPECT_NEAR(a->total_edge_length_m, b->total_edge_length_m, 0.01 * a->total_edge_length_m)
+          << "scene " << scene_index << " policy " << int(policy);
       std::map<int, RayIntervals> by_ray;
       std::map<int, const BoundingEdge*> ray_edge;
       for (const auto& e : a->edges) {
         by_ray[e.ray].emplace_back(e.start_m, e.end_m);
         ray_edge[e.ray] = &e;
       }
+      std::vector<ViewProjector> projectors;
+      for (const auto& v : views) projectors.emplace_back(v.camera);
       int checked = 0, mismatches = 0;
       for (const auto& [ray, intervals] : by_ray) {
         const BoundingEdge& e = *ray_edge[ray];
-        const double lo = intervals.front().first - 0.05, hi = intervals.back().second + 0.05;
-        for (double t = lo; t <= hi; t += 0.0003) {
+        double box_t0, box_t1;
+        ASSERT_TRUE(RayBoxRange(*a->bounding_box, e.ray_origin_in_world, e.ray_direction_in_world,
+                                &box_t0, &box_t1));
+        // The rays are clipped to the search box: compare inside it only.
+        const double lo = std::max(box_t0, intervals.front().first - 0.05);
+        const double hi = std::min(box_t1, intervals.back().second + 0.05);
+        for (double t = lo; t <= hi; t += 0.0004) {
           bool in_interval = false, near_end = false;
           for (const auto& [s, f] : intervals) {
             in_interval |= t >= s && t <= f;
@@ -106,7 +135,7 @@ TEST(BoundingEdgesTest, ClippingEqualsSampling) {
           bool inside = true;
           for (size_t v = 0; v < views.size() && inside; ++v) {
             if (static_cast<int>(v) == e.camera) continue;
-            inside = InsideView(views[v], ViewProjector(views[v].camera), e.PointAt(t), policy);
+            inside = InsideView(views[v], projectors[v], e.PointAt(t), policy, sides[v]);
           }
           ++checked;
           if (inside != in_interval && mismatches++ == 0) {
@@ -118,7 +147,7 @@ TEST(BoundingEdgesTest, ClippingEqualsSampling) {
         }
       }
       EXPECT_GT(checked, 1000);
-      EXPECT_EQ(mismatches, 0) << "scene " << scene_index;
+      EXPECT_EQ(mismatches, 0) << "scene " << scene_index << " policy " << int(policy);
     }
   }
 }

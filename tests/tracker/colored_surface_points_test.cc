@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "tests/tracker/sfs_test_scene.h"
 #include "tracker/sfs/hull_visibility.h"
@@ -48,7 +49,7 @@ TEST(ColoredSurfacePointsTest, CspsOnATexturedSphereLieWithinOneVoxel) {
   EXPECT_EQ(csps->num_csps + csps->num_rejected_too_few_views + csps->num_rejected_high_variance +
                 csps->num_rejected_not_distinctive,
             csps->num_edges);
-  int within = 0;
+  int within = 0, bad_color = 0;
   double worst = 0;
   for (const auto& c : csps->points) {
     const double d = std::abs(scene.Sdf(c.position_in_world));
@@ -56,26 +57,47 @@ TEST(ColoredSurfacePointsTest, CspsOnATexturedSphereLieWithinOneVoxel) {
     worst = std::max(worst, d);
     EXPECT_GE(c.num_views, 2);
     EXPECT_LE(c.color_variance, CspOptions().max_color_variance);
-    // Not asserted yet: the CSP color against the texture at its position. On
-    // this 320x240 scene ~130 CSPs differ by more than 0.25 (RGB norm), which
-    // points at colors read near the other views' silhouette boundaries.
+    const auto& sphere = scene.spheres[0];
+    const Eigen::Vector3d on_surface =
+        sphere.centre + sphere.radius * (c.position_in_world - sphere.centre).normalized();
+    bad_color += (c.color_rgb - testing::Scene::Texture(on_surface)).norm() > 0.25f;
   }
+  // Colors read near the other views' silhouette boundaries used to put ~130
+  // CSPs more than 0.25 (RGB norm) off the texture at their position; 48 of
+  // 1408 remain (measured), mostly where the texture changes fast and the
+  // position error along the edge (within a voxel) shifts the true color.
+  std::printf("textured sphere: %d CSPs, %d with a color error above 0.25\n", csps->num_csps,
+              bad_color);
+  EXPECT_LT(bad_color, 0.05 * csps->num_csps);
   EXPECT_GE(within, 0.97 * csps->num_csps) << "worst " << worst;
   EXPECT_LT(worst, 3 * voxel);
 }
 
-// DISABLED: measured 104 of 1135 edges rejected as not distinctive (the test
-// wants more than half): smoothing mixes the background into boundary colors,
-// which gives a flat sphere a spurious variance minimum. Needs a fix in the
-// scoring (e.g. ignore colors read within a pixel of a silhouette boundary).
-TEST(ColoredSurfacePointsTest, DISABLED_UniformColorGivesNoDistinctiveCsp) {
+// Flat color: no sample's colors agree better than the others', so most edges
+// are rejected as not distinctive (measured: 577 of 1135; 470 more have too
+// few views, 88 become CSPs). Colors read within
+// min_boundary_distance_px of a silhouette boundary used to give the flat
+// sphere a spurious minimum (104 of 1135 edges rejected with the old scoring);
+// the test also checks that turning the boundary exclusion off brings the
+// spurious CSPs back, so it can fail.
+TEST(ColoredSurfacePointsTest, UniformColorGivesNoDistinctiveCsp) {
   auto f = Render(testing::OneSphere(), TestRing());
   for (auto& img : f.images) img.setTo(cv::Scalar(60, 120, 200), f.masks[&img - &f.images[0]]);
   Pipeline p = RunPipeline(f, 0.008);
-  auto csps = ExtractColoredSurfacePoints(p.frame, p.hull, p.edges, CspOptions());
+  CspOptions options;
+  auto csps = ExtractColoredSurfacePoints(p.frame, p.hull, p.edges, options);
   ASSERT_TRUE(csps.ok());
-  // Flat color: every long enough edge is rejected as not distinctive.
+  std::printf("flat sphere: %d edges, %d CSPs, %d not distinctive, %d too few views\n",
+              csps->num_edges, csps->num_csps, csps->num_rejected_not_distinctive,
+              csps->num_rejected_too_few_views);
   EXPECT_GT(csps->num_rejected_not_distinctive, 0.5 * csps->num_edges);
+  CspOptions near_boundary;
+  near_boundary.min_boundary_distance_px = 0;
+  near_boundary.min_variance_contrast = 0;
+  auto spurious = ExtractColoredSurfacePoints(p.frame, p.hull, p.edges, near_boundary);
+  ASSERT_TRUE(spurious.ok());
+  std::printf("flat sphere without the boundary exclusion: %d CSPs\n", spurious->num_csps);
+  EXPECT_GT(spurious->num_csps, 5 * std::max(1, csps->num_csps));
 }
 
 TEST(ColoredSurfacePointsTest, VisibilityMarchSeesTheNearSideOnly) {
@@ -104,7 +126,9 @@ TEST(ColoredSurfacePointsTest, VisibilityMarchSeesTheNearSideOnly) {
       sampled = p.hull.grid.OccupiedAt(a + (b - a) * (s / 4000.0));
     const bool dda = SegmentHitsOccupiedVoxel(p.hull.grid, a, b);
     // Sampling can only miss corner grazes; it never finds more than the DDA.
-    if (sampled) EXPECT_TRUE(dda) << i;
+    if (sampled) {
+      EXPECT_TRUE(dda) << i;
+    }
   }
 }
 

@@ -1,90 +1,195 @@
 // The visual hull of the real Middlebury dinoSparseRing views (ALGORITHMS.md §1,
-// issue 3 §4): silhouettes by the data set's recipe, hull at 1 mm.
+// issue 3 §4): the 15 views of dinoSR_good_silhouette_images.txt, silhouettes by
+// the data set's recipe (MiddleburySilhouette; threshold 0.15, see below), the
+// K [R t] calibration of dinoSR_par.txt, OutsideImagePolicy::kUnconstrained
+// (the dino leaves three images across one side), centre carving at 0.3 mm.
+//
+// Measured choices (tests/tracker/middlebury_dino_test.cc history, issue 3):
+//  - Reprojection is the voxel solid rendered at pixel centres: a pixel is
+//    drawn when its viewing ray crosses an occupied voxel (3D DDA). A voxel hull
+//    leaks up to half a voxel footprint past the silhouette outline, so the
+//    "outside" share is set by the voxel size: 1 mm (5 px here) puts 1.3-5.3 %
+//    of the drawn pixels outside, 0.5 mm 0.7-2.9 %, 0.3 mm 0.5-1.8 %.
+//    Conservative carving is fatter (0.3 mm: up to 4.1 % outside).
+//  - Threshold 0.15 instead of the README's 0.19: at 0.19 the other views
+//    carve 1.1 % of the silhouette pixels of views dinoSR0010-0012 (by 1-3 px:
+//    dark shadowed rims thresholded away in some views), coverage 0.987-0.989;
+//    at 0.15 the lowest coverage is 0.991. The README asks for conservative
+//    thresholds because of the shadows; at 0.10 the dark backdrop leaks into
+//    dinoSR0014-0016 (coverage drops to 0.945).
+//  - The pixel convention of the file's K is OpenCV's (centres at integers):
+//    shifting the principal point by +/-0.5 px changes the coverage by < 0.4 %.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <thread>
 
 #include "core/camera/middlebury_io.h"
+#include "tracker/sfs/hull_visibility.h"
 #include "tracker/sfs/middlebury_silhouette.h"
 #include "tracker/sfs/visual_hull.h"
 
 namespace sfsat {
 namespace {
 
-// DISABLED (fails, measured at 1 mm voxels with the 15 good views): the hull
-// extends past the published box by 9.5 mm (x max), 6.6 mm (y min), 10.3 mm
-// (y max) and 13.9 mm (z min), more than the 5 mm allowed; it fills the box on
-// every side. The cube-splat reprojection covers >= 99 % of the silhouette
-// pixels but puts 2.1-6.5 % of the drawn pixels outside them (allowed: 2 %),
-// partly the half-voxel leak of the splats. To investigate: silhouette recipe,
-// view selection, a finer voxel or splat.
-TEST(MiddleburyDinoTest, DISABLED_HullFillsThePublishedBoxAndReprojectsOntoTheSilhouettes) {
-  const std::string dir = std::string(SFSAT_SHARED_DATA_DIR) + "/multiview/dinoSparseRing";
-  if (!std::filesystem::exists(dir + "/dinoSR_par.txt")) {
-    GTEST_SKIP() << "shared data absent: " << dir << " (Middlebury dinoSparseRing)";
-  }
-  auto calib = ReadMiddleburyCalibration(dir + "/dinoSR_par.txt", 640, 480);
-  ASSERT_TRUE(calib.ok()) << calib.message();
-  std::ifstream good_list(dir + "/dinoSR_good_silhouette_images.txt");
-  std::vector<std::string> good;
-  for (std::string name; good_list >> name;) good.push_back(name);
-  ASSERT_GE(good.size(), 10u);
+// The published tight bounding box of the dino (README.txt), metres.
+const Eigen::Vector3d kBoxMin(-0.061897, -0.018874, -0.057845);
+const Eigen::Vector3d kBoxMax(0.010897, 0.068227, 0.015495);
+
+struct DinoHull {
   std::vector<SilhouetteView> views;
-  for (size_t i = 0; i < calib->image_names.size(); ++i) {
-    if (std::find(good.begin(), good.end(), calib->image_names[i]) == good.end()) continue;
-    const cv::Mat bgr = cv::imread(dir + "/" + calib->image_names[i], cv::IMREAD_COLOR);
-    ASSERT_FALSE(bgr.empty()) << calib->image_names[i];
-    ASSERT_EQ(bgr.cols, 640);
-    views.push_back({calib->rig.cameras[i], MiddleburySilhouette(bgr)});
+  VisualHull hull;
+  Eigen::AlignedBox3d extent;  // of the occupied voxel centres
+};
+
+// Empty (with a skip message) when the shared data is absent.
+std::string DinoDir() {
+  const std::string dir = std::string(SFSAT_SHARED_DATA_DIR) + "/multiview/dinoSparseRing";
+  return std::filesystem::exists(dir + "/dinoSR_par.txt") ? dir : std::string();
+}
+
+const DinoHull& Dino() {
+  static const DinoHull* dino = [] {
+    auto* d = new DinoHull;
+    const std::string dir = DinoDir();
+    auto calib = ReadMiddleburyCalibration(dir + "/dinoSR_par.txt", 640, 480);
+    EXPECT_TRUE(calib.ok()) << calib.message();
+    if (!calib.ok()) return d;
+    std::ifstream good_list(dir + "/dinoSR_good_silhouette_images.txt");
+    std::vector<std::string> good;
+    for (std::string name; good_list >> name;) good.push_back(name);
+    EXPECT_EQ(good.size(), 15u);
+    MiddleburySilhouetteOptions silhouette;
+    silhouette.threshold = 0.15;
+    for (size_t i = 0; i < calib->image_names.size(); ++i) {
+      if (std::find(good.begin(), good.end(), calib->image_names[i]) == good.end()) continue;
+      const cv::Mat bgr = cv::imread(dir + "/" + calib->image_names[i], cv::IMREAD_COLOR);
+      EXPECT_EQ(bgr.cols, 640) << calib->image_names[i];
+      if (bgr.cols != 640 || bgr.rows != 480) return d;
+      d->views.push_back({calib->rig.cameras[i], MiddleburySilhouette(bgr, silhouette)});
+    }
+    VisualHullOptions options;
+    options.voxel_size_m = 0.0003;
+    options.outside_image = OutsideImagePolicy::kUnconstrained;
+    options.compute_surface = false;
+    auto hull = CarveVisualHull(d->views, options);
+    EXPECT_TRUE(hull.ok()) << hull.message();
+    if (!hull.ok()) return d;
+    d->hull = std::move(*hull);
+    const VoxelGrid& g = d->hull.grid;
+    for (int z = 0; z < g.dims.z(); ++z)
+      for (int y = 0; y < g.dims.y(); ++y)
+        for (int x = 0; x < g.dims.x(); ++x)
+          if (g.occupancy[g.Index(x, y, z)]) d->extent.extend(g.Center(x, y, z));
+    return d;
+  }();
+  return *dino;
+}
+
+#define SKIP_WITHOUT_DINO()                                                            \
+  if (DinoDir().empty()) {                                                             \
+    GTEST_SKIP() << "shared data absent: " << SFSAT_SHARED_DATA_DIR                    \
+                 << "/multiview/dinoSparseRing (Middlebury dinoSparseRing) not found"; \
   }
-  VisualHullOptions options;
-  options.voxel_size_m = 0.001;
-  // The dino leaves the field of view in some images.
-  options.outside_image = OutsideImagePolicy::kUnconstrained;
-  auto hull = CarveVisualHull(views, options);
-  ASSERT_TRUE(hull.ok()) << hull.message();
-  ASSERT_GT(hull->num_occupied_voxels, 1000);
-  Eigen::AlignedBox3d extent;
-  for (const auto& v : hull->surface_voxels) extent.extend(hull->grid.Center(v));
-  const Eigen::Vector3d box_min(-0.061897, -0.018874, -0.057845);
-  const Eigen::Vector3d box_max(0.010897, 0.068227, 0.015495);
+
+// The hull fills the published box on every side and lies inside it on every
+// side but the bottom (y min; see the disabled test below).
+TEST(MiddleburyDinoTest, HullFillsThePublishedBoxAndLiesInsideItAboveTheBottom) {
+  SKIP_WITHOUT_DINO();
+  const DinoHull& d = Dino();
+  ASSERT_EQ(d.views.size(), 15u);
+  ASSERT_GT(d.hull.num_occupied_voxels, 1000000);
   const double tol = 0.005;
   for (int a = 0; a < 3; ++a) {
-    EXPECT_GE(extent.min()[a], box_min[a] - tol) << "axis " << a;  // inside the box
-    EXPECT_LE(extent.max()[a], box_max[a] + tol) << "axis " << a;
-    EXPECT_LE(extent.min()[a], box_min[a] + tol) << "axis " << a;  // fills it
-    EXPECT_GE(extent.max()[a], box_max[a] - tol) << "axis " << a;
-  }
-  // Reprojection: splat each surface voxel as the hull of its projected cube,
-  // shrunk to the voxel centre's neighbourhood of half a voxel.
-  for (const SilhouetteView& view : views) {
-    cv::Mat drawn(view.mask.size(), CV_8UC1, cv::Scalar(0));
-    const double h = 0.5 * hull->grid.voxel_size_m;
-    for (const auto& v : hull->surface_voxels) {
-      const Eigen::Vector3d c = hull->grid.Center(v);
-      std::vector<cv::Point> corners;
-      for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d p =
-            c + Eigen::Vector3d(k & 1 ? h : -h, k & 2 ? h : -h, k & 4 ? h : -h);
-        auto uv = view.camera.Project(p);
-        if (uv) corners.emplace_back(PixelIndex(uv->x()), PixelIndex(uv->y()));
-      }
-      if (corners.size() < 8) continue;
-      std::vector<cv::Point> convex;
-      cv::convexHull(corners, convex);
-      cv::fillConvexPoly(drawn, convex, cv::Scalar(255));
+    std::printf("axis %d: hull [%.1f, %.1f] mm, box [%.1f, %.1f] mm\n", a, 1000 * d.extent.min()[a],
+                1000 * d.extent.max()[a], 1000 * kBoxMin[a], 1000 * kBoxMax[a]);
+    if (a != 1) {  // inside (y min: the disabled test below)
+      EXPECT_GE(d.extent.min()[a], kBoxMin[a] - tol) << "axis " << a;
     }
-    const int silhouette = cv::countNonZero(view.mask);
-    cv::Mat covered, outside;
-    cv::bitwise_and(drawn, view.mask, covered);
-    cv::bitwise_and(drawn, ~view.mask, outside);
-    const double coverage = double(cv::countNonZero(covered)) / silhouette;
-    const double outside_fraction = double(cv::countNonZero(outside)) / cv::countNonZero(drawn);
-    EXPECT_GE(coverage, 0.99) << view.camera.name;
-    EXPECT_LE(outside_fraction, 0.02) << view.camera.name;
+    EXPECT_LE(d.extent.max()[a], kBoxMax[a] + tol) << "axis " << a;
+    EXPECT_LE(d.extent.min()[a], kBoxMin[a] + tol) << "axis " << a;  // fills
+    EXPECT_GE(d.extent.max()[a], kBoxMax[a] - tol) << "axis " << a;
+  }
+}
+
+// DISABLED (fails by 2.5 mm; the issue's 5 mm is not loosened here): the
+// hull's bottom reaches 7.5 mm below the box (y min), measured the same at
+// 1 mm and 0.3 mm voxels, with 15 or 16 views, thresholds 0.10-0.19, centre or
+// conservative carving. The cause is the capture geometry, not the carving:
+// every camera of the ring is ~15 deg above the dino (centres at y = 0.16-0.23 m
+// over an object spanning y = -0.019 .. 0.068 m), so the bottom is bounded
+// only by rays grazing it from above; opposite grazing rays meet in a keel
+// below the object, (half-width) * tan(15 deg) deep: 7.5 mm for a 28 mm
+// half-width. Every voxel of the keel projects inside all 15 silhouettes.
+TEST(MiddleburyDinoTest, DISABLED_HullBottomLiesWithinFiveMillimetresOfThePublishedBox) {
+  SKIP_WITHOUT_DINO();
+  const DinoHull& d = Dino();
+  EXPECT_GE(d.extent.min().y(), kBoxMin.y() - 0.005);
+}
+
+TEST(MiddleburyDinoTest, HullReprojectsOntoTheSilhouettes) {
+  SKIP_WITHOUT_DINO();
+  const DinoHull& d = Dino();
+  ASSERT_EQ(d.views.size(), 15u);
+  const int n = static_cast<int>(d.views.size());
+  std::vector<double> coverage(n), outside_fraction(n);
+  // Render the voxel solid at pixel centres, views split over two threads.
+  auto render = [&](int first) {
+    for (int i = first; i < n; i += 2) {
+      const SilhouetteView& view = d.views[i];
+      const Camera& cam = view.camera;
+      const Eigen::Vector3d o = cam.CenterInWorld();
+      // Only pixels whose rays can meet the grid: the projected grid box.
+      const VoxelGrid& g = d.hull.grid;
+      const Eigen::Vector3d lo = g.Center(0, 0, 0), hi = g.Center(g.dims - Eigen::Vector3i::Ones());
+      double u_min = 1e300, u_max = -1e300, v_min = 1e300, v_max = -1e300;
+      for (int c = 0; c < 8; ++c) {
+        auto uv = cam.Project(Eigen::Vector3d(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
+                                              c & 4 ? hi.z() : lo.z()));
+        ASSERT_TRUE(uv.has_value());
+        u_min = std::min(u_min, uv->x());
+        u_max = std::max(u_max, uv->x());
+        v_min = std::min(v_min, uv->y());
+        v_max = std::max(v_max, uv->y());
+      }
+      const int c0 = std::clamp(int(u_min) - 2, 0, view.mask.cols);
+      const int c1 = std::clamp(int(u_max) + 3, 0, view.mask.cols);
+      const int r0 = std::clamp(int(v_min) - 2, 0, view.mask.rows);
+      const int r1 = std::clamp(int(v_max) + 3, 0, view.mask.rows);
+      // Every other row and column (a quarter of the pixels, ~30k silhouette
+      // pixels per view): the fractions are estimated on that regular sample,
+      // which keeps the test at a few seconds.
+      int silhouette = 0, covered = 0, drawn = 0, outside = 0;
+      for (int r = r0 + (r0 & 1); r < r1; r += 2) {
+        for (int c = c0 + (c0 & 1); c < c1; c += 2) {
+          const Eigen::Vector3d dir = cam.PixelRayInWorld(Eigen::Vector2d(c, r));
+          const bool hit = SegmentHitsOccupiedVoxel(g, o, o + 2.0 * dir);
+          const bool in = view.mask.at<uint8_t>(r, c) != 0;
+          drawn += hit;
+          covered += hit && in;
+          outside += hit && !in;
+        }
+      }
+      for (int r = 0; r < view.mask.rows; r += 2) {
+        for (int c = 0; c < view.mask.cols; c += 2) silhouette += view.mask.at<uint8_t>(r, c) != 0;
+      }
+      coverage[i] = double(covered) / std::max(1, silhouette);
+      outside_fraction[i] = double(outside) / std::max(1, drawn);
+    }
+  };
+  std::thread worker(render, 1);
+  render(0);
+  worker.join();
+  for (int i = 0; i < n; ++i) {
+    std::printf("%s: coverage %.4f, outside %.4f\n", d.views[i].camera.name.c_str(), coverage[i],
+                outside_fraction[i]);
+    EXPECT_GE(coverage[i], 0.99) << d.views[i].camera.name;
+    EXPECT_LE(outside_fraction[i], 0.02) << d.views[i].camera.name;
   }
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/camera/rig.h"
+#include "tracker/sfs/silhouette_view.h"
 
 namespace sfsat::testing {
 
@@ -167,6 +168,16 @@ inline Scene TwoSpheres() {
 }
 inline Scene OneBox() {
   return Scene{{}, {{Eigen::Vector3d(0.01, 0.02, 1.0), Eigen::Vector3d(0.25, 0.15, 0.3), 0.35}}};
+}
+
+// The three analytic scenes by index: 0 one sphere, 1 two spheres, 2 one box.
+inline Scene SceneByIndex(int i) { return i == 0 ? OneSphere() : i == 1 ? TwoSpheres() : OneBox(); }
+
+// The frame's cameras and masks as silhouette views.
+inline std::vector<SilhouetteView> ViewsOf(const RenderedFrame& f) {
+  std::vector<SilhouetteView> views;
+  for (int i = 0; i < f.rig.size(); ++i) views.push_back({f.rig.cameras[i], f.masks[i]});
+  return views;
 }
 
 // Size of one pixel (metres) at distance depth_m for the rig's focal length.

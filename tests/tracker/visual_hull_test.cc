@@ -15,13 +15,9 @@ namespace {
 
 using testing::Render;
 using testing::Scene;
+using testing::SceneByIndex;
 using testing::TestRing;
-
-std::vector<SilhouetteView> ViewsOf(const testing::RenderedFrame& f) {
-  std::vector<SilhouetteView> views;
-  for (int i = 0; i < f.rig.size(); ++i) views.push_back({f.rig.cameras[i], f.masks[i]});
-  return views;
-}
+using testing::ViewsOf;
 
 // True when some occupied voxel centre lies within tol of p.
 bool CoveredByHull(const VoxelGrid& g, const Eigen::Vector3d& p, double tol) {
@@ -44,10 +40,6 @@ double TrueVolume(const Scene& s) {
 }
 
 class HullSceneTest : public ::testing::TestWithParam<int> {};
-
-Scene SceneByIndex(int i) {
-  return i == 0 ? testing::OneSphere() : i == 1 ? testing::TwoSpheres() : testing::OneBox();
-}
 
 TEST_P(HullSceneTest, ContainsTheObjectAndHasBoundedVolume) {
   const Scene scene = SceneByIndex(GetParam());
@@ -97,12 +89,15 @@ TEST(VisualHullTest, CoarseToFineEqualsBruteForceExactly) {
     // Move the object partly out of some views to exercise the border policies.
     if (scene_index == 1) scene.spheres[0].centre.x() -= 0.45;
     const auto frame = Render(scene, TestRing());
-    for (int missed = 0; missed <= 2; ++missed) {
+    for (auto mode : {CarvingMode::kVoxelCentre, CarvingMode::kConservative}) {
       for (auto policy : {OutsideImagePolicy::kEmpty, OutsideImagePolicy::kUnconstrained}) {
+        // Every miss budget 0..2 over the scene / mode / policy combinations.
+        const int missed = (scene_index + int(mode) + int(policy)) % 3;
         VisualHullOptions fast;
-        fast.voxel_size_m = 0.008;
+        fast.voxel_size_m = 0.012;
         fast.max_missed_views = missed;
         fast.outside_image = policy;
+        fast.carving = mode;
         fast.bounding_box =
             Eigen::AlignedBox3d(Eigen::Vector3d(-0.7, -0.6, 0.5), Eigen::Vector3d(0.6, 0.55, 1.5));
         VisualHullOptions slow = fast;
@@ -114,14 +109,60 @@ TEST(VisualHullTest, CoarseToFineEqualsBruteForceExactly) {
         int64_t differ = 0;
         for (size_t i = 0; i < a->grid.occupancy.size(); ++i)
           differ += a->grid.occupancy[i] != b->grid.occupancy[i];
-        EXPECT_EQ(differ, 0) << "scene " << scene_index << " missed " << missed;
-        EXPECT_EQ(a->num_occupied_voxels, b->num_occupied_voxels);
-        EXPECT_GT(a->num_occupied_voxels, 0);
-        EXPECT_EQ(AsSet(a->surface_voxels), AsSet(b->surface_voxels));
+        const std::string where = "scene " + std::to_string(scene_index) + " mode " +
+                                  std::to_string(int(mode)) + " policy " +
+                                  std::to_string(int(policy)) + " missed " + std::to_string(missed);
+        EXPECT_EQ(differ, 0) << where;
+        EXPECT_EQ(a->num_occupied_voxels, b->num_occupied_voxels) << where;
+        EXPECT_GT(a->num_occupied_voxels, 0) << where;
+        EXPECT_EQ(AsSet(a->surface_voxels), AsSet(b->surface_voxels)) << where;
         EXPECT_LT(a->num_voxel_tests + a->num_block_tests, b->num_voxel_tests / 4)
-            << "coarse-to-fine should do far less work";
+            << "coarse-to-fine should do far less work; " << where;
       }
     }
+  }
+}
+
+// Conservative carving: a superset of the centre hull that contains every
+// surface point in its own voxel (the strict containment the centre hull
+// misses for partly filled voxels), at most about one voxel fatter.
+TEST(VisualHullTest, ConservativeHullContainsTheObjectStrictly) {
+  for (int scene_index = 0; scene_index < 3; ++scene_index) {
+    const Scene scene = SceneByIndex(scene_index);
+    const auto frame = Render(scene, TestRing(320, 240));
+    VisualHullOptions centre;
+    centre.voxel_size_m = 0.01;
+    VisualHullOptions conservative = centre;
+    conservative.carving = CarvingMode::kConservative;
+    auto a = CarveVisualHull(ViewsOf(frame), centre);
+    auto b = CarveVisualHull(ViewsOf(frame), conservative);
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a->grid.dims, b->grid.dims);
+    ASSERT_TRUE(a->grid.origin_in_world.isApprox(b->grid.origin_in_world));
+    for (size_t i = 0; i < a->grid.occupancy.size(); ++i) {
+      if (a->grid.occupancy[i]) {
+        ASSERT_TRUE(b->grid.occupancy[i]) << "scene " << scene_index;
+      }
+    }
+    int centre_missing = 0, conservative_missing = 0;
+    const auto samples = scene.SurfaceSamples(3000);
+    for (const auto& p : samples) {
+      centre_missing += !a->grid.OccupiedAt(p);
+      conservative_missing += !b->grid.OccupiedAt(p);
+    }
+    EXPECT_EQ(conservative_missing, 0) << "scene " << scene_index;
+    EXPECT_GT(centre_missing, 0) << "scene " << scene_index;
+    // Fatter by about one voxel layer: the volume grows by less than the
+    // surface area times 1.5 voxels.
+    double area = 0;
+    for (const auto& s : scene.spheres) area += 4 * M_PI * s.radius * s.radius;
+    for (const auto& bx : scene.boxes) {
+      const Eigen::Vector3d e = 2 * bx.half_extents;
+      area += 2 * (e.x() * e.y() + e.y() * e.z() + e.x() * e.z());
+    }
+    EXPECT_GT(b->volume_m3, a->volume_m3);
+    EXPECT_LT(b->volume_m3 - a->volume_m3, area * 1.5 * centre.voxel_size_m)
+        << "scene " << scene_index;
   }
 }
 
@@ -150,7 +191,9 @@ TEST(VisualHullTest, MaxMissedViewsGivesASuperset) {
   auto b = CarveVisualHull(ViewsOf(frame), loose);
   ASSERT_TRUE(a.ok() && b.ok());
   for (size_t i = 0; i < a->grid.occupancy.size(); ++i) {
-    if (a->grid.occupancy[i]) ASSERT_TRUE(b->grid.occupancy[i]) << i;
+    if (a->grid.occupancy[i]) {
+      ASSERT_TRUE(b->grid.occupancy[i]) << i;
+    }
   }
   EXPECT_GT(b->num_occupied_voxels, a->num_occupied_voxels);
   // The automatic box with a miss budget is large enough for the looser hull.

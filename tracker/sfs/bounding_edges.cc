@@ -26,11 +26,16 @@ struct ClipView {
   ViewProjector projector;
   int width, height;
   bool has_foreground;
-  cv::Rect box;  // silhouette bounding box (pixels)
+  cv::Rect box;          // silhouette bounding box (pixels)
+  int border_sides = 0;  // SilhouetteBorderSides
   explicit ClipView(const SilhouetteView& v)
       : view(&v), projector(v.camera), width(v.mask.cols), height(v.mask.rows) {
     has_foreground = cv::countNonZero(v.mask) > 0;
     if (has_foreground) box = cv::boundingRect(v.mask);
+    border_sides = SilhouetteBorderSides(v.mask);
+  }
+  bool Inside(const Eigen::Vector3d& p, OutsideImagePolicy outside) const {
+    return InsideView(*view, projector, p, outside, border_sides);
   }
   bool MaskAt(int c, int r) const { return view->mask.at<uint8_t>(r, c) != 0; }
 };
@@ -138,6 +143,37 @@ void SampleInterval(double lo, double hi, double step, InsideFn inside, RayInter
   }
 }
 
+// Free parts (kUnconstrained) of [lo, hi], an interval in front of the camera
+// whose projection lies outside the image: split where the projected line
+// crosses the lines that bound the outside zones (u or v = -1/2, w - 1/2,
+// h - 1/2) and keep the pieces whose zone is free (silhouette_view.h).
+void AppendFreeOutside(const ClipView& cv_, const CameraRay& ray, double lo, double hi,
+                       std::vector<double>* cuts, RayIntervals* out) {
+  if (!(hi > lo)) return;
+  cuts->clear();
+  cuts->push_back(lo);
+  for (double u0 : {-0.5, cv_.width - 0.5}) {
+    const double t = ray.TAtU(u0);
+    if (t > lo && t < hi) cuts->push_back(t);
+  }
+  for (double v0 : {-0.5, cv_.height - 0.5}) {
+    const double t = ray.TAtV(v0);
+    if (t > lo && t < hi) cuts->push_back(t);
+  }
+  cuts->push_back(hi);
+  std::sort(cuts->begin() + 1, cuts->end() - 1);
+  for (size_t i = 0; i + 1 < cuts->size(); ++i) {
+    const double t0 = (*cuts)[i], t1 = (*cuts)[i + 1];
+    if (!(t1 > t0)) continue;
+    const double tm = 0.5 * (t0 + t1);
+    const int c = PixelIndex(std::clamp(ray.U(tm), -1e8, 1e8));
+    const int r = PixelIndex(std::clamp(ray.V(tm), -1e8, 1e8));
+    if (OutsidePixelIsFree(c, r, cv_.width, cv_.height, cv_.border_sides)) {
+      AppendInterval(t0, t1, out);
+    }
+  }
+}
+
 // Cuts `alive` by one view (clipping method).
 void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                 const BoundingEdgeOptions& options, std::vector<double>* scratch,
@@ -148,10 +184,7 @@ void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen:
     for (const auto& [lo, hi] : *alive) {
       SampleInterval(
           lo, hi, options.sampling_step_m,
-          [&](double t) {
-            return InsideView(*cv_.view, cv_.projector, origin + t * dir, options.outside_image);
-          },
-          &result);
+          [&](double t) { return cv_.Inside(origin + t * dir, options.outside_image); }, &result);
     }
     *alive = std::move(result);
     return;
@@ -183,21 +216,25 @@ void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen:
   } else {
     box_hi = -kInf;
   }
+  // The in-image t range is one interval (the image is convex and the depth
+  // positive); the front parts before and after it project outside the image.
+  // Pieces are appended in increasing t, so AppendInterval can merge them.
   for (const auto& [lo, hi] : *alive) {
     const double f_lo = std::max(lo, front_lo), f_hi = std::min(hi, front_hi);
     if (!(f_hi > f_lo)) continue;
     const bool image_nonempty = img_hi > img_lo;
     if (unconstrained) {
-      // Front parts outside the image rectangle are unconstrained.
       if (!image_nonempty) {
-        AppendInterval(f_lo, f_hi, &result);
+        AppendFreeOutside(cv_, ray, f_lo, f_hi, scratch, &result);
         continue;
       }
-      AppendInterval(f_lo, std::min(f_hi, img_lo), &result);
+      AppendFreeOutside(cv_, ray, f_lo, std::min(f_hi, img_lo), scratch, &result);
     }
     const double m_lo = std::max(f_lo, box_lo), m_hi = std::min(f_hi, box_hi);
     if (m_hi > m_lo) MarchInterval(cv_, ray, m_lo, m_hi, scratch, &result);
-    if (unconstrained && image_nonempty) AppendInterval(std::max(f_lo, img_hi), f_hi, &result);
+    if (unconstrained && image_nonempty) {
+      AppendFreeOutside(cv_, ray, std::max(f_lo, img_hi), f_hi, scratch, &result);
+    }
   }
   *alive = std::move(result);
 }
@@ -226,19 +263,14 @@ RayIntervals ClipRay(const std::vector<ClipView>& views, int skip_view, const Ei
                      const BoundingEdgeOptions& options, std::vector<double>* scratch) {
   RayIntervals alive;
   if (!(t_max > t_min)) return alive;
-  // Known limitation: exact clipping disagrees with the point-wise oracle under
-  // OutsideImagePolicy::kUnconstrained (tests/tracker/bounding_edges_test.cc),
-  // so that policy uses the sampling path until it is fixed.
-  if (options.method == BoundingEdgeMethod::kSampling ||
-      options.outside_image == OutsideImagePolicy::kUnconstrained) {
+  if (options.method == BoundingEdgeMethod::kSampling) {
     SampleInterval(
         t_min, t_max, options.sampling_step_m,
         [&](double t) {
           const Eigen::Vector3d p = o + t * d;
           for (size_t i = 0; i < views.size(); ++i) {
             if (static_cast<int>(i) == skip_view) continue;
-            if (!InsideView(*views[i].view, views[i].projector, p, options.outside_image))
-              return false;
+            if (!views[i].Inside(p, options.outside_image)) return false;
           }
           return true;
         },

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "tracker/sfs/hull_visibility.h"
@@ -22,7 +23,19 @@ struct EdgeScratch {
   int samples = 0;
 };
 
+// Whether pixel (u, v) lies at least the minimum distance inside the silhouette
+// (inner_distance: distance of each pixel to the nearest background pixel;
+// empty when the test is off).
+inline bool FarFromBoundary(const cv::Mat& inner_distance, double min_px,
+                            const Eigen::Vector2d& uv) {
+  if (inner_distance.empty()) return true;
+  const int c = PixelIndex(uv.x()), r = PixelIndex(uv.y());
+  if (c < 0 || r < 0 || c >= inner_distance.cols || r >= inner_distance.rows) return false;
+  return inner_distance.at<float>(r, c) >= min_px;
+}
+
 EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewProjector>& projectors,
+                        const std::vector<cv::Mat>& inner_distances,
                         const std::vector<Eigen::Vector3d>& centres, const VoxelGrid& grid,
                         const BoundingEdge& edge, const CspOptions& options, EdgeScratch* scratch,
                         ColoredSurfacePoint* csp) {
@@ -50,6 +63,7 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
     Eigen::Vector3f colors[64];
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
     int count = 0;
+    bool near_boundary = false;
     for (int l = 0; l < num_views && count < 64; ++l) {
       if (l == edge.camera) continue;
       Eigen::Vector2d uv;
@@ -62,11 +76,18 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
         vis = VisibleThroughHull(grid, p_vis, centres[l], options.visibility_start_offset_voxels);
       }
       if (!vis) continue;
+      // A seeing view that reads the sample's color near its silhouette
+      // boundary makes the whole sample unscored: dropping only that view
+      // would compare variances over different view sets along the edge.
+      if (!FarFromBoundary(inner_distances[l], options.min_boundary_distance_px, uv)) {
+        near_boundary = true;
+        break;
+      }
       colors[count] = BilinearColor(cam.color_rgb, uv.x(), uv.y());
       sum += colors[count];
       ++count;
     }
-    if (count < options.min_views) continue;
+    if (near_boundary || count < options.min_views) continue;
     const Eigen::Vector3f mean = sum / static_cast<float>(count);
     double variance = 0;
     for (int c = 0; c < count; ++c) variance += (colors[c] - mean).squaredNorm();
@@ -91,7 +112,8 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
     std::vector<double>& v = scratch->variances;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     const double median = v[v.size() / 2];
-    if (best >= options.max_best_to_median_variance_ratio * median) {
+    if (best >= options.max_best_to_median_variance_ratio * median ||
+        median - best < options.min_variance_contrast) {
       return EdgeOutcome::kNotDistinctive;
     }
   }
@@ -116,6 +138,13 @@ Status CspOptions::Check() const {
   }
   if (!(visibility_start_offset_voxels >= 0)) {
     return Status::Error("CspOptions.visibility_start_offset_voxels: expected >= 0");
+  }
+  if (!(min_variance_contrast >= 0)) {
+    return Status::Error("CspOptions.min_variance_contrast: expected >= 0");
+  }
+  if (!(min_boundary_distance_px >= 0) || min_boundary_distance_px > 100) {
+    return Status::Error("CspOptions.min_boundary_distance_px: expected a value in [0, 100], got " +
+                         std::to_string(min_boundary_distance_px));
   }
   if (!(visibility_spacing_m >= 0)) {
     return Status::Error("CspOptions.visibility_spacing_m: expected >= 0");
@@ -148,6 +177,20 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
                            std::to_string(num_views) + " cameras");
     }
   }
+  // Distance of every silhouette pixel to the background (0 on background).
+  std::vector<cv::Mat> inner_distances(num_views);
+  if (options.min_boundary_distance_px > 0) {
+    ParallelFor(num_views, NumWorkers(options.num_threads, num_views), [&](int64_t l, int) {
+      const cv::Mat& mask = frame.cameras[l].mask;
+      if (mask.type() != CV_8UC1 || mask.empty()) return;
+      // Pixels outside the image count as background (a 1-pixel zero border).
+      cv::Mat padded;
+      cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+      cv::Mat distance;
+      cv::distanceTransform(padded, distance, cv::DIST_L2, cv::DIST_MASK_3);
+      inner_distances[l] = distance(cv::Rect(1, 1, mask.cols, mask.rows)).clone();
+    });
+  }
   CspResult result;
   result.num_edges = static_cast<int>(edges.edges.size());
   result.num_csps_per_view.assign(num_views, 0);
@@ -157,8 +200,8 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
   const int workers = NumWorkers(options.num_threads, num_edges);
   std::vector<EdgeScratch> scratch(workers);
   ParallelFor(num_edges, workers, [&](int64_t i, int worker) {
-    outcomes[i] = ProcessEdge(frame, projectors, centres, hull.grid, edges.edges[i], options,
-                              &scratch[worker], &candidates[i]);
+    outcomes[i] = ProcessEdge(frame, projectors, inner_distances, centres, hull.grid,
+                              edges.edges[i], options, &scratch[worker], &candidates[i]);
     candidates[i].edge = static_cast<int>(i);
   });
   for (const EdgeScratch& s : scratch) {

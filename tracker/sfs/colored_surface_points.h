@@ -12,7 +12,15 @@
 // is the edge's candidate; it becomes a CSP unless its score is above
 // max_color_variance or it is not distinctive (its score above
 // max_best_to_median_variance_ratio times the median score of the edge's
-// samples: flat texture, the position along the edge is undetermined).
+// samples: flat texture, the position along the edge is undetermined), or
+// its score is not at least min_variance_contrast below that median.
+//
+// Colors near a silhouette boundary are unreliable: the smoothed image (and
+// anti-aliasing) mixes the background into them, which can give a flat
+// surface a spurious variance minimum. A view contributes a color only where
+// the sample projects at least min_boundary_distance_px inside its silhouette
+// (distance to the nearest background pixel, from a distance transform of the
+// mask computed per extraction).
 #pragma once
 
 #include <Eigen/Core>
@@ -39,6 +47,19 @@ struct CspOptions {
   // Distinctiveness: reject when best_variance >= ratio * median variance of the
   // edge's scored samples. Lower demands sharper minima; >= 1 disables the test.
   double max_best_to_median_variance_ratio = 0.5;
+  // Distinctiveness, absolute: also reject when median - best variance is below
+  // this (same units as max_color_variance). Guards flat texture, where both
+  // are ~0 (float rounding of the smoothed image) and the ratio test would be
+  // decided by noise. The default, 1e-5, is below the variance of 8-bit
+  // quantization (~5e-6 per view pair); 1e-3 was measured to reject 40 % of
+  // the CSPs of the rendered default avatar, mostly good ones on its plain
+  // garments (tests/tracker/sfs_rendered_avatar_test.cc). 0 disables it.
+  double min_variance_contrast = 1e-5;
+  // A view's color is used only when the sample projects at least this many
+  // pixels inside that view's silhouette (see the header comment). About 2x
+  // PrepareOptions.color_blur_sigma_px keeps the background's share of a read
+  // color under ~2 %; 0 uses every view in which the sample is visible.
+  double min_boundary_distance_px = 2.0;
   // The distinctiveness test needs at least this many scored samples on the
   // edge (a short edge pins the position down by itself).
   int min_samples_for_distinctiveness = 3;
@@ -69,7 +90,7 @@ struct CspResult {
   int num_csps = 0;
   int num_rejected_too_few_views = 0;    // no sample seen by min_views views
   int num_rejected_high_variance = 0;    // best score above max_color_variance
-  int num_rejected_not_distinctive = 0;  // best score not below ratio * median
+  int num_rejected_not_distinctive = 0;  // best score not below ratio * median (or the contrast)
   std::vector<int> num_csps_per_view;
   int64_t num_visibility_tests = 0;
   double time_s = 0;

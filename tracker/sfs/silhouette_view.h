@@ -9,6 +9,16 @@
 // kMinDepthM) and the pixel containing its projection, (floor(u + 0.5),
 // floor(v + 0.5)), is foreground. Points that project outside the image follow
 // OutsideImagePolicy.
+//
+// Outside the image, kUnconstrained frees a point only beyond the image sides
+// that the silhouette reaches (a foreground pixel in the first or last column
+// or row): the object may continue past such a side, but a silhouette that
+// stays clear of a side shows that nothing of the object projects beyond it.
+// The plane outside the image is split into 8 zones (4 side strips, 4 corners;
+// pixel columns < 0, in [0, w), >= w times the same for rows); a zone is free
+// when every side it lies beyond is reached. Without this rule, space that no
+// camera sees at all would stay in the hull (measured on the Middlebury dino:
+// a phantom region 10 mm above the object, seen by none of the 15 views).
 #pragma once
 
 #include <Eigen/Core>
@@ -29,8 +39,20 @@ struct SilhouetteView {
 // What a point projecting outside the image means for that view.
 enum class OutsideImagePolicy {
   kEmpty,          // outside the image = outside the silhouette (strict; default)
-  kUnconstrained,  // outside the image = this view does not constrain the point
+  kUnconstrained,  // outside the image, beyond a side the silhouette reaches = this
+                   // view does not constrain the point (see the header comment)
 };
+
+// Image sides a silhouette reaches, as a bit set of ImageSide values.
+enum ImageSide : int { kLeftSide = 1, kRightSide = 2, kTopSide = 4, kBottomSide = 8 };
+int SilhouetteBorderSides(const cv::Mat& mask);
+
+// Whether pixel (c, r) outside a w x h image is free (not constrained) under
+// kUnconstrained given the reached sides: every side it lies beyond is reached.
+inline bool OutsidePixelIsFree(int c, int r, int width, int height, int border_sides) {
+  return (c >= 0 || (border_sides & kLeftSide)) && (c < width || (border_sides & kRightSide)) &&
+         (r >= 0 || (border_sides & kTopSide)) && (r < height || (border_sides & kBottomSide));
+}
 
 std::vector<SilhouetteView> SilhouetteViews(const FrameObservation& frame);
 
@@ -79,6 +101,11 @@ class ViewProjector {
 inline int PixelIndex(double coordinate) { return static_cast<int>(std::floor(coordinate + 0.5)); }
 
 // Inside test of one view for a world point (see the header comment).
+// border_sides = SilhouetteBorderSides(view.mask) (only read under
+// kUnconstrained); the overload without it recomputes it on every call, which
+// is fine for tests but not in loops.
+bool InsideView(const SilhouetteView& view, const ViewProjector& projector,
+                const Eigen::Vector3d& p_in_world, OutsideImagePolicy outside, int border_sides);
 bool InsideView(const SilhouetteView& view, const ViewProjector& projector,
                 const Eigen::Vector3d& p_in_world, OutsideImagePolicy outside);
 

@@ -140,6 +140,7 @@ struct ViewData {
   ViewProjector projector;
   cv::Mat integral;  // CV_32S, (h + 1) x (w + 1), sums of the 0/255 mask
   int width = 0, height = 0;
+  int border_sides = 0;  // SilhouetteBorderSides (kUnconstrained)
   double margin_px = 0;
   explicit ViewData(const SilhouetteView& v) : view(&v), projector(v.camera) {}
 };
@@ -152,6 +153,7 @@ struct CarveContext {
   std::vector<ViewData>* views;
   int max_missed;
   OutsideImagePolicy outside;
+  bool conservative;
 };
 
 struct SubBlock {
@@ -165,8 +167,15 @@ struct WorkerScratch {
   int64_t voxel_tests = 0;
 };
 
-Footprint ClassifyBlock(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                        OutsideImagePolicy outside) {
+// Classifies the box [lo, hi] (world corners) in one view by the pixel
+// rectangle that bounds the projections of its 8 corners: kOut when no point
+// of the rectangle is foreground or free, kIn when every point is, kPartial
+// otherwise (also when some corner is behind the camera). *touches (optional)
+// is set when the rectangle holds a foreground or free pixel and no corner is
+// behind the camera: the conservative test of a single voxel's cube.
+Footprint ClassifyBox(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                      OutsideImagePolicy outside, bool* touches = nullptr) {
+  if (touches) *touches = false;
   double u_min = 1e300, u_max = -1e300, v_min = 1e300, v_max = -1e300;
   int behind = 0;
   for (int corner = 0; corner < 8; ++corner) {
@@ -189,23 +198,51 @@ Footprint ClassifyBlock(const ViewData& vd, const Eigen::Vector3d& lo, const Eig
   auto index = [](double x) { return PixelIndex(std::clamp(x, -1e8, 1e8)); };
   const int c_lo = index(u_min - eps), c_hi = index(u_max + eps);
   const int r_lo = index(v_min - eps), r_hi = index(v_max + eps);
-  const bool sticks_out = c_lo < 0 || r_lo < 0 || c_hi >= vd.width || r_hi >= vd.height;
-  const int c0 = std::max(c_lo, 0), c1 = std::min(c_hi, vd.width - 1);
-  const int r0 = std::max(r_lo, 0), r1 = std::min(r_hi, vd.height - 1);
+  const int w = vd.width, h = vd.height;
+  // Zones outside the image the rectangle covers (silhouette_view.h): free or
+  // blocked. Column classes: left of, within, right of the image; rows alike.
+  bool any_free = false, any_blocked = false;
+  const bool col_class[3] = {c_lo < 0, c_lo < w && c_hi >= 0, c_hi >= w};
+  const bool row_class[3] = {r_lo < 0, r_lo < h && r_hi >= 0, r_hi >= h};
+  const int col_rep[3] = {-1, 0, w}, row_rep[3] = {-1, 0, h};
   const bool unconstrained = outside == OutsideImagePolicy::kUnconstrained;
-  if (c0 > c1 || r0 > r1) return unconstrained ? Footprint::kIn : Footprint::kOut;
-  const int* top = vd.integral.ptr<int>(r0);
-  const int* bottom = vd.integral.ptr<int>(r1 + 1);
-  const int64_t sum = int64_t(bottom[c1 + 1]) - bottom[c0] - top[c1 + 1] + top[c0];
-  const int64_t area = int64_t(c1 - c0 + 1) * (r1 - r0 + 1);
-  if (sum == 0 && (!sticks_out || !unconstrained)) return Footprint::kOut;
-  if (sum == 255 * area && (!sticks_out || unconstrained)) return Footprint::kIn;
+  for (int a = 0; a < 3; ++a) {
+    if (!col_class[a]) continue;
+    for (int b = 0; b < 3; ++b) {
+      if (!row_class[b] || (a == 1 && b == 1)) continue;
+      if (unconstrained && OutsidePixelIsFree(col_rep[a], row_rep[b], w, h, vd.border_sides)) {
+        any_free = true;
+      } else {
+        any_blocked = true;
+      }
+    }
+  }
+  int64_t sum = 0, area = 0;
+  if (col_class[1] && row_class[1]) {
+    const int c0 = std::max(c_lo, 0), c1 = std::min(c_hi, w - 1);
+    const int r0 = std::max(r_lo, 0), r1 = std::min(r_hi, h - 1);
+    const int* top = vd.integral.ptr<int>(r0);
+    const int* bottom = vd.integral.ptr<int>(r1 + 1);
+    sum = int64_t(bottom[c1 + 1]) - bottom[c0] - top[c1 + 1] + top[c0];
+    area = int64_t(c1 - c0 + 1) * (r1 - r0 + 1);
+  }
+  if (sum == 0 && !any_free) return Footprint::kOut;
+  if (touches) *touches = true;
+  if (sum == 255 * area && !any_blocked) return Footprint::kIn;
   return Footprint::kPartial;
 }
 
-// Exact test of one voxel centre in one view.
-inline bool CentreInside(const ViewData& vd, const Eigen::Vector3d& p, OutsideImagePolicy outside) {
-  return InsideView(*vd.view, vd.projector, p, outside);
+// Exact test of one voxel in one view: its centre (default) or its cube's
+// footprint (conservative).
+inline bool VoxelInside(const ViewData& vd, const Eigen::Vector3d& centre, double half_voxel,
+                        const CarveContext& ctx) {
+  if (!ctx.conservative) {
+    return InsideView(*vd.view, vd.projector, centre, ctx.outside, vd.border_sides);
+  }
+  bool touches = false;
+  const Eigen::Vector3d h = Eigen::Vector3d::Constant(half_voxel);
+  ClassifyBox(vd, centre - h, centre + h, ctx.outside, &touches);
+  return touches;
 }
 
 void FillBlock(const CarveContext& ctx, int x0, int y0, int z0, int x1, int y1, int z1) {
@@ -226,10 +263,14 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
   if (x0 >= x1 || y0 >= y1 || z0 >= z1) return;
   std::vector<int>& partial = scratch->level_views[depth];
   partial.clear();
-  const Eigen::Vector3d lo = g.Center(x0, y0, z0), hi = g.Center(x1 - 1, y1 - 1, z1 - 1);
+  // Centre mode bounds the block's voxel centres, conservative mode its voxels' cubes.
+  const Eigen::Vector3d grow =
+      Eigen::Vector3d::Constant(ctx.conservative ? 0.5 * g.voxel_size_m : 0);
+  const Eigen::Vector3d lo = g.Center(x0, y0, z0) - grow;
+  const Eigen::Vector3d hi = g.Center(x1 - 1, y1 - 1, z1 - 1) + grow;
   for (int v : undecided) {
     ++scratch->block_tests;
-    const Footprint f = ClassifyBlock((*ctx.views)[v], lo, hi, ctx.outside);
+    const Footprint f = ClassifyBox((*ctx.views)[v], lo, hi, ctx.outside);
     if (f == Footprint::kOut) {
       if (++misses > ctx.max_missed) return;
     } else if (f == Footprint::kPartial) {
@@ -249,7 +290,8 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
           int m = misses;
           for (int v : partial) {
             ++scratch->voxel_tests;
-            if (!CentreInside((*ctx.views)[v], p, ctx.outside) && ++m > ctx.max_missed) break;
+            if (!VoxelInside((*ctx.views)[v], p, 0.5 * g.voxel_size_m, ctx) && ++m > ctx.max_missed)
+              break;
           }
           if (m <= ctx.max_missed) ctx.occupancy[g.Index(x, y, z)] = 1;
         }
@@ -309,6 +351,11 @@ Status VisualHullOptions::Check() const {
   }
   if (!(world_limit_m > 0)) return Status::Error("VisualHullOptions.world_limit_m: expected > 0");
   if (max_voxels <= 0) return Status::Error("VisualHullOptions.max_voxels: expected > 0");
+  if (!(conservative_margin_px >= 0) || conservative_margin_px > 10) {
+    return Status::Error(
+        "VisualHullOptions.conservative_margin_px: expected a value in [0, 10], got " +
+        std::to_string(conservative_margin_px));
+  }
   if (!(distorted_footprint_margin_px >= 0)) {
     return Status::Error("VisualHullOptions.distorted_footprint_margin_px: expected >= 0");
   }
@@ -459,17 +506,25 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
   view_data.reserve(num_views);
   for (const SilhouetteView& sv : views) view_data.emplace_back(sv);
   const int workers_for_views = NumWorkers(options.num_threads, num_views);
-  if (options.coarse_to_fine) {
-    ParallelFor(num_views, workers_for_views, [&](int64_t i, int) {
-      ViewData& vd = view_data[i];
-      vd.width = vd.view->mask.cols;
-      vd.height = vd.view->mask.rows;
-      vd.margin_px = vd.projector.distorted() ? options.distorted_footprint_margin_px : 0.0;
-      cv::integral(vd.view->mask, vd.integral, CV_32S);
-    });
-  }
-  CarveContext ctx{&grid, grid.occupancy.data(), &view_data, options.max_missed_views,
-                   options.outside_image};
+  const bool conservative = options.carving == CarvingMode::kConservative;
+  const bool need_integral = options.coarse_to_fine || conservative;
+  ParallelFor(num_views, workers_for_views, [&](int64_t i, int) {
+    ViewData& vd = view_data[i];
+    vd.width = vd.view->mask.cols;
+    vd.height = vd.view->mask.rows;
+    vd.margin_px = vd.projector.distorted() ? options.distorted_footprint_margin_px : 0.0;
+    if (conservative) vd.margin_px += options.conservative_margin_px;
+    if (options.outside_image == OutsideImagePolicy::kUnconstrained) {
+      vd.border_sides = SilhouetteBorderSides(vd.view->mask);
+    }
+    if (need_integral) cv::integral(vd.view->mask, vd.integral, CV_32S);
+  });
+  CarveContext ctx{&grid,
+                   grid.occupancy.data(),
+                   &view_data,
+                   options.max_missed_views,
+                   options.outside_image,
+                   conservative};
 
   std::vector<std::vector<SubBlock>> records;
   if (options.coarse_to_fine) {
@@ -500,7 +555,7 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
       hull.num_voxel_tests += s.voxel_tests;
     }
   } else {
-    // Brute force: every voxel centre in every view, one z slice per task.
+    // Brute force: every voxel in every view, one z slice per task.
     records.resize(dims.z());
     const int workers = NumWorkers(options.num_threads, dims.z());
     std::vector<int64_t> tests(workers, 0);
@@ -512,8 +567,7 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
           int misses = 0;
           for (const ViewData& vd : view_data) {
             ++tests[worker];
-            if (!CentreInside(vd, p, options.outside_image) && ++misses > options.max_missed_views)
-              break;
+            if (!VoxelInside(vd, p, 0.5 * v, ctx) && ++misses > options.max_missed_views) break;
           }
           if (misses <= options.max_missed_views) grid.occupancy[grid.Index(x, y, z)] = 1;
         }

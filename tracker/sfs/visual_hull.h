@@ -1,5 +1,7 @@
 // Voxel visual hull of a frame (ALGORITHMS.md §1, §4): the voxels whose centres
-// project inside every silhouette (or all but max_missed_views of them).
+// project inside every silhouette (or all but max_missed_views of them), or,
+// with CarvingMode::kConservative, the voxels whose projected cubes touch every
+// silhouette.
 //
 // The search region is found automatically: each view's silhouette bounding box
 // spans a pyramid from the camera centre; the axis-aligned box of the
@@ -15,6 +17,24 @@
 // every view (the brute-force mode, kept as the test oracle); for distorted
 // cameras the rectangle is widened by distorted_footprint_margin_px, which
 // keeps it conservative for moderate distortion.
+//
+// Centre versus conservative carving. Deciding a voxel by its centre cuts
+// voxels that the shape only partly fills: a point of the true surface can lie
+// in a carved voxel (on the rendered default avatar at 640x480 and 5 mm, 30 %
+// of the surface samples do), and the silhouettes, sampled at pixel centres,
+// lie up to half a pixel inside the true outline. kConservative keeps a voxel
+// when, in every view, the pixel rectangle that bounds the projection of its
+// cube (8 corners) holds at least one silhouette pixel: a voxel that contains
+// a point of the object survives whenever that point's pixel, or any pixel the
+// cube's footprint covers, is foreground. The hull is a superset of the
+// centre hull (the centre projects into the footprint) and fatter by up to one
+// voxel footprint; use it where containment matters (inside fractions, CSP
+// visibility margins), the centre hull where tightness does. The footprint
+// rectangle is grown by conservative_margin_px: silhouettes sampled at pixel
+// centres can lie up to half a pixel inside the true outline, and the default
+// 0.5 px margin covers that when voxels project smaller than a pixel. Coarse-to-fine
+// works the same with block corners in place of voxel centres; a voxel with a
+// corner behind a camera is outside that view.
 //
 // Conventions: world metres; voxel (i, j, k) has its centre at
 // origin_in_world + voxel_size_m * (i, j, k); linear index i + nx (j + ny k).
@@ -65,6 +85,12 @@ struct VoxelGrid {
   }
 };
 
+// How a voxel is tested against a view (see the header comment).
+enum class CarvingMode {
+  kVoxelCentre,   // the voxel centre's pixel is foreground (default)
+  kConservative,  // the bounding rectangle of the projected cube holds a foreground pixel
+};
+
 struct VisualHullOptions {
   // Edge of a voxel (metres). Halving it multiplies memory by 8 and time by ~4.
   double voxel_size_m = 0.005;
@@ -73,8 +99,17 @@ struct VisualHullOptions {
   // silhouettes); 1-2 tolerate silhouette holes at the price of a fatter hull.
   int max_missed_views = 0;
   // Voxels projecting outside an image: empty (default, the strict hull) or not
-  // constrained by that view (when the object leaves some fields of view).
+  // constrained by that view beyond the image sides its silhouette reaches
+  // (when the object leaves some fields of view; silhouette_view.h).
   OutsideImagePolicy outside_image = OutsideImagePolicy::kEmpty;
+  // Centre sampling (tight, may cut partly filled voxels) or conservative
+  // footprints (contains the shape, about one voxel fatter).
+  CarvingMode carving = CarvingMode::kVoxelCentre;
+  // kConservative only: pixels added to every side of a voxel's footprint
+  // rectangle. 0 tests the footprint itself; 0.5 (default) also keeps voxels
+  // whose footprint is within half a pixel of the silhouette (pixel-centre
+  // sampling of the true outline), at the price of half a pixel of fat.
+  double conservative_margin_px = 0.5;
   // Search region. When unset it is the box of the silhouette pyramids'
   // intersection, grown by bounding_box_padding_m on every side.
   std::optional<Eigen::AlignedBox3d> bounding_box;
@@ -84,8 +119,8 @@ struct VisualHullOptions {
   double world_limit_m = 100.0;
   // Refuse grids larger than this (memory: one byte per voxel).
   int64_t max_voxels = 400'000'000;
-  // Coarse-to-fine carving (true) or brute force (false: every voxel centre in
-  // every view, the test oracle, ~20-50x slower).
+  // Coarse-to-fine carving (true) or brute force (false: every voxel in every
+  // view, the test oracle, ~20-50x slower).
   bool coarse_to_fine = true;
   // Edge (voxels) of the top-level blocks; a power of two in [2, 256].
   int coarse_block_voxels = 16;
@@ -114,7 +149,7 @@ struct VisualHull {
   // no voxel. Not an error: CarveVisualHull returns it with this flag set.
   bool empty_because_of_silhouettes = false;
   int64_t num_block_tests = 0;  // block-in-view footprint tests (work counter)
-  int64_t num_voxel_tests = 0;  // voxel-centre-in-view tests
+  int64_t num_voxel_tests = 0;  // single-voxel-in-view tests (centre or footprint)
   double bounding_box_time_s = 0;
   double carve_time_s = 0;
   double surface_time_s = 0;
