@@ -23,6 +23,7 @@ struct HullCommandOptions {
   double voxel_size_mm = 5.0;
   int max_missed_views = 0;
   bool outside_unconstrained = false;
+  bool conservative = false;
   int boundary_step_px = 2;
   int threads = 2;
   bool no_csps = false;
@@ -40,6 +41,7 @@ Status RunHull(const HullCommandOptions& o) {
   options.hull.max_missed_views = o.max_missed_views;
   options.hull.outside_image =
       o.outside_unconstrained ? OutsideImagePolicy::kUnconstrained : OutsideImagePolicy::kEmpty;
+  if (o.conservative) options.hull.carving = CarvingMode::kConservative;
   options.hull.num_threads = o.threads;
   options.edges.outside_image = options.hull.outside_image;
   options.edges.boundary_step_px = o.boundary_step_px;
@@ -108,7 +110,11 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
                  "Silhouettes a voxel may fall outside of")
       ->capture_default_str();
   cmd.add_flag("--outside-unconstrained", o->outside_unconstrained,
-               "Points projecting outside an image are not constrained by it");
+               "Points projecting outside an image, beyond a side its silhouette reaches, are "
+               "not constrained by it");
+  cmd.add_flag("--conservative", o->conservative,
+               "Conservative carving: keep voxels whose projected cube touches every "
+               "silhouette (contains the shape; default: test voxel centres)");
   cmd.add_option("--boundary-step-px", o->boundary_step_px,
                  "Use every n-th silhouette boundary pixel for bounding edges")
       ->capture_default_str();
