@@ -1,104 +1,184 @@
-// Render throughput: 640x480, 8 ring cameras, color + labels + mask + depth with
-// readback, for an ellipsoid test mesh of ~20k triangles covering ~20% of each
-// image, on OSMesa and EGL, with and without the MSAA color pass. Reported as
-// camera-frames/s (counter "camera_frames"). Also CPU skinning of the mesh.
+// Render throughput of the default procedural avatar (26.5k triangles, rest
+// pose) seen by the library's default rig (8 ring cameras, 640x480, 3.5 m):
+// color + part labels + silhouette + depth with readback, per camera-frame.
 //
-// Run: ./render_benchmark --benchmark_repetitions=3
+//  - BM_RenderCameraFrames/egl/samples: one FrameRenderer on the calling
+//    thread; one iteration = skin the mesh once and render the 8 cameras.
+//  - BM_RenderCameraFramesPng: the same plus PNG encoding of image, mask,
+//    labels and depth on a writer pool, i.e. what `sfsat render` does per frame
+//    minus the ground-truth tables (RenderSequence, posed meshes and contact
+//    sheet off) over a 24-frame sequence.
+//  - BM_SkinMesh: CPU skinning of the avatar (positions + normals).
+// Reported as camera-frames/s (counter "camera_frames").
+//
+// Run: ./render_benchmark --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+#include <time.h>
 
+#include <filesystem>
 #include <opencv2/core.hpp>
 
+#include "core/camera/rig.h"
+#include "renderer/avatar/procedural_avatar.h"
 #include "renderer/avatar/skinning.h"
 #include "renderer/gl/malloc_config.h"
 #include "renderer/render/frame_renderer.h"
-#include "tests/renderer/render_test_scene.h"
+#include "renderer/render/multi_camera_renderer.h"
+#include "renderer/sequence/render_sequence.h"
 
 namespace sfsat {
 namespace {
 
-constexpr int kCameras = 8;
-
-const testing_scene::TestMesh& BenchmarkMesh() {
-  // 2 * 101 * 100 ~ 20k triangles; 1 m x 1 m x 1.9 m at 3.5 m ~ 20% of 640x480.
-  static const testing_scene::TestMesh mesh = testing_scene::MakeEllipsoid(
-      Eigen::Vector3f(0.0f, 0.0f, 0.95f), Eigen::Vector3f(0.5f, 0.45f, 0.95f), 101, 100);
-  return mesh;
+const Avatar& BenchmarkAvatar() {
+  static const Avatar avatar = *MakeProceduralAvatar(ProceduralAvatarParams());
+  return avatar;
 }
 
-std::vector<Camera> BenchmarkCameras() {
-  return testing_scene::MakeRing(kCameras, 640, 480, 50.0 * M_PI / 180.0, 3.5, 1.4,
-                                 Eigen::Vector3d(0, 0, 0.95));
+CameraRig BenchmarkRig() { return MakeRingRig(RingRigOptions()); }
+
+// CPU seconds of the whole process (every thread, llvmpipe's included): on a
+// shared machine a steadier measure of the work than wall time.
+double ProcessCpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+const char* BackendLabel(GlBackend backend) {
+  return backend == GlBackend::kEgl ? "egl" : "osmesa";
 }
 
 void BM_RenderCameraFrames(benchmark::State& state) {
   ConfigureMallocForLlvmpipe();
-  RenderOptions options;
-  options.backend = state.range(0) == 0 ? GlBackend::kOsmesa : GlBackend::kEgl;
-  options.color_samples = static_cast<int>(state.range(1));
-  auto renderer = FrameRenderer::Create(options);
+  MultiCameraRenderOptions options;
+  options.render.backend = state.range(0) == 0 ? GlBackend::kOsmesa : GlBackend::kEgl;
+  options.render.color_samples = static_cast<int>(state.range(1));
+  options.num_contexts = static_cast<int>(state.range(2));
+  options.render.cull_back_faces = state.range(3) != 0;
+  auto renderer = MultiCameraRenderer::Create(options);
   if (!renderer.ok()) {
     state.SkipWithError(renderer.message().c_str());
     return;
   }
-  const auto& t = BenchmarkMesh();
-  if (!(*renderer)->SetMesh(t.mesh, t.parts).ok()) {
+  const Avatar& avatar = BenchmarkAvatar();
+  if (!(*renderer)->SetMesh(avatar.mesh, avatar.VertexParts()).ok()) {
     state.SkipWithError("SetMesh failed");
     return;
   }
-  const std::vector<Camera> cameras = BenchmarkCameras();
-  RenderedView view;
+  const CameraRig rig = BenchmarkRig();
+  const std::vector<Eigen::Matrix4f> skin =
+      SkinMatrices(avatar.skeleton, SkeletonPose::Rest(avatar.skeleton.num_joints()));
+  std::vector<Eigen::Vector3f> positions, normals;
+  std::vector<RenderedView> views;
   int64_t frames = 0;
-  double coverage = 0;
+  const double cpu_start = ProcessCpuSeconds();
   for (auto _ : state) {
-    for (const Camera& camera : cameras) {
-      const Status s = (*renderer)->Render(camera, t.mesh.positions, t.mesh.normals, &view);
-      if (!s.ok()) {
-        state.SkipWithError(s.message().c_str());
-        return;
-      }
-      ++frames;
+    SkinMesh(avatar.mesh, skin, &positions, &normals);
+    const Status s = (*renderer)->Render(rig.cameras, positions, normals, &views);
+    if (!s.ok()) {
+      state.SkipWithError(s.message().c_str());
+      return;
     }
-    benchmark::DoNotOptimize(view.color_bgr.data);
+    frames += rig.size();
+    benchmark::DoNotOptimize(views[0].color_bgr.data);
   }
-  for (const Camera& camera : cameras) {
-    (void)(*renderer)->Render(camera, t.mesh.positions, t.mesh.normals, &view);
-    coverage += cv::countNonZero(view.mask) / (640.0 * 480.0) / kCameras;
+  const double cpu_seconds = ProcessCpuSeconds() - cpu_start;
+  double coverage = 0;
+  for (const RenderedView& view : views) {
+    coverage += cv::countNonZero(view.mask) / (640.0 * 480.0) / rig.size();
   }
   state.counters["camera_frames"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["process_cpu_ms_per_camera_frame"] = 1000.0 * cpu_seconds / frames;
   state.counters["coverage"] = coverage;
-  state.counters["triangles"] = t.mesh.num_triangles();
-  state.SetLabel(
-      std::string(options.backend == GlBackend::kEgl ? "egl" : "osmesa") +
-      (options.color_samples > 1 ? " msaa" + std::to_string(options.color_samples) : " no-msaa"));
+  state.counters["triangles"] = avatar.mesh.num_triangles();
+  state.SetLabel(std::string(BackendLabel(options.render.backend)) +
+                 (options.render.color_samples > 1
+                      ? " msaa" + std::to_string(options.render.color_samples)
+                      : " no-msaa") +
+                 " contexts=" + std::to_string(options.num_contexts) +
+                 (options.render.cull_back_faces ? " cull" : " two-sided"));
 }
 BENCHMARK(BM_RenderCameraFrames)
-    ->ArgNames({"egl", "samples"})
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->Args({0, 4})
-    ->Args({1, 4})
+    ->ArgNames({"egl", "samples", "contexts", "cull"})
+    ->Args({0, 1, 1, 0})
+    ->Args({0, 1, 1, 1})
+    ->Args({1, 1, 1, 1})
+    ->Args({0, 1, 2, 1})
+    ->Args({1, 1, 2, 1})
+    ->Args({0, 4, 1, 0})
+    ->Args({0, 4, 1, 1})
+    ->Args({1, 4, 1, 1})
+    ->Args({0, 4, 2, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Skinning of the same mesh with 2 joints (the root translated, the child
-// rotated), positions + normals.
-void BM_SkinMesh(benchmark::State& state) {
-  testing_scene::TestMesh t = BenchmarkMesh();
-  for (int i = 0; i < t.mesh.num_vertices(); ++i) {
-    const float w = std::clamp((t.mesh.positions[i].z() - 1.2f) / 0.3f, 0.0f, 1.0f);
-    t.mesh.joints[i] = {0, 1, 0, 0};
-    t.mesh.weights[i] = {1.0f - w, w, 0.0f, 0.0f};
+// RenderSequence with PNG writing: 24 frames x 8 cameras of the rest pose.
+void BM_RenderCameraFramesPng(benchmark::State& state) {
+  ConfigureMallocForLlvmpipe();
+  const Avatar& avatar = BenchmarkAvatar();
+  const CameraRig rig = BenchmarkRig();
+  const int num_frames = 24;
+  const SkeletonPose rest = SkeletonPose::Rest(avatar.skeleton.num_joints());
+  const std::vector<SkeletonPose> poses(num_frames, rest);
+  SequenceRenderOptions options;
+  options.render.backend = state.range(0) == 0 ? GlBackend::kOsmesa : GlBackend::kEgl;
+  options.render.color_samples = static_cast<int>(state.range(1));
+  options.contact_sheet_frame = -2;
+  options.posed_mesh_every = 0;
+  options.show_progress = false;
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "sfsat_render_benchmark").string();
+  SequenceInfo info;
+  info.fps = 30;
+  info.scenario = "render_benchmark";
+  double render_seconds = 0, total_seconds = 0;
+  int64_t frames = 0;
+  for (auto _ : state) {
+    auto summary = RenderSequence(avatar, rig, poses, rest, info, dir, options);
+    if (!summary.ok()) {
+      state.SkipWithError(summary.message().c_str());
+      return;
+    }
+    render_seconds += summary->render_seconds;
+    total_seconds += summary->total_seconds;
+    frames += static_cast<int64_t>(num_frames) * rig.size();
   }
-  std::vector<Eigen::Matrix4f> skin(2, Eigen::Matrix4f::Identity());
-  skin[0].block<3, 1>(0, 3) = Eigen::Vector3f(0.1f, 0.2f, 0.0f);
-  skin[1].block<3, 3>(0, 0) = Eigen::AngleAxisf(0.4f, Eigen::Vector3f::UnitX()).toRotationMatrix();
+  std::filesystem::remove_all(dir);
+  state.counters["camera_frames"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["render_only_camera_frames_per_s"] = frames / render_seconds;
+  state.counters["render_share_of_wall"] = render_seconds / total_seconds;
+  state.SetLabel(std::string(BackendLabel(options.render.backend)) +
+                 (options.render.color_samples > 1
+                      ? " msaa" + std::to_string(options.render.color_samples)
+                      : " no-msaa") +
+                 " +png");
+}
+BENCHMARK(BM_RenderCameraFramesPng)
+    ->ArgNames({"egl", "samples"})
+    ->Args({0, 1})
+    ->Args({0, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
+
+// Skinning of the avatar to a bent pose (every joint turned a little),
+// positions + normals.
+void BM_SkinMesh(benchmark::State& state) {
+  const Avatar& avatar = BenchmarkAvatar();
+  SkeletonPose pose = SkeletonPose::Rest(avatar.skeleton.num_joints());
+  for (size_t j = 0; j < pose.local_rotations.size(); ++j) {
+    pose.local_rotations[j] = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.1 + 0.01 * j, Eigen::Vector3d(1, 0.5, 0.2).normalized()));
+  }
+  const std::vector<Eigen::Matrix4f> skin = SkinMatrices(avatar.skeleton, pose);
   std::vector<Eigen::Vector3f> positions, normals;
   for (auto _ : state) {
-    SkinMesh(t.mesh, skin, &positions, &normals);
+    SkinMesh(avatar.mesh, skin, &positions, &normals);
     benchmark::DoNotOptimize(positions.data());
   }
-  state.counters["vertices"] = t.mesh.num_vertices();
+  state.counters["vertices"] = avatar.mesh.num_vertices();
 }
 BENCHMARK(BM_SkinMesh)->Unit(benchmark::kMicrosecond);
 

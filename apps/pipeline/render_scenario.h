@@ -21,7 +21,7 @@ struct RenderOverrides {
   std::optional<uint64_t> seed;
   int contact_sheet_frame = -1;
   int posed_mesh_every = 1;
-  int msaa = 4;
+  int msaa = 1;  // RenderOptions::color_samples (off by default, see there)
   bool quiet = false;
 };
 void AddRenderOverrideOptions(CLI::App& cmd, RenderOverrides* overrides);

@@ -38,6 +38,7 @@ namespace sfsat {
   X(PFNGLCOMPILESHADERPROC, glCompileShader)                                   \
   X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                                   \
   X(PFNGLCREATESHADERPROC, glCreateShader)                                     \
+  X(PFNGLCULLFACEPROC, glCullFace)                                             \
   X(PFNGLDELETEBUFFERSPROC, glDeleteBuffers)                                   \
   X(PFNGLDELETEFRAMEBUFFERSPROC, glDeleteFramebuffers)                         \
   X(PFNGLDELETEPROGRAMPROC, glDeleteProgram)                                   \
@@ -56,6 +57,7 @@ namespace sfsat {
   X(PFNGLFINISHPROC, glFinish)                                                 \
   X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, glFramebufferRenderbuffer)               \
   X(PFNGLFRAMEBUFFERTEXTURE2DPROC, glFramebufferTexture2D)                     \
+  X(PFNGLFRONTFACEPROC, glFrontFace)                                           \
   X(PFNGLGENBUFFERSPROC, glGenBuffers)                                         \
   X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)                               \
   X(PFNGLGENRENDERBUFFERSPROC, glGenRenderbuffers)                             \

@@ -1,5 +1,6 @@
 #include "renderer/render/frame_renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <opencv2/imgproc.hpp>
@@ -10,10 +11,6 @@
 
 namespace sfsat {
 namespace {
-
-static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "Vector3f must be packed");
-static_assert(sizeof(Eigen::Vector2f) == 2 * sizeof(float), "Vector2f must be packed");
-
 // Attribute locations shared by the shaders and the VAO.
 constexpr GLuint kPositionAttrib = 0;
 constexpr GLuint kNormalAttrib = 1;
@@ -21,6 +18,8 @@ constexpr GLuint kColorAttrib = 2;
 constexpr GLuint kUvAttrib = 3;
 constexpr GLuint kLabelAttrib = 4;
 
+// The vertex color is linearized per vertex (the albedo is interpolated in
+// linear light), saving three pow() per fragment.
 constexpr const char* kVertexShader = R"(#version 450 core
 layout(location = 0) in vec3 a_position_in_world;
 layout(location = 1) in vec3 a_normal_in_world;
@@ -29,13 +28,16 @@ layout(location = 3) in vec2 a_uv;
 layout(location = 4) in uint a_label;
 uniform mat4 u_clip_from_world;
 out vec3 v_normal_in_world;
-out vec3 v_color_srgb;
+out vec3 v_albedo_linear;
 out vec2 v_uv;
 flat out uint v_label;
+vec3 SrgbToLinear(vec3 c) {
+  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
+}
 void main() {
   gl_Position = u_clip_from_world * vec4(a_position_in_world, 1.0);
   v_normal_in_world = a_normal_in_world;
-  v_color_srgb = a_color_srgb;
+  v_albedo_linear = SrgbToLinear(clamp(a_color_srgb, 0.0, 1.0));
   v_uv = a_uv;
   v_label = a_label;
 }
@@ -43,39 +45,52 @@ void main() {
 
 // Location 0: color (sRGB-encoded RGBA8). 1: part label (R8UI). 2: depth in mm
 // along the optical axis (R16UI): clip w is camera Z, so Z = 1 / gl_FragCoord.w
-// exactly at the pixel centre.
-constexpr const char* kFragmentShader = R"(#version 450 core
+// exactly at the pixel centre. Specialised by a preamble (FragmentShaderSource):
+// TEXTURED (0/1) and NUM_LIGHTS (a compile-time loop bound); llvmpipe runs this
+// on 4x4 blocks of every rasterized triangle, so each instruction counts.
+constexpr const char* kFragmentShaderBody = R"(
 in vec3 v_normal_in_world;
-in vec3 v_color_srgb;
+in vec3 v_albedo_linear;
 in vec2 v_uv;
 flat in uint v_label;
+#if TEXTURED
 uniform sampler2D u_texture;  // GL_SRGB8: sampling returns linear values
+#endif
 uniform float u_ambient;
-uniform int u_num_lights;
-uniform vec3 u_light_dirs[4];
-uniform float u_light_intensities[4];
+#if NUM_LIGHTS > 0
+uniform vec3 u_light_dirs[NUM_LIGHTS];
+uniform float u_light_intensities[NUM_LIGHTS];
+#endif
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_label;
 layout(location = 2) out uint o_depth_mm;
-vec3 SrgbToLinear(vec3 c) {
-  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
-}
 vec3 LinearToSrgb(vec3 c) {
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, greaterThan(c, vec3(0.0031308)));
 }
 void main() {
-  vec3 albedo = texture(u_texture, v_uv).rgb * SrgbToLinear(clamp(v_color_srgb, 0.0, 1.0));
+#if TEXTURED
+  vec3 albedo = texture(u_texture, v_uv).rgb * v_albedo_linear;
+#else
+  vec3 albedo = v_albedo_linear;
+#endif
+  float irradiance = u_ambient;
+#if NUM_LIGHTS > 0
   float len = length(v_normal_in_world);
   vec3 n = len > 0.0 ? v_normal_in_world / len : vec3(0.0);
-  float irradiance = u_ambient;
-  for (int i = 0; i < u_num_lights; ++i) {
+  for (int i = 0; i < NUM_LIGHTS; ++i) {
     irradiance += u_light_intensities[i] * max(dot(n, u_light_dirs[i]), 0.0);
   }
+#endif
   o_color = vec4(LinearToSrgb(clamp(albedo * irradiance, 0.0, 1.0)), 1.0);
   o_label = v_label;
   o_depth_mm = uint(clamp(round(1000.0 / gl_FragCoord.w), 1.0, 65535.0));
 }
 )";
+
+std::string FragmentShaderSource(bool textured, int num_lights) {
+  return "#version 450 core\n#define TEXTURED " + std::to_string(textured ? 1 : 0) +
+         "\n#define NUM_LIGHTS " + std::to_string(num_lights) + "\n" + kFragmentShaderBody;
+}
 
 Status CheckGlError(const GlFunctions& gl, const char* where) {
   const GLenum error = gl.glGetError();
@@ -115,12 +130,41 @@ const char* FramebufferStatusName(GLenum status) {
   }
 }
 
+// True when every directed edge (a, b) of the triangles occurs exactly once and
+// so does (b, a): the mesh is closed, 2-manifold along its edges and
+// consistently oriented; and its signed volume is positive (outward normals).
+bool IsClosedAndOutward(const AvatarMesh& mesh) {
+  std::vector<uint64_t> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  double six_volume = 0.0;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t a = t[k], b = t[(k + 1) % 3];
+      if (a == b) return false;
+      edges.push_back(a << 32 | b);
+    }
+    const Eigen::Vector3d p0 = mesh.positions[t[0]].cast<double>();
+    const Eigen::Vector3d p1 = mesh.positions[t[1]].cast<double>();
+    const Eigen::Vector3d p2 = mesh.positions[t[2]].cast<double>();
+    six_volume += p0.dot(p1.cross(p2));
+  }
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+  for (const uint64_t e : edges) {
+    const uint64_t reverse = (e << 32) | (e >> 32);
+    if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;
+  }
+  return six_volume > 0.0;
+}
+
 }  // namespace
 
 // GL object names; 0 = not created.
 struct FrameRenderer::GlState {
-  GLuint program = 0;
-  GLint clip_from_world_location = -1;
+  GLuint untextured_program = 0;
+  GLuint textured_program = 0;
+  GLuint program = 0;                   // the one in use: untextured or textured (SetMesh)
+  GLint clip_from_world_location = -1;  // of `program`
   GLuint vao = 0;
   GLuint dynamic_vbo = 0;  // positions then normals, rewritten every Render
   GLuint static_vbo = 0;   // colors, uvs, labels (SetMesh)
@@ -190,7 +234,8 @@ FrameRenderer::~FrameRenderer() {
   context_->MakeCurrent();
   const GlFunctions& gl = context_->gl();
   GlState& s = *gl_state_;
-  if (s.program) gl.glDeleteProgram(s.program);
+  if (s.untextured_program) gl.glDeleteProgram(s.untextured_program);
+  if (s.textured_program) gl.glDeleteProgram(s.textured_program);
   GLuint buffers[] = {s.dynamic_vbo, s.static_vbo, s.index_buffer};
   gl.glDeleteBuffers(3, buffers);
   if (s.vao) gl.glDeleteVertexArrays(1, &s.vao);
@@ -211,46 +256,59 @@ StatusOr<std::unique_ptr<FrameRenderer>> FrameRenderer::Create(const RenderOptio
   return renderer;
 }
 
+StatusOr<unsigned> FrameRenderer::BuildProgram(bool textured) {
+  const GlFunctions& gl = context_->gl();
+  const auto& lights = options_.lighting.lights;
+  const int num_lights = static_cast<int>(lights.size());
+  const std::string fragment_source = FragmentShaderSource(textured, num_lights);
+  SFSAT_ASSIGN_OR_RETURN(GLuint vs, CompileShader(gl, GL_VERTEX_SHADER, kVertexShader));
+  SFSAT_ASSIGN_OR_RETURN(GLuint fs, CompileShader(gl, GL_FRAGMENT_SHADER, fragment_source.c_str()));
+  const GLuint program = gl.glCreateProgram();
+  gl.glAttachShader(program, vs);
+  gl.glAttachShader(program, fs);
+  gl.glLinkProgram(program);
+  gl.glDeleteShader(vs);
+  gl.glDeleteShader(fs);
+  GLint linked = 0;
+  gl.glGetProgramiv(program, GL_LINK_STATUS, &linked);
+  if (!linked) {
+    char log[2048] = {0};
+    gl.glGetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
+    gl.glDeleteProgram(program);
+    return Status::Error(std::string("FrameRenderer: program link failed: ") + log);
+  }
+  gl.glUseProgram(program);
+  if (textured) gl.glUniform1i(gl.glGetUniformLocation(program, "u_texture"), 0);
+  gl.glUniform1f(gl.glGetUniformLocation(program, "u_ambient"), options_.lighting.ambient);
+  if (num_lights > 0) {
+    float dirs[3 * LightingOptions::kMaxLights] = {0};
+    float intensities[LightingOptions::kMaxLights] = {0};
+    for (int i = 0; i < num_lights; ++i) {
+      const Eigen::Vector3f d = lights[i].direction_to_light_in_world.normalized();
+      for (int k = 0; k < 3; ++k) dirs[3 * i + k] = d[k];
+      intensities[i] = lights[i].intensity;
+    }
+    gl.glUniform3fv(gl.glGetUniformLocation(program, "u_light_dirs"), num_lights, dirs);
+    gl.glUniform1fv(gl.glGetUniformLocation(program, "u_light_intensities"), num_lights,
+                    intensities);
+  }
+  return program;
+}
+
 Status FrameRenderer::InitializeGl() {
   context_->MakeCurrent();
   const GlFunctions& gl = context_->gl();
   GlState& s = *gl_state_;
   const int w = options_.width, h = options_.height;
 
-  // Program.
-  SFSAT_ASSIGN_OR_RETURN(GLuint vs, CompileShader(gl, GL_VERTEX_SHADER, kVertexShader));
-  SFSAT_ASSIGN_OR_RETURN(GLuint fs, CompileShader(gl, GL_FRAGMENT_SHADER, kFragmentShader));
-  s.program = gl.glCreateProgram();
-  gl.glAttachShader(s.program, vs);
-  gl.glAttachShader(s.program, fs);
-  gl.glLinkProgram(s.program);
-  gl.glDeleteShader(vs);
-  gl.glDeleteShader(fs);
-  GLint linked = 0;
-  gl.glGetProgramiv(s.program, GL_LINK_STATUS, &linked);
-  if (!linked) {
-    char log[2048] = {0};
-    gl.glGetProgramInfoLog(s.program, sizeof(log) - 1, nullptr, log);
-    return Status::Error(std::string("FrameRenderer: program link failed: ") + log);
+  // Programs: untextured and textured (SetMesh picks one).
+  for (const bool textured : {false, true}) {
+    SFSAT_ASSIGN_OR_RETURN(const GLuint program, BuildProgram(textured));
+    (textured ? s.textured_program : s.untextured_program) = program;
   }
-  gl.glUseProgram(s.program);
+  s.program = s.untextured_program;
   s.clip_from_world_location = gl.glGetUniformLocation(s.program, "u_clip_from_world");
-  gl.glUniform1i(gl.glGetUniformLocation(s.program, "u_texture"), 0);
-  gl.glUniform1f(gl.glGetUniformLocation(s.program, "u_ambient"), options_.lighting.ambient);
-  const auto& lights = options_.lighting.lights;
-  float dirs[3 * LightingOptions::kMaxLights] = {0};
-  float intensities[LightingOptions::kMaxLights] = {0};
-  for (size_t i = 0; i < lights.size(); ++i) {
-    const Eigen::Vector3f d = lights[i].direction_to_light_in_world.normalized();
-    for (int k = 0; k < 3; ++k) dirs[3 * i + k] = d[k];
-    intensities[i] = lights[i].intensity;
-  }
-  gl.glUniform1i(gl.glGetUniformLocation(s.program, "u_num_lights"),
-                 static_cast<GLint>(lights.size()));
-  gl.glUniform3fv(gl.glGetUniformLocation(s.program, "u_light_dirs"), LightingOptions::kMaxLights,
-                  dirs);
-  gl.glUniform1fv(gl.glGetUniformLocation(s.program, "u_light_intensities"),
-                  LightingOptions::kMaxLights, intensities);
+  gl.glUseProgram(s.program);
 
   // Vertex state.
   gl.glGenVertexArrays(1, &s.vao);
@@ -342,7 +400,7 @@ Status FrameRenderer::InitializeGl() {
   gl.glViewport(0, 0, w, h);
   gl.glEnable(GL_DEPTH_TEST);
   gl.glDepthFunc(GL_LESS);
-  gl.glDisable(GL_CULL_FACE);  // avatar meshes may have open or flipped faces
+  gl.glDisable(GL_CULL_FACE);  // until SetMesh finds the mesh closed (cull_back_faces)
   rgba_.create(h, w, CV_8UC4);
   return CheckGlError(gl, "initialization");
 }
@@ -449,6 +507,19 @@ Status FrameRenderer::SetMesh(const AvatarMesh& mesh, const std::vector<BodyPart
     const cv::Mat texture = mesh.texture.isContinuous() ? mesh.texture : mesh.texture.clone();
     gl.glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8, texture.cols, texture.rows, 0, GL_BGR,
                     GL_UNSIGNED_BYTE, texture.data);
+  }
+  s.program = mesh.texture.empty() ? s.untextured_program : s.textured_program;
+  s.clip_from_world_location = gl.glGetUniformLocation(s.program, "u_clip_from_world");
+
+  // Culling: counter-clockwise seen from outside is clockwise in this window
+  // space (gl_projection.h).
+  cull_back_faces_ = options_.cull_back_faces && IsClosedAndOutward(mesh);
+  if (cull_back_faces_) {
+    gl.glFrontFace(GL_CW);
+    gl.glCullFace(GL_BACK);
+    gl.glEnable(GL_CULL_FACE);
+  } else {
+    gl.glDisable(GL_CULL_FACE);
   }
   num_vertices_ = static_cast<int>(n);
   num_indices_ = static_cast<int>(mesh.triangles.size() * 3);

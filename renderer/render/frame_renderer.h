@@ -72,13 +72,30 @@ struct RenderOptions {
   int height = 480;  // pixels
   // MSAA samples for the color image only (labels, mask, depth stay exact).
   // 1 = off (one pass). >1 adds a second, multisampled color pass resolved by a
-  // blit; llvmpipe shades every sample, so 4 samples measured ~4x the CPU cost
-  // of 1 (benchmarks/render_benchmark.cc). Use 1 when throughput matters more
-  // than smooth color edges. llvmpipe supports 1 and 4 (Create fails naming the
-  // value if the GL cannot do it).
-  int color_samples = 4;
+  // blit; llvmpipe shades every sample, so 4 samples cost about 3x the time of
+  // 1 for the default avatar (benchmarks/render_benchmark.cc, README). Off by
+  // default: the silhouettes, labels and depth the tracker and the metrics use
+  // are exact either way, and anti-aliased color edges blend in the background,
+  // which a photometric term would only have to discount. Use 4 for images
+  // meant for people. llvmpipe supports 1 and 4 (Create fails naming the value
+  // if the GL cannot do it).
+  int color_samples = 1;
   LightingOptions lighting;
   Eigen::Vector3f background_rgb{0.0f, 0.0f, 0.0f};  // [0, 1], RGB order
+  // Back-face culling for closed meshes: when SetMesh finds the mesh closed,
+  // 2-manifold and oriented outwards (every edge used once in each direction,
+  // positive volume), triangles facing away from the camera are not rasterized.
+  // Seen from outside, the first surface a pixel's ray meets is then front
+  // facing, so the images are unchanged; only where skinning turns a fold of
+  // the surface inside out (a back face nearer than every front face) does the
+  // pixel show the front face behind it. The mask never changes: a ray that
+  // meets a closed surface crosses it inwards somewhere. Meshes that are not
+  // closed (many glTF avatars) are always drawn two-sided. llvmpipe sets up,
+  // bins and shades (in 4x4 blocks) every rasterized triangle, hidden ones
+  // included: culling the back half of the default avatar saves ~40 % of the
+  // instructions per camera-frame (callgrind) and of the time
+  // (benchmarks/render_benchmark.cc).
+  bool cull_back_faces = true;
   // Clip planes along the optical axis (metres); geometry outside is not drawn.
   double near_m = 0.05;
   double far_m = 20.0;
@@ -113,17 +130,22 @@ class FrameRenderer {
 
   const RenderOptions& options() const { return options_; }
   GlContext& context() { return *context_; }
+  // Whether back faces are culled for the current mesh (see
+  // RenderOptions::cull_back_faces).
+  bool culls_back_faces() const { return cull_back_faces_; }
 
  private:
   struct GlState;
   FrameRenderer(const RenderOptions& options, std::unique_ptr<GlContext> context);
   Status InitializeGl();
+  StatusOr<unsigned> BuildProgram(bool textured);  // a GL program name
 
   RenderOptions options_;
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<GlState> gl_state_;
   int num_vertices_ = 0;
   int num_indices_ = 0;
+  bool cull_back_faces_ = false;
   cv::Mat rgba_;  // readback buffer for the color attachment
 };
 

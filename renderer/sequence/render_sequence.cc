@@ -1,5 +1,6 @@
 #include "renderer/sequence/render_sequence.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -50,6 +51,7 @@ Status SequenceRenderOptions::Check() const {
   SFSAT_RETURN_IF_ERROR(render.Check().WithContext("render options"));
   if (posed_mesh_every < 0) return Status::Error("posed_mesh_every: expected >= 0");
   if (contact_sheet_frame < -2) return Status::Error("contact_sheet_frame: expected >= -2");
+  if (num_render_contexts < 1) return Status::Error("num_render_contexts: expected >= 1");
   return NoiseProfileByName(noise_profile).status();
 }
 
@@ -95,11 +97,13 @@ StatusOr<SequenceRenderSummary> RenderSequence(const Avatar& avatar, const Camer
   }
   if (options.posed_mesh_every > 0) SFSAT_RETURN_IF_ERROR(EnsureDir(gt_dir / "meshes"));
 
-  RenderOptions render_options = options.render;
-  render_options.width = width;
-  render_options.height = height;
-  SFSAT_ASSIGN_OR_RETURN(std::unique_ptr<FrameRenderer> renderer,
-                         FrameRenderer::Create(render_options));
+  MultiCameraRenderOptions render_options;
+  render_options.render = options.render;
+  render_options.render.width = width;
+  render_options.render.height = height;
+  render_options.num_contexts = std::min(options.num_render_contexts, num_cameras);
+  SFSAT_ASSIGN_OR_RETURN(std::unique_ptr<MultiCameraRenderer> renderer,
+                         MultiCameraRenderer::Create(render_options));
   const std::vector<BodyPart> vertex_parts = avatar.VertexParts();
   SFSAT_RETURN_IF_ERROR(renderer->SetMesh(avatar.mesh, vertex_parts));
 
@@ -153,13 +157,13 @@ StatusOr<SequenceRenderSummary> RenderSequence(const Avatar& avatar, const Camer
         return WritePosedMeshPly(path, avatar, vertex_parts, *posed);
       });
     }
+    t0 = Clock::now();
+    std::vector<RenderedView> views;
+    SFSAT_RETURN_IF_ERROR(renderer->Render(rig.cameras, positions, normals, &views)
+                              .WithContext("frame " + std::to_string(frame)));
+    summary.render_seconds += SecondsSince(t0);
     for (int cam = 0; cam < num_cameras; ++cam) {
-      auto view = std::make_shared<RenderedView>();
-      t0 = Clock::now();
-      SFSAT_RETURN_IF_ERROR(
-          renderer->Render(rig.cameras[cam], positions, normals, view.get())
-              .WithContext("frame " + std::to_string(frame) + " camera " + rig.cameras[cam].name));
-      summary.render_seconds += SecondsSince(t0);
+      auto view = std::make_shared<RenderedView>(std::move(views[cam]));
       if (frame == sheet_frame) {
         sheet_views[cam].labels = view->labels.clone();
       }

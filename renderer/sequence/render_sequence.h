@@ -6,10 +6,11 @@
 // exact calibration, skeleton and pose tables, joint angles, motion.bvh, the
 // reference mesh, per-frame posed meshes, part labels and depth.
 //
-// Pipeline: per frame, skin the mesh on the CPU once, render every camera on
-// the GL thread (llvmpipe parallelises rasterisation itself), and hand the
-// images to a pool of writer threads that apply sensor noise and encode PNGs,
-// so PNG encoding overlaps rendering instead of serialising the pipeline.
+// Pipeline: per frame, skin the mesh on the CPU once, render every camera
+// (MultiCameraRenderer: one GL context by default, llvmpipe parallelises
+// rasterisation itself; more contexts render cameras in parallel), and hand
+// the images to a pool of writer threads that apply sensor noise and encode
+// PNGs, so PNG encoding overlaps rendering instead of serialising the pipeline.
 // Noise is seeded by (seed, camera, frame), so output is byte-identical for a
 // given seed whatever the thread timing.
 #pragma once
@@ -23,6 +24,7 @@
 #include "core/util/status.h"
 #include "renderer/avatar/avatar.h"
 #include "renderer/render/frame_renderer.h"
+#include "renderer/render/multi_camera_renderer.h"
 
 namespace sfsat {
 
@@ -40,6 +42,9 @@ struct SequenceRenderOptions {
   int posed_mesh_every = 1;
   // PNG writer threads; 0 = hardware concurrency.
   int num_writer_threads = 0;
+  // GL contexts rendering cameras in parallel (MultiCameraRenderOptions). On
+  // 2 cores a second context did not measurably pay (README, Results), so 1.
+  int num_render_contexts = 1;
   // Progress lines on stderr.
   bool show_progress = true;
   // Overwrite an existing sequence directory.
