@@ -45,3 +45,24 @@ add_test(NAME cli.render_rejects_unknown_scenario
          COMMAND sfsat render no_such_scenario -o ${cli_dir}/none)
 set_tests_properties(cli.render_rejects_unknown_scenario PROPERTIES
                      PASS_REGULAR_EXPRESSION "scenario 'no_such_scenario' not found")
+
+# Determinism of the whole render command: the same scenario and seed twice give
+# byte-identical sequences (images, masks, labels, depth, calibration, ground
+# truth, contact sheet; not config.json, which records run times), with the
+# harsh noise profile so sensor noise and calibration error take part; another
+# seed changes images and masks.
+foreach(run same_a same_b other)
+  set(seed 7)
+  if(run STREQUAL "other")
+    set(seed 8)
+  endif()
+  add_test(NAME cli.render_seed_${run}
+           COMMAND sfsat render ci/kick_small -o ${cli_dir}/seed_${run} --frames 3 --noise harsh
+                   --seed ${seed} --quiet)
+  set_tests_properties(cli.render_seed_${run} PROPERTIES FIXTURES_SETUP cli_seed_runs TIMEOUT 300)
+endforeach()
+add_test(NAME cli.render_same_seed_is_byte_identical
+         COMMAND ${CMAKE_COMMAND} -DSAME_A=${cli_dir}/seed_same_a -DSAME_B=${cli_dir}/seed_same_b
+                 -DOTHER=${cli_dir}/seed_other -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_sequence_dirs.cmake)
+set_tests_properties(cli.render_same_seed_is_byte_identical PROPERTIES
+                     FIXTURES_REQUIRED cli_seed_runs TIMEOUT 120)
