@@ -108,22 +108,23 @@ StatusOr<cv::Mat> ReadLabelPng(const std::string& path, int max_label, cv::Size 
   return image;
 }
 
-cv::Mat ColorizeLabels(const cv::Mat& labels) {
-  CV_Assert(labels.type() == CV_8UC1);
+cv::Vec3b LabelColor(int label) {
   static const cv::Vec3b kPalette[10] = {
       {0, 0, 0},       {180, 180, 180}, {40, 40, 230},   {120, 120, 255}, {230, 60, 40},
       {255, 170, 120}, {40, 200, 40},   {150, 255, 150}, {0, 200, 230},   {150, 240, 255}};
+  if (label >= 0 && label < 10) return kPalette[label];
+  // Ids beyond the palette get a deterministic hash color.
+  return cv::Vec3b(static_cast<uint8_t>(label * 53), static_cast<uint8_t>(label * 97),
+                   static_cast<uint8_t>(label * 151));
+}
+
+cv::Mat ColorizeLabels(const cv::Mat& labels) {
+  CV_Assert(labels.type() == CV_8UC1);
   cv::Mat out(labels.size(), CV_8UC3);
   for (int r = 0; r < labels.rows; ++r) {
     const uint8_t* in = labels.ptr<uint8_t>(r);
     cv::Vec3b* o = out.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < labels.cols; ++c) {
-      // Ids beyond the palette get a deterministic hash color.
-      o[c] = in[c] < 10
-                 ? kPalette[in[c]]
-                 : cv::Vec3b(static_cast<uint8_t>(in[c] * 53), static_cast<uint8_t>(in[c] * 97),
-                             static_cast<uint8_t>(in[c] * 151));
-    }
+    for (int c = 0; c < labels.cols; ++c) o[c] = LabelColor(in[c]);
   }
   return out;
 }

@@ -37,6 +37,8 @@ StatusOr<cv::Mat> ReadLabelPng(const std::string& path, int max_label = 255,
 
 // A fixed palette for label images: 0 black, 1..9 distinct body-part colors, BGR.
 cv::Mat ColorizeLabels(const cv::Mat& labels);
+// The palette's color of one label (BGR).
+cv::Vec3b LabelColor(int label);
 
 // Tiles in a grid of `columns` columns; each cell is as large as the largest tile,
 // tiles are centred in their cell on a dark grey background. Any tile type is

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <random>
 
+#include "core/image/image_io.h"
 #include "core/io/ply.h"
 #include "core/sequence/ground_truth.h"
 #include "core/sequence/sequence.h"
@@ -53,6 +54,45 @@ std::vector<SampledPoint> SampleMesh(const PlyMesh& mesh, double spacing_m, unsi
     }
   }
   return samples;
+}
+
+// Replaces each point's albedo by the mean color of the reference images where the
+// point is visible: visible when the true depth map (gt/depth) at its pixel is
+// within kDepthToleranceM of the point's own depth. Points seen by no view keep
+// their albedo.
+constexpr double kDepthToleranceM = 0.015;
+
+Status ColorPointsFromReferenceViews(const std::string& gt_dir, int frame,
+                                     ArticulatedModel* model) {
+  std::vector<Eigen::Vector3d> sum(model->points.size(), Eigen::Vector3d::Zero());
+  std::vector<int> count(model->points.size(), 0);
+  for (int k = 0; k < model->reference_cameras.size(); ++k) {
+    const Camera& camera = model->reference_cameras.cameras[k];
+    char name[32];
+    std::snprintf(name, sizeof(name), "%06d.png", frame);
+    const std::string path = (fs::path(gt_dir) / "depth" / camera.name / name).string();
+    SFSAT_ASSIGN_OR_RETURN(const cv::Mat depth_mm,
+                           ReadDepthPng(path, model->reference_images[k].size()));
+    const cv::Mat& image = model->reference_images[k];
+    for (size_t i = 0; i < model->points.size(); ++i) {
+      const Eigen::Vector3d p = model->points[i].position_in_reference_m;
+      const Eigen::Vector3d in_cam = camera.cam_from_world * p;
+      const std::optional<Eigen::Vector2d> uv = camera.Project(p);
+      if (!uv) continue;
+      const int u = static_cast<int>(std::lround((*uv)[0]));
+      const int v = static_cast<int>(std::lround((*uv)[1]));
+      if (u < 0 || v < 0 || u >= image.cols || v >= image.rows) continue;
+      const uint16_t d = depth_mm.at<uint16_t>(v, u);
+      if (d == 0 || std::abs(d * 1e-3 - in_cam.z()) > kDepthToleranceM) continue;
+      const cv::Vec3b bgr = image.at<cv::Vec3b>(v, u);
+      sum[i] += Eigen::Vector3d(bgr[2], bgr[1], bgr[0]) / 255.0;
+      ++count[i];
+    }
+  }
+  for (size_t i = 0; i < model->points.size(); ++i) {
+    if (count[i] > 0) model->points[i].color_rgb = sum[i] / count[i];
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -157,6 +197,9 @@ StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int
     model.reference_images.push_back(image);
     model.reference_masks.push_back(mask);
   }
+  if (options.colors_from_images) {
+    SFSAT_RETURN_IF_ERROR(ColorPointsFromReferenceViews(gt_dir, frame, &model));
+  }
   // The true part motions (from the avatar's rest pose) at the reference frame: what
   // metrics needs to put the tracker's angles (relative to this frame) next to the
   // ground truth's (relative to the rest pose). The tracker never reads provenance.
@@ -171,7 +214,7 @@ StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int
   model.provenance = {
       {"builder", "oracle"},  {"sequence", sequence_dir},
       {"frame", frame},       {"spacing_m", options.spacing_m},
-      {"seed", options.seed}, {"source", "gt/mesh_reference.ply, gt/skeleton.json, gt/poses.csv"},
+      {"seed", options.seed}, {"colors_from_images", options.colors_from_images}, {"source", "gt/mesh_reference.ply, gt/skeleton.json, gt/poses.csv"},
       {"reference_part_motions", reference_part_motions}};
   SFSAT_RETURN_IF_ERROR(model.Validate().WithContext("BuildOracleModel"));
   return model;

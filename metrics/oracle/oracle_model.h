@@ -5,9 +5,10 @@
 // turntable sequence's frame 0), BuildOracleModel writes into an ArticulatedModel
 // (core/model/articulated_model.h):
 //  - surface points sampled on gt/mesh_reference.ply, area-weighted, about one per
-//    spacing_m x spacing_m of surface (fixed seed), with the mesh's interpolated
-//    vertex colors and the part label of the nearest triangle corner, moved by the
-//    true rigid part motions from the reference pose to that frame;
+//    spacing_m x spacing_m of surface (fixed seed), with the part label of the
+//    nearest triangle corner, moved by the true rigid part motions from the
+//    reference pose to that frame; colored by the reference images where they are
+//    visible (gt/depth decides), else by the mesh's interpolated vertex colors;
 //  - the paper's 9 parts and 8 joints (DefaultBodyModelStructure), joint centres at
 //    the true joint positions of that frame, the torso pivot at the pelvis;
 //  - hinge axes (elbows, knees): the motion scripts flex these joints about world
@@ -32,6 +33,11 @@ struct OracleModelOptions {
   double spacing_m = 0.005;
   // Seed of the area-weighted sampler.
   unsigned seed = 1;
+  // Point colors from the reference images (the mean over the views that see the
+  // point, by the true depth maps) instead of the mesh's albedo. The images are
+  // shaded, so albedo would bias the color term; a model built from images (the
+  // paper's) has image colors too.
+  bool colors_from_images = true;
 
   Status Check() const;
 };

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "tracker/track/alignment_costs.h"
+#include "tracker/track/part_points_cost.h"
 
 namespace sfsat {
 
@@ -94,6 +95,24 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     summary.num_forward_residual_blocks = 0;
     summary.num_backward_residual_blocks = 0;
 
+    PartPointsCostTerms terms;
+    terms.use_silhouette = options.use_silhouette;
+    terms.use_color = options.use_color;
+    terms.sqrt_tau = sqrt_tau;
+    terms.boundary_offset_px = options.boundary_offset_px;
+    // One residual block per (part, camera): PartPointsCost computes the part's
+    // transform once per evaluation instead of once per point.
+    const auto add_part_points = [&](int part, const PreparedCamera& camera, bool inverse,
+                                     std::vector<Eigen::Vector3d> points,
+                                     std::vector<Eigen::Vector3d> colors, int* counter) {
+      if (points.empty()) return;
+      const int n = static_cast<int>(points.size());
+      problem.AddResidualBlock(new PartPointsCost(chain, part, camera, inverse, std::move(points),
+                                                  std::move(colors), terms),
+                               nullptr, PathParameterBlocks(chain, part, state->data()));
+      *counter += n * ((options.use_silhouette ? 1 : 0) + (options.use_color ? 1 : 0));
+    };
+
     if (options.use_forward) {
       for (size_t i = 0; i < model.points.size(); ++i) {
         moved[i] = transforms[point_part[i]] * model.points[i].position_in_reference_m;
@@ -101,58 +120,48 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
       for (const PreparedCamera& camera : frame.cameras) {
         const std::vector<uint8_t> visible =
             ComputePointVisibility(camera.camera, moved, options.visibility);
+        std::vector<std::vector<Eigen::Vector3d>> points(chain.num_parts()), colors(chain.num_parts());
         for (size_t i = 0; i < model.points.size(); ++i) {
           const int part = point_part[i];
           if (!visible[i] || !part_moves[part]) continue;
-          const ModelPoint& point = model.points[i];
-          const std::vector<double*> blocks = PathParameterBlocks(chain, part, state->data());
-          if (options.use_silhouette) {
-            problem.AddResidualBlock(
-                ForwardSilhouetteCost::Create(chain, part, point.position_in_reference_m, camera,
-                                              sqrt_tau, options.boundary_offset_px),
-                nullptr, blocks);
-            ++summary.num_forward_residual_blocks;
-          }
-          if (options.use_color) {
-            problem.AddResidualBlock(
-                ForwardColorCost::Create(chain, part, point.position_in_reference_m,
-                                         point.color_rgb, camera),
-                nullptr, blocks);
-            ++summary.num_forward_residual_blocks;
-          }
+          points[part].push_back(model.points[i].position_in_reference_m);
+          colors[part].push_back(model.points[i].color_rgb);
+        }
+        for (int part = 0; part < chain.num_parts(); ++part) {
+          add_part_points(part, camera, /*inverse=*/false, std::move(points[part]),
+                          std::move(colors[part]), &summary.num_forward_residual_blocks);
         }
       }
     }
     if (options.use_backward) {
+      const size_t num_reference = reference->observation.cameras.size();
+      std::vector<std::vector<std::vector<Eigen::Vector3d>>> points(
+          num_reference, std::vector<std::vector<Eigen::Vector3d>>(chain.num_parts()));
+      std::vector<std::vector<std::vector<Eigen::Vector3d>>> colors = points;
       for (const BackwardPoint& csp : csps) {
         const int part = chain.PartIndex(csp.part_id);
         if (part < 0 || !part_moves[part]) continue;
         const Eigen::Vector3d in_reference = transforms[part].Inverse() * csp.position_in_world_m;
-        const std::vector<double*> blocks = PathParameterBlocks(chain, part, state->data());
-        for (size_t k = 0; k < reference->observation.cameras.size(); ++k) {
+        for (size_t k = 0; k < num_reference; ++k) {
           if (!reference->depth[k].IsVisible(in_reference, options.visibility.depth_tolerance_m)) {
             continue;
           }
-          const PreparedCamera& camera = reference->observation.cameras[k];
-          if (options.use_silhouette) {
-            problem.AddResidualBlock(
-                BackwardSilhouetteCost::Create(chain, part, csp.position_in_world_m, camera,
-                                               sqrt_tau, options.boundary_offset_px),
-                nullptr, blocks);
-            ++summary.num_backward_residual_blocks;
-          }
-          if (options.use_color) {
-            problem.AddResidualBlock(BackwardColorCost::Create(chain, part, csp.position_in_world_m,
-                                                               csp.color_rgb, camera),
-                                     nullptr, blocks);
-            ++summary.num_backward_residual_blocks;
-          }
+          points[k][part].push_back(csp.position_in_world_m);
+          colors[k][part].push_back(csp.color_rgb);
+        }
+      }
+      for (size_t k = 0; k < num_reference; ++k) {
+        for (int part = 0; part < chain.num_parts(); ++part) {
+          add_part_points(part, reference->observation.cameras[k], /*inverse=*/true,
+                          std::move(points[k][part]), std::move(colors[k][part]),
+                          &summary.num_backward_residual_blocks);
         }
       }
     }
     if (summary.num_forward_residual_blocks + summary.num_backward_residual_blocks == 0) {
       return Status::Error("AlignArticulated: no visible residuals (is the model in view?)");
     }
+    if (options.add_extra_residuals) options.add_extra_residuals(is_free, state->data(), &problem);
     for (int b = 0; b < chain.num_blocks(); ++b) {
       if (!is_free[b]) problem.SetParameterBlockConstant(state->data() + chain.layout()[b].offset);
     }

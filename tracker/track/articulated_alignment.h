@@ -14,7 +14,10 @@
 // silhouette distances, RGB [0, 1] colors.
 #pragma once
 
+#include <ceres/ceres.h>
+
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "core/model/articulated_model.h"
@@ -61,6 +64,12 @@ struct ArticulatedAlignmentOptions {
   double outer_step_tolerance = 1e-5;
   PointVisibilityOptions visibility;
   int num_threads = 1;
+  // Optional extra residuals (pose priors, tracker/track/pose_priors.h), added to
+  // each LM problem: called with which blocks are free, the state the problem
+  // optimises and the problem. Not part of the configuration.
+  std::function<void(const std::vector<bool>& block_is_free, double* state,
+                     ceres::Problem* problem)>
+      add_extra_residuals;
 
   Status Check() const;
 };
@@ -68,8 +77,11 @@ struct ArticulatedAlignmentOptions {
 struct ArticulatedAlignmentSummary {
   int num_outer_iterations = 0;
   int num_lm_iterations = 0;             // summed over outer iterations
-  int num_forward_residual_blocks = 0;   // last outer iteration
-  int num_backward_residual_blocks = 0;  // last outer iteration
+  // Point terms of the last outer iteration: (visible point, camera, term) triples,
+  // i.e. the number of per-point functors of alignment_costs.h the problem holds
+  // (grouped into one PartPointsCost per part and camera).
+  int num_forward_residual_blocks = 0;
+  int num_backward_residual_blocks = 0;
   double initial_cost = 0;               // of the first LM run
   double final_cost = 0;                 // of the last LM run
   bool lm_converged = false;             // last LM run reported convergence

@@ -1,0 +1,59 @@
+// sfsat model oracle SEQUENCE --frame N -o MODEL: the oracle articulated model of
+// issue 4 §2, built from the sequence's ground truth (metrics/oracle), written in
+// the model format of docs/model_format.md. Later model builders (the paper's
+// modeling pipeline) become further subcommands of `model`.
+#include <iostream>
+#include <memory>
+
+#include "apps/command_registry.h"
+#include "core/model/articulated_model_io.h"
+#include "metrics/oracle/oracle_model.h"
+
+namespace sfsat {
+namespace {
+
+struct OracleCommandOptions {
+  std::string sequence;
+  std::string output;
+  int frame = 0;
+  double spacing_mm = 5.0;
+  unsigned seed = 1;
+};
+
+Status RunOracle(const OracleCommandOptions& o) {
+  OracleModelOptions options;
+  options.spacing_m = o.spacing_mm * 1e-3;
+  options.seed = o.seed;
+  std::cerr << "model oracle: " << o.sequence << " frame " << o.frame << ", points every "
+            << o.spacing_mm << " mm\n";
+  SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel model,
+                         BuildOracleModel(o.sequence, o.frame, options));
+  SFSAT_RETURN_IF_ERROR(WriteArticulatedModel(o.output, model));
+  std::cerr << "model oracle: wrote " << o.output << ": " << model.parts.size() << " parts, "
+            << model.joints.size() << " joints (" << model.NumDof() << " DOF), "
+            << model.points.size() << " points, " << model.reference_cameras.size()
+            << " reference views\n";
+  return Status::Ok();
+}
+
+void SetUp(CLI::App& cmd, CommandAction* action) {
+  cmd.require_subcommand(1);
+  CLI::App* oracle = cmd.add_subcommand(
+      "oracle", "Build the oracle model from a sequence's ground truth (gt/)");
+  auto o = std::make_shared<OracleCommandOptions>();
+  oracle->add_option("sequence", o->sequence, "Sequence directory with gt/ (e.g. a turntable)")
+      ->required();
+  oracle->add_option("--frame", o->frame, "Frame showing the reference pose")
+      ->capture_default_str();
+  oracle->add_option("-o,--output", o->output, "Model directory to write")->required();
+  oracle->add_option("--spacing-mm", o->spacing_mm, "Surface point spacing (mm)")
+      ->capture_default_str();
+  oracle->add_option("--seed", o->seed, "Seed of the surface sampler")->capture_default_str();
+  *action = [o]() { return RunOracle(*o); };
+}
+
+}  // namespace
+}  // namespace sfsat
+
+SFSAT_REGISTER_COMMAND(model, "Build an articulated model (oracle: from ground truth)",
+                       sfsat::SetUp);

@@ -1,0 +1,83 @@
+// TrackerOptions <-> JSON (tracker/track/tracker_options_json.cc) and the model
+// point thinning of the tracker.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "tracker/track/sequence_tracker.h"
+
+namespace sfsat {
+namespace {
+
+using json = nlohmann::json;
+
+TEST(TrackerOptionsJsonTest, DefaultsRoundTrip) {
+  const TrackerOptions defaults;
+  TrackerOptions read;
+  read.alignment.tau = 123;  // overwritten by the defaults' JSON
+  ASSERT_TRUE(TrackerOptionsFromJson(TrackerOptionsToJson(defaults), &read).ok());
+  EXPECT_EQ(TrackerOptionsToJson(read), TrackerOptionsToJson(defaults));
+}
+
+TEST(TrackerOptionsJsonTest, GivenKeysOverrideAndOthersKeepDefaults) {
+  TrackerOptions o;
+  const json given = {{"hierarchical", false},
+                      {"alignment", {{"use_backward", false}, {"tau", 0.2}}},
+                      {"priors", {{"joint_limits", true}, {"hinge_limits_deg", {{"left_elbow", {0, 90}}}}}},
+                      {"prediction", "previous"},
+                      {"initial_state", std::vector<double>(22, 0.1)}};
+  ASSERT_TRUE(TrackerOptionsFromJson(given, &o).ok());
+  EXPECT_FALSE(o.hierarchical);
+  EXPECT_FALSE(o.alignment.use_backward);
+  EXPECT_TRUE(o.alignment.use_forward);
+  EXPECT_DOUBLE_EQ(o.alignment.tau, 0.2);
+  EXPECT_TRUE(o.priors.joint_limits);
+  ASSERT_EQ(o.priors.hinge_limits_deg.size(), 1u);  // the map is replaced, not merged
+  EXPECT_DOUBLE_EQ(o.priors.hinge_limits_deg.at("left_elbow").second, 90.0);
+  EXPECT_EQ(o.prediction, PosePrediction::kPrevious);
+  ASSERT_TRUE(o.initial_state.has_value());
+  EXPECT_EQ(o.initial_state->size(), 22u);
+}
+
+TEST(TrackerOptionsJsonTest, ErrorsNameTheKey) {
+  const auto error = [](const json& j) {
+    TrackerOptions o;
+    return TrackerOptionsFromJson(j, &o).message();
+  };
+  EXPECT_NE(error({{"alignment", {{"use_bakward", false}}}}).find("alignment.use_bakward: unknown"),
+            std::string::npos);
+  EXPECT_NE(error({{"alignment", {{"tau", "big"}}}}).find("alignment.tau: expected a number"),
+            std::string::npos);
+  EXPECT_NE(error({{"remedy_attempts", 2.5}}).find("remedy_attempts: expected an integer"),
+            std::string::npos);
+  EXPECT_NE(error({{"prediction", "psychic"}}).find("prediction"), std::string::npos);
+  EXPECT_NE(error({{"alignment", {{"tau", -1.0}}}}).find("tau"), std::string::npos);
+  EXPECT_NE(error({{"priors", {{"hinge_limits_deg", {{"left_knee", {5}}}}}}})
+                .find("priors.hinge_limits_deg.left_knee"),
+            std::string::npos);
+  EXPECT_NE(error(json::array()).find("expected an object"), std::string::npos);
+}
+
+TEST(ThinModelPointsTest, OnePointPerCellAndPartKeepingEveryPart) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 0.3);
+  std::vector<ModelPoint> points(20000);
+  for (size_t i = 0; i < points.size(); ++i) {
+    points[i].position_in_reference_m = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    points[i].part_id = 1 + static_cast<int>(i % 3);
+  }
+  const double spacing = 0.05;
+  const std::vector<ModelPoint> thinned = ThinModelPoints(points, spacing);
+  std::map<std::tuple<int, int, int, int>, int> count;
+  for (const ModelPoint& p : thinned) {
+    const Eigen::Vector3d q = p.position_in_reference_m / spacing;
+    ++count[{int(std::floor(q.x())), int(std::floor(q.y())), int(std::floor(q.z())), p.part_id}];
+  }
+  for (const auto& [cell, n] : count) EXPECT_EQ(n, 1);
+  // 6^3 cells, each holding points of all 3 parts (about 31 per cell and part).
+  EXPECT_EQ(thinned.size(), 6u * 6u * 6u * 3u);
+  EXPECT_EQ(ThinModelPoints(points, 0.0).size(), points.size());
+}
+
+}  // namespace
+}  // namespace sfsat

@@ -1,0 +1,88 @@
+// Collision tests between the parts of a posed articulated model, for the local
+// minima remedy of Cheung et al. Part II §3.3.3 (ALGORITHMS.md §7).
+//
+// Each part gets a solid once, at the model's reference pose: the model's surface
+// points are voxelised at voxel_size_m (the surface is closed and sampled more
+// densely than a voxel), the outside is flooded from the grid's border, and every
+// voxel the flood did not reach is labelled by the part of the nearest model point
+// (voxels far from every point are dropped), then each part's solid is eroded by
+// erosion_voxels so that touching parts do not overlap. (The reference views'
+// visual hull would also give a solid, but its phantom volumes, e.g. beside a
+// horizontal arm seen end-on, make parts collide that do not touch.) At a pose, part A collides with part B when enough of A's model
+// points, moved by M_A and mapped back into the reference frame by M_B^-1, fall
+// inside B's solid. For parts that share a joint (upper and lower limb, upper
+// limb and torso) the points of A within joint_exclusion_m of that joint are not
+// tested: they touch B by construction.
+//
+// Tested pairs (the paper's): every limb part against the torso, each upper limb
+// against its own lower limb, and every part of one limb against every part of
+// another limb. Units: metres.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/geometry/rigid3.h"
+#include "core/model/articulated_model.h"
+#include "core/util/status.h"
+#include "tracker/track/kinematic_chain.h"
+
+namespace sfsat {
+
+struct PartCollisionOptions {
+  double voxel_size_m = 0.01;
+  // Voxels farther than this from every model point are not part of any solid
+  // (phantom hull volumes); must exceed half the thickness of the thickest part.
+  double max_point_distance_m = 0.12;
+  // Erosion (voxels, cube structuring element) of each part's solid.
+  int erosion_voxels = 1;
+  // Points of A closer than this to a joint shared with B are not tested.
+  double joint_exclusion_m = 0.07;
+  // A collides with B when at least this many of A's points are inside B and they
+  // make at least min_fraction of A's points.
+  int min_points = 8;
+  double min_fraction = 0.005;
+
+  Status Check() const;
+};
+
+struct PartCollision {
+  int part_a = 0;  // part indices (KinematicChain order)
+  int part_b = 0;
+  int num_points_inside = 0;
+};
+
+class PartCollisionChecker {
+ public:
+  // Builds the part solids from the model's points (all of them: the surface must
+  // be sampled more densely than voxel_size_m).
+  static StatusOr<PartCollisionChecker> Build(const ArticulatedModel& model,
+                                              const KinematicChain& chain,
+                                              const PartCollisionOptions& options);
+
+  // Collisions at the given part transforms (index = part index).
+  std::vector<PartCollision> FindCollisions(const std::vector<Rigid3d>& part_transforms) const;
+
+  // Number of solid voxels of a part (after erosion).
+  int64_t SolidVoxelCount(int part) const;
+  // The tested pairs (part indices, a < b is not implied: both directions are tested).
+  const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
+
+ private:
+  bool InsideSolid(int part, const Eigen::Vector3d& p_in_reference) const;
+
+  PartCollisionOptions options_;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // centre of voxel (0, 0, 0)
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
+  std::vector<uint8_t> solid_label_;  // part index + 1 of the eroded solid, 0 = none
+  std::vector<std::vector<Eigen::Vector3d>> part_points_;  // reference frame, per part
+  std::vector<std::pair<int, int>> pairs_;
+  std::vector<std::vector<Eigen::Vector3d>> shared_joints_;  // per pair: joint positions
+};
+
+// "left_lower_arm-torso" for the result's log.
+std::string CollisionName(const ArticulatedModel& model, const KinematicChain& chain,
+                          const PartCollision& collision);
+
+}  // namespace sfsat

@@ -1,0 +1,155 @@
+#include "tracker/track/part_points_cost.h"
+
+#include <glog/logging.h>
+
+#include <array>
+
+#include "core/camera/camera.h"
+
+namespace sfsat {
+
+PartPointsCost::PartPointsCost(const KinematicChain& chain, int part, const PreparedCamera& camera,
+                               bool inverse, std::vector<Eigen::Vector3d> points,
+                               std::vector<Eigen::Vector3d> colors,
+                               const PartPointsCostTerms& terms)
+    : chain_(&chain),
+      part_(part),
+      camera_(&camera),
+      inverse_(inverse),
+      points_(std::move(points)),
+      colors_(std::move(colors)),
+      terms_(terms) {
+  CHECK(terms_.use_silhouette || terms_.use_color) << "PartPointsCost: no term enabled";
+  CHECK(!terms_.use_color || colors_.size() == points_.size())
+      << "PartPointsCost: one color per point needed";
+  CHECK(!terms_.use_silhouette || camera.distance_interpolator) << "distance not prepared";
+  CHECK(!terms_.use_color || camera.color_interpolator) << "color not prepared";
+  residuals_per_point_ = (terms_.use_silhouette ? 1 : 0) + (terms_.use_color ? 3 : 0);
+  for (int block : chain.BlockPath(part)) {
+    const int size = chain.layout()[block].size;
+    mutable_parameter_block_sizes()->push_back(size);
+    path_dof_ += size;
+  }
+  CHECK_LE(path_dof_, kMaxPathDof) << "PartPointsCost: path too long";
+  set_num_residuals(residuals_per_point_ * static_cast<int>(points_.size()));
+}
+
+bool PartPointsCost::Evaluate(double const* const* parameters, double* residuals,
+                              double** jacobians) const {
+  if (path_dof_ <= 6) return EvaluateWithJets<6>(parameters, residuals, jacobians);
+  if (path_dof_ <= 10) return EvaluateWithJets<10>(parameters, residuals, jacobians);
+  if (path_dof_ <= 16) return EvaluateWithJets<16>(parameters, residuals, jacobians);
+  return EvaluateWithJets<kMaxPathDof>(parameters, residuals, jacobians);
+}
+
+template <int N>
+bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* residuals,
+                                      double** jacobians) const {
+  using Jet = ceres::Jet<double, N>;
+  const std::vector<int>& path = chain_->BlockPath(part_);
+  const int num_blocks = static_cast<int>(path.size());
+
+  // The part's transform (or its inverse) with derivatives over the path's DOFs:
+  // DOF k of the path is derivative slot k.
+  std::array<std::array<Jet, 6>, 16> storage;  // no block has more than 6 values
+  CHECK_LE(num_blocks, static_cast<int>(storage.size()));
+  std::array<const Jet*, 16> block_values;
+  std::vector<int> column_offset(num_blocks);
+  int slot = 0;
+  for (int i = 0; i < num_blocks; ++i) {
+    const int size = parameter_block_sizes()[i];
+    column_offset[i] = slot;
+    for (int j = 0; j < size; ++j) storage[i][j] = Jet(parameters[i][j], slot++);
+    block_values[i] = storage[i].data();
+  }
+  RigidArray<Jet> m = chain_->PartTransform(part_, block_values.data());
+  if (inverse_) m = InverseRigid(m);
+
+  // x = R p + t with R, t and their derivatives dR_k, dt_k as plain matrices.
+  Eigen::Matrix3d rotation;
+  std::array<Eigen::Matrix3d, N> d_rotation;
+  Eigen::Vector3d translation;
+  std::array<Eigen::Vector3d, N> d_translation;
+  for (int c = 0; c < 3; ++c) {
+    const Jet unit[3] = {Jet(c == 0 ? 1.0 : 0.0), Jet(c == 1 ? 1.0 : 0.0), Jet(c == 2 ? 1.0 : 0.0)};
+    Jet column[3];
+    QuaternionRotatePoint(m.q, unit, column);
+    for (int r = 0; r < 3; ++r) {
+      rotation(r, c) = column[r].a;
+      for (int k = 0; k < slot; ++k) d_rotation[k](r, c) = column[r].v[k];
+    }
+  }
+  for (int r = 0; r < 3; ++r) {
+    translation[r] = m.t[r].a;
+    for (int k = 0; k < slot; ++k) d_translation[k][r] = m.t[r].v[k];
+  }
+
+  const Camera& camera = camera_->camera;
+  const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
+  const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
+  const bool want_jacobians = jacobians != nullptr;
+
+  Eigen::Matrix<double, 3, N> d_mapped;
+  Eigen::Matrix<double, 2, N> d_uv;
+  Eigen::Matrix<double, 4, N> d_residual;
+  using Jet3 = ceres::Jet<double, 3>;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const Eigen::Vector3d& p = points_[i];
+    const Eigen::Vector3d mapped = rotation * p + translation;
+    const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
+    const Jet3 in_cam_jet[3] = {Jet3(in_cam[0], 0), Jet3(in_cam[1], 1), Jet3(in_cam[2], 2)};
+    Jet3 uv_jet[2];
+    if (!ProjectPointInCamera(camera.intrinsics, in_cam_jet, uv_jet)) return false;
+    const double u = uv_jet[0].a;
+    const double v = uv_jet[1].a;
+    if (want_jacobians) {
+      for (int k = 0; k < slot; ++k) d_mapped.col(k) = d_rotation[k] * p + d_translation[k];
+      Eigen::Matrix<double, 2, 3> d_uv_d_cam;
+      d_uv_d_cam.row(0) = uv_jet[0].v.transpose();
+      d_uv_d_cam.row(1) = uv_jet[1].v.transpose();
+      d_uv.leftCols(slot) = (d_uv_d_cam * cam_rotation) * d_mapped.leftCols(slot);
+    }
+
+    double* r = residuals + i * residuals_per_point_;
+    int row = 0;
+    if (terms_.use_silhouette) {
+      double d = 0, dd_dv = 0, dd_du = 0;
+      camera_->distance_interpolator->Evaluate(v, u, &d, &dd_dv, &dd_du);
+      const double excess = d - terms_.boundary_offset_px;
+      const bool outside = excess > 0.0;
+      r[row] = outside ? terms_.sqrt_tau * excess : 0.0;
+      if (want_jacobians) {
+        if (outside) {
+          d_residual.row(row).head(slot) =
+              terms_.sqrt_tau * (dd_du * d_uv.row(0).head(slot) + dd_dv * d_uv.row(1).head(slot));
+        } else {
+          d_residual.row(row).head(slot).setZero();
+        }
+      }
+      ++row;
+    }
+    if (terms_.use_color) {
+      double c[3], dc_dv[3], dc_du[3];
+      camera_->color_interpolator->Evaluate(v, u, c, dc_dv, dc_du);
+      for (int ch = 0; ch < 3; ++ch) {
+        r[row + ch] = c[ch] - colors_[i][ch];
+        if (want_jacobians) {
+          d_residual.row(row + ch).head(slot) =
+              dc_du[ch] * d_uv.row(0).head(slot) + dc_dv[ch] * d_uv.row(1).head(slot);
+        }
+      }
+    }
+    if (!want_jacobians) continue;
+    for (int b = 0; b < num_blocks; ++b) {
+      if (jacobians[b] == nullptr) continue;
+      const int size = parameter_block_sizes()[b];
+      for (int rr = 0; rr < residuals_per_point_; ++rr) {
+        double* out = jacobians[b] + (i * residuals_per_point_ + rr) * size;
+        for (int j = 0; j < size; ++j) out[j] = d_residual(rr, column_offset[b] + j);
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace sfsat

@@ -1,0 +1,74 @@
+// All the alignment residuals of one part in one camera as a single Ceres cost
+// function with analytic Jacobians: the fast form of the per-point functors of
+// tracker/track/alignment_costs.h, which stay as its test oracle.
+//
+// The residuals are exactly those of ForwardSilhouetteCost / ForwardColorCost
+// (inverse = false: model points X of the part, in the reference frame, moved by
+// M_p) or BackwardSilhouetteCost / BackwardColorCost (inverse = true: run-time
+// CSPs W, in the world, moved by M_p^-1), for every point, in point order:
+//   [sqrt(tau) * max(0, d - boundary_offset)]   if use_silhouette
+//   [c_r - r, c_g - g, c_b - b]                 if use_color
+//
+// Why it is faster: the per-point functors rebuild the chain's transform with
+// autodiff for every residual. Here M_p and its derivatives with respect to the
+// path's DOFs are computed once per evaluation (one Jet pass over the chain); each
+// point then costs a 3x3 product per DOF, a 2x3 projection Jacobian and one
+// bicubic lookup with derivatives.
+//
+// Parameter blocks: the blocks on the part's path, KinematicChain::BlockPath order
+// (PathParameterBlocks()). Lifetimes: chain and camera must outlive the cost.
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "tracker/sfs/camera_frame.h"
+#include "tracker/track/kinematic_chain.h"
+
+namespace sfsat {
+
+struct PartPointsCostTerms {
+  bool use_silhouette = true;
+  bool use_color = true;
+  double sqrt_tau = 1.0;
+  double boundary_offset_px = 0.5;
+};
+
+class PartPointsCost : public ceres::CostFunction {
+ public:
+  // Paths with more than kMaxPathDof DOFs are rejected (CHECK); the default body's
+  // longest path has 10.
+  static constexpr int kMaxPathDof = 32;
+
+  // points: reference-frame model points (inverse = false) or world CSPs
+  // (inverse = true); colors: their RGB in [0, 1], same length (may be empty when
+  // the color term is off).
+  PartPointsCost(const KinematicChain& chain, int part, const PreparedCamera& camera, bool inverse,
+                 std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> colors,
+                 const PartPointsCostTerms& terms);
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+  int num_points() const { return static_cast<int>(points_.size()); }
+  int residuals_per_point() const { return residuals_per_point_; }
+
+ private:
+  template <int N>
+  bool EvaluateWithJets(double const* const* parameters, double* residuals,
+                        double** jacobians) const;
+
+  const KinematicChain* chain_;
+  int part_;
+  const PreparedCamera* camera_;
+  bool inverse_;
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<Eigen::Vector3d> colors_;
+  PartPointsCostTerms terms_;
+  int residuals_per_point_ = 0;
+  int path_dof_ = 0;
+};
+
+}  // namespace sfsat

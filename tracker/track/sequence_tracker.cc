@@ -1,0 +1,468 @@
+#include "tracker/track/sequence_tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <unordered_map>
+
+#include "tracker/track/point_visibility.h"
+
+namespace sfsat {
+namespace {
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+// Points of the model moved by a state, and their part indices.
+std::vector<Eigen::Vector3d> MovedPoints(const ArticulatedModel& model, const KinematicChain& chain,
+                                         const std::vector<double>& state) {
+  const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, state);
+  std::vector<Eigen::Vector3d> moved;
+  moved.reserve(model.points.size());
+  for (const ModelPoint& p : model.points) {
+    moved.push_back(transforms[chain.PartIndex(p.part_id)] * p.position_in_reference_m);
+  }
+  return moved;
+}
+
+// Blocks of the limbs (root-child subtrees) holding the given parts.
+std::vector<std::vector<int>> LimbGroupsOfParts(const KinematicChain& chain,
+                                                const std::set<int>& parts) {
+  std::vector<std::vector<int>> groups;
+  for (const std::vector<int>& group : chain.HierarchicalBlockGroups()) {
+    if (group.size() == 1 && group[0] == 0) continue;  // the torso
+    bool involved = false;
+    for (int part : parts) {
+      if (part == 0) continue;
+      for (int block : group) involved |= chain.BlockPath(part).back() == block;
+    }
+    if (involved) groups.push_back(group);
+  }
+  return groups;
+}
+
+}  // namespace
+
+Status TrackerOptions::Check() const {
+  if (!(model_point_spacing_m >= 0 && model_point_spacing_m <= 0.2)) {
+    return Status::Error("model_point_spacing_m: expected a spacing in [0, 0.2] metres");
+  }
+  if (!(joint_clearance_m >= 0 && joint_clearance_m <= 0.2)) {
+    return Status::Error("joint_clearance_m: expected a distance in [0, 0.2] metres");
+  }
+  SFSAT_RETURN_IF_ERROR(alignment.Check().WithContext("alignment"));
+  SFSAT_RETURN_IF_ERROR(sfs.Check().WithContext("sfs"));
+  SFSAT_RETURN_IF_ERROR(segmentation.Check().WithContext("segmentation"));
+  SFSAT_RETURN_IF_ERROR(collisions.Check().WithContext("collisions"));
+  SFSAT_RETURN_IF_ERROR(priors.Check().WithContext("priors"));
+  if (remedy_attempts < 1) return Status::Error("remedy_attempts: expected >= 1");
+  if (!(remedy_perturbation_rad >= 0 && remedy_perturbation_rad <= 1.0)) {
+    return Status::Error("remedy_perturbation_rad: expected [0, 1] radians");
+  }
+  if (torso_search_yaw_steps < 1) return Status::Error("torso_search_yaw_steps: expected >= 1");
+  return Status::Ok();
+}
+
+std::vector<ModelPoint> ThinModelPoints(const std::vector<ModelPoint>& points, double spacing_m) {
+  if (spacing_m <= 0) return points;
+  // One point per cell and part: the one nearest the cell's centre.
+  struct Best {
+    size_t index;
+    double distance;
+  };
+  std::map<std::tuple<int, int, int, int>, Best> cells;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q = points[i].position_in_reference_m / spacing_m;
+    const Eigen::Vector3d cell(std::floor(q.x()), std::floor(q.y()), std::floor(q.z()));
+    const double distance = (q - cell - Eigen::Vector3d::Constant(0.5)).squaredNorm();
+    const auto key = std::make_tuple(static_cast<int>(cell.x()), static_cast<int>(cell.y()),
+                                     static_cast<int>(cell.z()), points[i].part_id);
+    auto [it, inserted] = cells.try_emplace(key, Best{i, distance});
+    if (!inserted && distance < it->second.distance) it->second = Best{i, distance};
+  }
+  std::vector<size_t> kept;
+  kept.reserve(cells.size());
+  for (const auto& [key, best] : cells) kept.push_back(best.index);
+  std::sort(kept.begin(), kept.end());  // keep the model's order
+  std::vector<ModelPoint> thinned;
+  thinned.reserve(kept.size());
+  for (size_t i : kept) thinned.push_back(points[i]);
+  return thinned;
+}
+
+void FillFrameKinematics(const ArticulatedModel& model, const KinematicChain& chain,
+                         TrackFrameRecord* record) {
+  record->part_motions = PartTransformsRigid3d(chain, record->state);
+  record->joint_positions.clear();
+  for (const ModelJoint& joint : model.joints) {
+    const int child = chain.PartIndex(joint.child_part_id);
+    const int parent = chain.parent(child);
+    record->joint_positions.push_back(record->part_motions[parent] *
+                                      joint.position_in_reference_m);
+  }
+  for (const ModelEndSite& site : model.end_sites) {
+    record->joint_positions.push_back(record->part_motions[chain.PartIndex(site.part_id)] *
+                                      site.position_in_reference_m);
+  }
+}
+
+struct SequenceTracker::FrameData {
+  HullResult sfs;
+  double prepare_ms = 0;
+  double sfs_ms = 0;
+};
+
+StatusOr<SequenceTracker> SequenceTracker::Create(const ArticulatedModel& model,
+                                                  const TrackerOptions& options) {
+  SFSAT_RETURN_IF_ERROR(options.Check().WithContext("tracker options"));
+  SFSAT_RETURN_IF_ERROR(model.Validate().WithContext("tracker model"));
+  SequenceTracker tracker;
+  tracker.options_ = options;
+  tracker.model_ = model;
+  tracker.model_.points = ThinModelPoints(model.points, options.model_point_spacing_m);
+  if (options.joint_clearance_m > 0) {
+    std::vector<ModelPoint> kept;
+    for (const ModelPoint& p : tracker.model_.points) {
+      bool near_joint = false;
+      for (const ModelJoint& joint : model.joints) {
+        near_joint |= (p.position_in_reference_m - joint.position_in_reference_m).norm() <
+                      options.joint_clearance_m;
+      }
+      if (!near_joint) kept.push_back(p);
+    }
+    tracker.model_.points = std::move(kept);
+  }
+  SFSAT_ASSIGN_OR_RETURN(tracker.chain_, KinematicChain::FromModel(tracker.model_));
+  for (int part = 0; part < tracker.chain_.num_parts(); ++part) {
+    const int id = tracker.chain_.part_id(part);
+    const bool has_points =
+        std::any_of(tracker.model_.points.begin(), tracker.model_.points.end(),
+                    [id](const ModelPoint& p) { return p.part_id == id; });
+    if (!has_points) {
+      return Status::Error("tracker model: part " + std::to_string(id) +
+                           " has no surface points; the forward term cannot move it");
+    }
+  }
+  if (options.initial_state && static_cast<int>(options.initial_state->size()) !=
+                                   tracker.chain_.num_dof()) {
+    return Status::Error("initial_state: expected " + std::to_string(tracker.chain_.num_dof()) +
+                         " values, got " + std::to_string(options.initial_state->size()));
+  }
+  if (options.alignment.use_backward) {
+    PrepareOptions prepare = options.sfs.prepare;
+    prepare.prepare_color = true;
+    prepare.prepare_distance = true;
+    SFSAT_ASSIGN_OR_RETURN(tracker.reference_, PrepareReferenceViews(tracker.model_, prepare,
+                                                                     options.alignment.visibility));
+  }
+  if (options.collision_remedy) {
+    SFSAT_ASSIGN_OR_RETURN(tracker.collisions_, PartCollisionChecker::Build(
+                                                    model, tracker.chain_, options.collisions));
+  }
+  return tracker;
+}
+
+std::vector<std::vector<int>> SequenceTracker::AlignmentGroups() const {
+  // An empty group frees every block (all at once).
+  if (!options_.hierarchical) return {{}};
+  std::vector<std::vector<int>> groups = chain_.HierarchicalBlockGroups();
+  if (options_.refine_all_at_once) groups.push_back({});
+  return groups;
+}
+
+StatusOr<SequenceTracker::FrameData> SequenceTracker::PrepareFrameData(
+    const CameraRig& rig, const std::vector<cv::Mat>& images,
+    const std::vector<cv::Mat>& masks) const {
+  HullPipelineOptions sfs = options_.sfs;
+  sfs.prepare.prepare_color = options_.alignment.use_color;
+  sfs.prepare.prepare_distance = true;
+  sfs.compute_edges = options_.alignment.use_backward;
+  sfs.compute_csps = options_.alignment.use_backward;
+  sfs.color_surface_voxels = false;
+  if (sfs.compute_csps) sfs.prepare.prepare_color = true;  // CSPs need colors
+  FrameData data;
+  SFSAT_ASSIGN_OR_RETURN(data.sfs, ComputeFrameHull(rig, images, masks, sfs));
+  data.prepare_ms = data.sfs.observation.prepare_time_s * 1e3;
+  data.sfs_ms = std::max(0.0, (data.sfs.total_time_s - data.sfs.observation.prepare_time_s) * 1e3);
+  return data;
+}
+
+StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
+    const FrameData& frame, const std::vector<double>& previous_state,
+    const std::vector<std::vector<int>>& groups, std::vector<double>* state) const {
+  // Backward term: the frame's CSPs segmented into parts by the predicted pose.
+  std::vector<BackwardPoint> csps;
+  if (options_.alignment.use_backward) {
+    std::vector<Eigen::Vector3d> csp_positions;
+    for (const ColoredSurfacePoint& csp : frame.sfs.csps.points) {
+      csp_positions.push_back(csp.position_in_world);
+    }
+    std::vector<int> part_ids;
+    for (const ModelPoint& p : model_.points) part_ids.push_back(p.part_id);
+    const std::vector<int> labels = SegmentCspsByNearestModelPoint(
+        MovedPoints(model_, chain_, *state), part_ids, csp_positions, options_.segmentation);
+    for (size_t i = 0; i < labels.size(); ++i) {
+      if (labels[i] <= 0) continue;
+      BackwardPoint point;
+      point.position_in_world_m = csp_positions[i];
+      point.color_rgb = frame.sfs.csps.points[i].color_rgb.cast<double>();
+      point.part_id = labels[i];
+      csps.push_back(point);
+    }
+  }
+  ArticulatedAlignmentOptions alignment = options_.alignment;
+  const PosePriorOptions& priors = options_.priors;
+  if (priors.joint_limits || priors.angular_velocity_limits || priors.foot_ground_contact) {
+    alignment.add_extra_residuals = [&](const std::vector<bool>& is_free, double* values,
+                                        ceres::Problem* problem) {
+      AddPosePriors(model_, chain_, priors, is_free, previous_state, values, problem);
+    };
+  }
+  const ReferenceViews* reference = reference_ ? &*reference_ : nullptr;
+  ArticulatedAlignmentSummary total;
+  bool first = true;
+  for (const std::vector<int>& group : groups) {
+    StatusOr<ArticulatedAlignmentSummary> stage = AlignArticulated(
+        chain_, model_, frame.sfs.observation, reference, csps, group, alignment, state);
+    if (!stage.ok()) return stage.status();
+    if (first) total.initial_cost = stage->initial_cost;
+    first = false;
+    total.final_cost = stage->final_cost;
+    total.num_outer_iterations += stage->num_outer_iterations;
+    total.num_lm_iterations += stage->num_lm_iterations;
+    total.num_forward_residual_blocks += stage->num_forward_residual_blocks;
+    total.num_backward_residual_blocks += stage->num_backward_residual_blocks;
+    total.lm_converged = stage->lm_converged;
+    total.solve_time_s += stage->solve_time_s;
+  }
+  return total;
+}
+
+std::vector<double> SequenceTracker::SearchTorso(const FrameData& frame) const {
+  std::vector<double> state(chain_.num_dof(), 0.0);
+  const VoxelGrid& grid = frame.sfs.hull.grid;
+  Eigen::Vector3d hull_centroid = Eigen::Vector3d::Zero();
+  int64_t count = 0;
+  for (int k = 0; k < grid.dims.z(); ++k) {
+    for (int j = 0; j < grid.dims.y(); ++j) {
+      for (int i = 0; i < grid.dims.x(); ++i) {
+        if (!grid.Occupied(i, j, k)) continue;
+        hull_centroid += grid.Center(i, j, k);
+        ++count;
+      }
+    }
+  }
+  if (count == 0) return state;
+  hull_centroid /= static_cast<double>(count);
+  // The model's solid centroid, approximated by the reference views' hull would be
+  // best; the mean of surface points is close for a closed surface sampled evenly.
+  Eigen::Vector3d model_centroid = Eigen::Vector3d::Zero();
+  for (const ModelPoint& p : model_.points) model_centroid += p.position_in_reference_m;
+  model_centroid /= static_cast<double>(model_.points.size());
+  const Eigen::Vector3d pivot = model_.torso_pivot_in_reference_m;
+
+  // Score a yaw by the alignment's own forward error, evaluated directly.
+  const double tau = options_.alignment.tau;
+  std::vector<Eigen::Vector3d> sample;
+  std::vector<Eigen::Vector3d> sample_color;
+  const size_t stride = std::max<size_t>(1, model_.points.size() / 3000);
+  for (size_t i = 0; i < model_.points.size(); i += stride) {
+    sample.push_back(model_.points[i].position_in_reference_m);
+    sample_color.push_back(model_.points[i].color_rgb);
+  }
+  double best_score = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < options_.torso_search_yaw_steps; ++step) {
+    const double yaw = 2.0 * M_PI * step / options_.torso_search_yaw_steps;
+    const Eigen::Matrix3d rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+    const Eigen::Vector3d t = hull_centroid - pivot - rotation * (model_centroid - pivot);
+    std::vector<Eigen::Vector3d> moved;
+    moved.reserve(sample.size());
+    for (const Eigen::Vector3d& x : sample) moved.push_back(rotation * (x - pivot) + pivot + t);
+    double score = 0;
+    for (const PreparedCamera& camera : frame.sfs.observation.cameras) {
+      const std::vector<uint8_t> visible =
+          ComputePointVisibility(camera.camera, moved, options_.alignment.visibility);
+      for (size_t i = 0; i < moved.size(); ++i) {
+        if (!visible[i]) continue;
+        const std::optional<Eigen::Vector2d> uv = camera.camera.Project(moved[i]);
+        if (!uv) continue;
+        double d = 0;
+        camera.Distance((*uv)[0], (*uv)[1], &d);
+        d = std::max(0.0, d - options_.alignment.boundary_offset_px);
+        if (options_.alignment.use_silhouette) score += tau * d * d;
+        if (options_.alignment.use_color && camera.color_interpolator) {
+          double rgb[3];
+          camera.Color((*uv)[0], (*uv)[1], rgb);
+          for (int c = 0; c < 3; ++c) score += std::pow(rgb[c] - sample_color[i][c], 2);
+        }
+      }
+    }
+    if (score < best_score) {
+      best_score = score;
+      const Eigen::AngleAxisd aa(yaw, Eigen::Vector3d::UnitZ());
+      for (int c = 0; c < 3; ++c) {
+        state[c] = aa.angle() * aa.axis()[c];
+        state[3 + c] = t[c];
+      }
+    }
+  }
+  return state;
+}
+
+StatusOr<ArticulatedAlignmentSummary> SequenceTracker::AlignFrame(
+    const CameraRig& rig, const std::vector<cv::Mat>& images_bgr,
+    const std::vector<cv::Mat>& masks, std::vector<double>* state) const {
+  if (static_cast<int>(state->size()) != chain_.num_dof()) {
+    return Status::Error("AlignFrame: state has " + std::to_string(state->size()) +
+                         " values, the model " + std::to_string(chain_.num_dof()));
+  }
+  SFSAT_ASSIGN_OR_RETURN(const FrameData frame, PrepareFrameData(rig, images_bgr, masks));
+  return Align(frame, *state, AlignmentGroups(), state);
+}
+
+StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int first_frame,
+                                             int last_frame, const TrackProgress& progress) const {
+  const int num_frames = sequence.info().num_frames;
+  if (first_frame < 0 || last_frame >= num_frames || first_frame > last_frame) {
+    return Status::Error("Track: frames [" + std::to_string(first_frame) + ", " +
+                         std::to_string(last_frame) + "] are not within the sequence's [0, " +
+                         std::to_string(num_frames - 1) + "]");
+  }
+  TrackResult result;
+  result.parts = model_.parts;
+  result.joints = model_.joints;
+  result.end_sites = model_.end_sites;
+  result.dof_layout = chain_.layout();
+  result.model_provenance = model_.provenance;
+  result.options = TrackerOptionsToJson(options_);
+
+  const std::vector<std::vector<int>> all_groups = AlignmentGroups();
+  std::mt19937 rng(options_.seed);
+  std::normal_distribution<double> perturbation(0.0, options_.remedy_perturbation_rad);
+  std::vector<std::vector<double>> history;  // accepted states, most recent last
+  const CameraRig& rig = sequence.calibration();
+  const int num_cameras = rig.size();
+
+  for (int f = first_frame; f <= last_frame; ++f) {
+    std::vector<cv::Mat> images(num_cameras), masks(num_cameras);
+    for (int k = 0; k < num_cameras; ++k) {
+      SFSAT_ASSIGN_OR_RETURN(images[k], sequence.ReadImage(k, f));
+      SFSAT_ASSIGN_OR_RETURN(masks[k], sequence.ReadMask(k, f));
+    }
+    const auto frame_start = std::chrono::steady_clock::now();
+    StatusOr<FrameData> frame_or = PrepareFrameData(rig, images, masks);
+    if (!frame_or.ok()) return frame_or.status().WithContext("frame " + std::to_string(f));
+    const FrameData& frame = *frame_or;
+
+    TrackFrameRecord record;
+    record.frame = f;
+    record.prepare_ms = frame.prepare_ms;
+    record.sfs_ms = frame.sfs_ms;
+    record.num_csps = static_cast<int>(frame.sfs.csps.points.size());
+    const auto align_start = std::chrono::steady_clock::now();
+
+    // Prediction.
+    std::vector<double> state;
+    if (history.empty()) {
+      state = options_.initial_state ? *options_.initial_state
+              : options_.torso_search ? SearchTorso(frame)
+                                      : std::vector<double>(chain_.num_dof(), 0.0);
+    } else if (options_.prediction == PosePrediction::kConstantVelocity && history.size() >= 2) {
+      const std::vector<double>& a = history[history.size() - 1];
+      const std::vector<double>& b = history[history.size() - 2];
+      state.resize(a.size());
+      for (size_t i = 0; i < a.size(); ++i) state[i] = 2.0 * a[i] - b[i];
+    } else {
+      state = history.back();
+    }
+    const std::vector<double> previous = history.empty() ? std::vector<double>() : history.back();
+
+    StatusOr<ArticulatedAlignmentSummary> summary = Align(frame, previous, all_groups, &state);
+    if (!summary.ok()) return summary.status().WithContext("frame " + std::to_string(f));
+    record.initial_cost = summary->initial_cost;
+    record.final_cost = summary->final_cost;
+    record.lm_iterations = summary->num_lm_iterations;
+    record.outer_iterations = summary->num_outer_iterations;
+    record.num_forward_residuals = summary->num_forward_residual_blocks;
+    record.num_backward_residuals = summary->num_backward_residual_blocks;
+
+    // Local minima remedy: re-initialise colliding limbs from a prediction of the
+    // last three frames plus a seeded perturbation, re-align them, re-test.
+    if (collisions_) {
+      std::vector<PartCollision> found =
+          collisions_->FindCollisions(PartTransformsRigid3d(chain_, state));
+      for (const PartCollision& c : found) record.collisions.push_back(CollisionName(model_, chain_, c));
+      if (!found.empty()) {
+        std::set<int> parts;
+        for (const PartCollision& c : found) {
+          parts.insert(c.part_a);
+          parts.insert(c.part_b);
+        }
+        const std::vector<std::vector<int>> limbs = LimbGroupsOfParts(chain_, parts);
+        std::vector<double> predicted(chain_.num_dof(), 0.0);
+        const size_t n = history.size();
+        for (size_t i = 0; i < predicted.size(); ++i) {
+          if (n >= 3) {
+            predicted[i] = 3.0 * history[n - 1][i] - 3.0 * history[n - 2][i] + history[n - 3][i];
+          } else if (n == 2) {
+            predicted[i] = 2.0 * history[n - 1][i] - history[n - 2][i];
+          } else if (n == 1) {
+            predicted[i] = history[n - 1][i];
+          }
+        }
+        bool resolved = false;
+        for (int attempt = 0; attempt < options_.remedy_attempts && !resolved; ++attempt) {
+          std::vector<double> trial = state;
+          for (const std::vector<int>& group : limbs) {
+            for (int block : group) {
+              const DofBlock& layout = chain_.layout()[block];
+              for (int i = layout.offset; i < layout.offset + layout.size; ++i) {
+                trial[i] = predicted[i] + perturbation(rng);
+              }
+            }
+          }
+          StatusOr<ArticulatedAlignmentSummary> retry = Align(frame, previous, limbs, &trial);
+          if (!retry.ok()) continue;
+          record.lm_iterations += retry->num_lm_iterations;
+          record.outer_iterations += retry->num_outer_iterations;
+          if (collisions_->FindCollisions(PartTransformsRigid3d(chain_, trial)).empty()) {
+            state = trial;
+            record.final_cost = retry->final_cost;
+            resolved = true;
+          }
+        }
+        if (resolved) {
+          record.status = TrackFrameStatus::kReinitialised;
+        } else {
+          record.status = TrackFrameStatus::kFailed;
+          if (!previous.empty()) {
+            for (const std::vector<int>& group : limbs) {
+              for (int block : group) {
+                const DofBlock& layout = chain_.layout()[block];
+                for (int i = layout.offset; i < layout.offset + layout.size; ++i) {
+                  state[i] = previous[i];
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+    record.align_ms = MillisecondsSince(align_start);
+    record.total_ms = MillisecondsSince(frame_start);
+    record.state = state;
+    FillFrameKinematics(model_, chain_, &record);
+    history.push_back(state);
+    if (history.size() > 3) history.erase(history.begin());
+    result.frames.push_back(std::move(record));
+    if (progress) progress(f - first_frame + 1, last_frame - first_frame + 1);
+  }
+  return result;
+}
+
+}  // namespace sfsat
