@@ -66,3 +66,31 @@ add_test(NAME cli.render_same_seed_is_byte_identical
                  -DOTHER=${cli_dir}/seed_other -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_sequence_dirs.cmake)
 set_tests_properties(cli.render_same_seed_is_byte_identical PROPERTIES
                      FIXTURES_REQUIRED cli_seed_runs TIMEOUT 120)
+# Tracking end to end on small images: the oracle model from a turntable frame,
+# then KICK tracked with it (sfsat eval track scores it; see below).
+add_test(NAME cli.render_turntable_small
+         COMMAND sfsat render ci/turntable_small -o ${cli_dir}/turntable_small --cameras 8
+                 --size 320x240 --frames 2 --quiet)
+set_tests_properties(cli.render_turntable_small PROPERTIES FIXTURES_SETUP cli_turntable_small
+                     TIMEOUT 300)
+add_test(NAME cli.render_kick_track_small
+         COMMAND sfsat render ci/kick_small -o ${cli_dir}/kick_track_small --cameras 8
+                 --size 320x240 --quiet)
+set_tests_properties(cli.render_kick_track_small PROPERTIES FIXTURES_SETUP cli_kick_track_small
+                     TIMEOUT 300)
+add_test(NAME cli.model_oracle_small
+         COMMAND sfsat model oracle ${cli_dir}/turntable_small --frame 0 -o ${cli_dir}/model_small)
+set_tests_properties(cli.model_oracle_small PROPERTIES FIXTURES_REQUIRED cli_turntable_small
+                     FIXTURES_SETUP cli_model_small TIMEOUT 300)
+add_test(NAME cli.track_kick_small
+         COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/kick_small_track --quiet)
+set_tests_properties(cli.track_kick_small PROPERTIES
+                     FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
+                     FIXTURES_SETUP cli_kick_small_track TIMEOUT 600)
+add_test(NAME cli.track_rejects_unknown_option
+         COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/none --set alignment.use_bakward=false)
+set_tests_properties(cli.track_rejects_unknown_option PROPERTIES
+                     FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
+                     PASS_REGULAR_EXPRESSION "alignment.use_bakward: unknown option")
