@@ -26,6 +26,10 @@ Status ArticulatedAlignmentOptions::Check() const {
   if (max_lm_iterations < 1) return Status::Error("max_lm_iterations: expected >= 1");
   if (!(outer_step_tolerance >= 0.0)) return Status::Error("outer_step_tolerance: expected >= 0");
   if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
+  if (linear_solver != "dense_normal_cholesky" && linear_solver != "sparse_normal_cholesky") {
+    return Status::Error("linear_solver: expected \"dense_normal_cholesky\" or "
+                         "\"sparse_normal_cholesky\", got \"" + linear_solver + "\"");
+  }
   return visibility.Check().WithContext("visibility");
 }
 
@@ -169,7 +173,9 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     ceres::Solver::Options solver_options;
     solver_options.minimizer_type = ceres::TRUST_REGION;
     solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    solver_options.linear_solver_type = options.linear_solver == "dense_normal_cholesky"
+                                            ? ceres::DENSE_NORMAL_CHOLESKY
+                                            : ceres::SPARSE_NORMAL_CHOLESKY;
     solver_options.max_num_iterations = options.max_lm_iterations;
     solver_options.num_threads = options.num_threads;
     solver_options.logging_type = ceres::SILENT;

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/model/articulated_model.h"
@@ -64,6 +65,10 @@ struct ArticulatedAlignmentOptions {
   double outer_step_tolerance = 1e-5;
   PointVisibilityOptions visibility;
   int num_threads = 1;
+  // Ceres linear solver: "dense_normal_cholesky" or "sparse_normal_cholesky". The
+  // Jacobian is block sparse (a part's residuals touch only its path's blocks), so
+  // the sparse solver forms J^T J much faster when many blocks are free.
+  std::string linear_solver = "sparse_normal_cholesky";
   // Optional extra residuals (pose priors, tracker/track/pose_priors.h), added to
   // each LM problem: called with which blocks are free, the state the problem
   // optimises and the problem. Not part of the configuration.

@@ -61,6 +61,7 @@ Status TrackerOptions::Check() const {
   SFSAT_RETURN_IF_ERROR(collisions.Check().WithContext("collisions"));
   SFSAT_RETURN_IF_ERROR(priors.Check().WithContext("priors"));
   if (remedy_attempts < 1) return Status::Error("remedy_attempts: expected >= 1");
+  if (backward_max_csps < 0) return Status::Error("backward_max_csps: expected >= 0");
   if (!(remedy_perturbation_rad >= 0 && remedy_perturbation_rad <= 1.0)) {
     return Status::Error("remedy_perturbation_rad: expected [0, 1] radians");
   }
@@ -206,7 +207,12 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
     for (const ModelPoint& p : model_.points) part_ids.push_back(p.part_id);
     const std::vector<int> labels = SegmentCspsByNearestModelPoint(
         MovedPoints(model_, chain_, *state), part_ids, csp_positions, options_.segmentation);
-    for (size_t i = 0; i < labels.size(); ++i) {
+    const size_t max_csps = options_.backward_max_csps;
+    const double step = max_csps > 0 && labels.size() > max_csps
+                            ? static_cast<double>(labels.size()) / max_csps
+                            : 1.0;
+    for (double next = 0; next < labels.size(); next += step) {
+      const size_t i = static_cast<size_t>(next);
       if (labels[i] <= 0) continue;
       BackwardPoint point;
       point.position_in_world_m = csp_positions[i];
@@ -333,12 +339,7 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
                          std::to_string(last_frame) + "] are not within the sequence's [0, " +
                          std::to_string(num_frames - 1) + "]");
   }
-  TrackResult result;
-  result.parts = model_.parts;
-  result.joints = model_.joints;
-  result.end_sites = model_.end_sites;
-  result.dof_layout = chain_.layout();
-  result.model_provenance = model_.provenance;
+  TrackResult result = TrackResultForModel(model_, "", "");
   result.options = TrackerOptionsToJson(options_);
 
   const std::vector<std::vector<int>> all_groups = AlignmentGroups();

@@ -62,7 +62,18 @@ struct TrackerOptions {
     return a;
   }();
   // Image preparation and SFS of each run-time frame (CSPs for the backward term).
-  HullPipelineOptions sfs;
+  // Tracking needs far fewer CSPs than modeling: by default every 4th silhouette
+  // boundary pixel casts a bounding edge, and the hull used for CSP visibility has
+  // 1 cm voxels.
+  HullPipelineOptions sfs = [] {
+    HullPipelineOptions s;
+    s.edges.boundary_step_px = 4;
+    s.hull.voxel_size_m = 0.01;
+    return s;
+  }();
+  // At most this many CSPs (an even subsample, in edge order) enter the backward
+  // term; 0 uses all.
+  int backward_max_csps = 2000;
   CspSegmentationOptions segmentation;
   PosePrediction prediction = PosePrediction::kConstantVelocity;
 

@@ -94,7 +94,8 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
         {"max_outer_iterations", a.max_outer_iterations},
         {"max_lm_iterations", a.max_lm_iterations},
         {"outer_step_tolerance", a.outer_step_tolerance},
-        {"num_threads", a.num_threads}}},
+        {"num_threads", a.num_threads},
+        {"linear_solver", a.linear_solver}}},
       {"visibility",
        {{"splat_radius_px", a.visibility.splat_radius_px},
         {"depth_tolerance_m", a.visibility.depth_tolerance_m}}},
@@ -103,7 +104,9 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
         {"color_blur_sigma_px", o.sfs.prepare.color_blur_sigma_px},
         {"max_missed_views", o.sfs.hull.max_missed_views},
         {"csp_min_views", o.sfs.csps.min_views},
+        {"boundary_step_px", o.sfs.edges.boundary_step_px},
         {"num_threads", o.sfs.hull.num_threads}}},
+      {"backward_max_csps", o.backward_max_csps},
       {"segmentation",
        {{"max_distance_m", o.segmentation.max_distance_m},
         {"ambiguity_ratio", o.segmentation.ambiguity_ratio}}},
@@ -169,6 +172,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   a.max_lm_iterations = ja["max_lm_iterations"];
   a.outer_step_tolerance = ja["outer_step_tolerance"];
   a.num_threads = ja["num_threads"];
+  a.linear_solver = ja["linear_solver"];
   a.visibility.splat_radius_px = j["visibility"]["splat_radius_px"];
   a.visibility.depth_tolerance_m = j["visibility"]["depth_tolerance_m"];
   const json& js = j["sfs"];
@@ -176,7 +180,11 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.sfs.prepare.color_blur_sigma_px = js["color_blur_sigma_px"];
   o.sfs.hull.max_missed_views = js["max_missed_views"];
   o.sfs.csps.min_views = js["csp_min_views"];
+  o.sfs.edges.boundary_step_px = js["boundary_step_px"];
   o.sfs.hull.num_threads = js["num_threads"];
+  o.sfs.edges.num_threads = o.sfs.hull.num_threads;
+  o.sfs.csps.num_threads = o.sfs.hull.num_threads;
+  o.backward_max_csps = j["backward_max_csps"];
   o.segmentation.max_distance_m = j["segmentation"]["max_distance_m"];
   o.segmentation.ambiguity_ratio = j["segmentation"]["ambiguity_ratio"];
   o.collision_remedy = j["collision_remedy"];
