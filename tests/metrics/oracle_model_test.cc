@@ -58,6 +58,16 @@ PlyMesh PartSquares(const Skeleton& skeleton) {
   return mesh;
 }
 
+// The tiny sequence has no gt/depth, so the points keep the mesh's albedo (the
+// colors these tests check); image colors are tested on a rendered sequence in
+// tests/tracker/track_rendered_recovery_test.cc.
+OracleModelOptions AlbedoOptions() {
+  OracleModelOptions options;
+  options.spacing_m = 0.01;
+  options.colors_from_images = false;
+  return options;
+}
+
 class OracleModelTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -117,7 +127,7 @@ class OracleModelTest : public ::testing::Test {
 };
 
 TEST_F(OracleModelTest, RestFrameSamplesTheMeshWithPartsAndColors) {
-  const auto model = BuildOracleModel(dir_, 0, 0.01);
+  const auto model = BuildOracleModel(dir_, 0, AlbedoOptions());
   ASSERT_TRUE(model.ok()) << model.message();
   // 9 squares of 0.01 m^2 at one point per 1e-4 m^2: about 900 points.
   EXPECT_NEAR(static_cast<double>(model->points.size()), 900.0, 90.0);
@@ -149,8 +159,8 @@ TEST_F(OracleModelTest, RestFrameSamplesTheMeshWithPartsAndColors) {
 }
 
 TEST_F(OracleModelTest, MovedFrameCarriesPointsJointsAndAxes) {
-  const auto rest_model = BuildOracleModel(dir_, 0, 0.01);
-  const auto model = BuildOracleModel(dir_, 1, 0.01);
+  const auto rest_model = BuildOracleModel(dir_, 0, AlbedoOptions());
+  const auto model = BuildOracleModel(dir_, 1, AlbedoOptions());
   ASSERT_TRUE(model.ok()) << model.message();
   ASSERT_TRUE(rest_model.ok());
   // Same seed, same samples: frame 1's points are frame 0's moved by the part motions.
@@ -182,21 +192,23 @@ TEST_F(OracleModelTest, MovedFrameCarriesPointsJointsAndAxes) {
 }
 
 TEST_F(OracleModelTest, HostileInputs) {
+  EXPECT_THAT(BuildOracleModel(dir_, 0, 0.01).message(),
+              ::testing::HasSubstr("gt/depth"));  // image colors need the depth maps
   EXPECT_THAT(BuildOracleModel(dir_, 5, 0.01).message(),
               ::testing::HasSubstr("frame 5 out of range"));
   EXPECT_THAT(BuildOracleModel(dir_, 0, 0.0).message(), ::testing::HasSubstr("spacing_m"));
   PlyMesh unlabeled = mesh_;
   unlabeled.labels.clear();
   ASSERT_TRUE(WritePly(dir_ + "/gt/mesh_reference.ply", unlabeled).ok());
-  EXPECT_THAT(BuildOracleModel(dir_, 0, 0.01).message(),
+  EXPECT_THAT(BuildOracleModel(dir_, 0, AlbedoOptions()).message(),
               ::testing::HasSubstr("mesh_reference.ply: expected a vertex property 'part'"));
   PlyMesh bad = mesh_;
   bad.labels[3] = 12;
   ASSERT_TRUE(WritePly(dir_ + "/gt/mesh_reference.ply", bad).ok());
-  EXPECT_THAT(BuildOracleModel(dir_, 0, 0.01).message(),
+  EXPECT_THAT(BuildOracleModel(dir_, 0, AlbedoOptions()).message(),
               ::testing::HasSubstr("vertex 3: property 'part': 12 is not a body part id"));
   fs::remove(dir_ + "/gt/mesh_reference.ply");
-  EXPECT_THAT(BuildOracleModel(dir_, 0, 0.01).message(),
+  EXPECT_THAT(BuildOracleModel(dir_, 0, AlbedoOptions()).message(),
               ::testing::HasSubstr("mesh_reference.ply"));
 }
 

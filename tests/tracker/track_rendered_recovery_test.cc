@@ -113,6 +113,7 @@ TEST_F(RenderedRecoveryTest, PerturbedPoseIsRecovered) {
     const int parent = chain.parent(child);
     const Eigen::Quaterniond q_est = estimated[parent].rotation.conjugate() * estimated[child].rotation;
     const Eigen::Quaterniond q_true = truth[parent].rotation.conjugate() * truth[child].rotation;
+    std::cout << joint.role << " " << AngleDeg(q_est.conjugate() * q_true) << " deg\n";
     EXPECT_LT(AngleDeg(q_est.conjugate() * q_true), 1.0)
         << joint.role << ": true rotation " << AngleDeg(q_true) << " deg";
     // The joint and the limb's far end within 5 mm.

@@ -177,6 +177,9 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
                                             ? ceres::DENSE_NORMAL_CHOLESKY
                                             : ceres::SPARSE_NORMAL_CHOLESKY;
     solver_options.max_num_iterations = options.max_lm_iterations;
+    // Ceres' default (1e-6 relative cost change) stops LM while sub-degree
+    // improvements remain on these large, flat costs.
+    solver_options.function_tolerance = 1e-9;
     solver_options.num_threads = options.num_threads;
     solver_options.logging_type = ceres::SILENT;
     solver_options.minimizer_progress_to_stdout = false;
