@@ -1,10 +1,11 @@
 // sfsat demo: the built-in default job (README command 1).
 //
 // Renders the demo suite (scenarios/library/demo_suite.yaml: the turntable and
-// KICK, 8 cameras), then builds and scores the visual hull and colored surface
-// points of one KICK frame against ground truth, and writes a summary
-// (summary.md, summary.json) of what was done, how long it took and how accurate
-// it was.
+// KICK, 8 cameras), builds and scores the visual hull and colored surface points
+// of one KICK frame against ground truth, builds the oracle model from the
+// turntable's first frame, tracks KICK with it and scores the tracking, and
+// writes a summary (summary.md, summary.json) of what was done, how long it took
+// and how accurate it was.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +14,10 @@
 
 #include "apps/command_registry.h"
 #include "apps/pipeline/evaluate_hull.h"
+#include "apps/pipeline/evaluate_track.h"
+#include "apps/pipeline/track_sequence.h"
+#include "core/model/articulated_model_io.h"
+#include "metrics/oracle/oracle_model.h"
 #include "apps/pipeline/render_scenario.h"
 
 namespace sfsat {
@@ -24,6 +29,9 @@ struct DemoOptions {
   std::string suite = "demo_suite";
   std::string hull_sequence = "kick";
   int hull_frame = 30;
+  std::string model_sequence = "turntable";
+  std::string track_sequence = "kick";
+  bool no_track = false;
   RenderOverrides render;
 };
 
@@ -47,6 +55,8 @@ Status RunDemo(const DemoOptions& o) {
      << "| sequence | frames | cameras | total s | render camera-frames/s |\n"
      << "|---|---|---|---|---|\n";
   const RenderedSequence* hull_sequence = nullptr;
+  const RenderedSequence* model_sequence = nullptr;
+  const RenderedSequence* track_sequence = nullptr;
   for (const RenderedSequence& seq : sequences) {
     summary["sequences"].push_back(
         {{"name", seq.name},
@@ -59,6 +69,8 @@ Status RunDemo(const DemoOptions& o) {
        << " | " << Fixed(seq.summary.total_seconds, 1) << " | "
        << Fixed(seq.summary.render_camera_frames_per_s, 0) << " |\n";
     if (seq.name == o.hull_sequence) hull_sequence = &seq;
+    if (seq.name == o.model_sequence) model_sequence = &seq;
+    if (seq.name == o.track_sequence) track_sequence = &seq;
   }
   if (hull_sequence == nullptr) {
     return Status::Error("the suite has no sequence named '" + o.hull_sequence + "'");
@@ -75,6 +87,36 @@ Status RunDemo(const DemoOptions& o) {
   md << "\n## Shape from silhouette, " << o.hull_sequence << " frame " << hull.frame << "\n\n"
      << "```\n"
      << run.table << "```\n";
+
+  if (!o.no_track) {
+    if (model_sequence == nullptr || track_sequence == nullptr) {
+      return Status::Error("the suite needs sequences '" + o.model_sequence + "' and '" +
+                           o.track_sequence + "' for tracking (or pass --no-track)");
+    }
+    // The oracle model from the reference pose, then the motion tracked with it.
+    const std::string model_dir = (fs::path(o.output) / "model").string();
+    std::cerr << "sfsat demo: oracle model from " << o.model_sequence << " frame 0\n";
+    SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel model,
+                           BuildOracleModel(model_sequence->dir, 0, OracleModelOptions()));
+    SFSAT_RETURN_IF_ERROR(WriteArticulatedModel(model_dir, model));
+    TrackRunOptions track;
+    track.model = model_dir;
+    track.sequence = track_sequence->dir;
+    track.output = (fs::path(o.output) / (o.track_sequence + "_track")).string();
+    std::cerr << "sfsat demo: tracking " << o.track_sequence << "\n";
+    SFSAT_ASSIGN_OR_RETURN(const TrackResult tracked, RunTrack(track));
+    EvalTrackOptions eval;
+    eval.track_dir = track.output;
+    eval.sequence = track_sequence->dir;
+    eval.plots = true;
+    SFSAT_ASSIGN_OR_RETURN(const TrackEvaluationRun scores, RunTrackEvaluation(eval));
+    summary["track_evaluation"] = scores.metrics;
+    md << "\n## Tracking " << o.track_sequence << " with the oracle model ("
+       << tracked.frames.size() << " frames)\n\n"
+       << "Outputs: " << track.output << " (state.csv, motion.bvh, overlays/, plots/)\n\n"
+       << "```\n"
+       << scores.table << "```\n";
+  }
 
   const fs::path out(o.output);
   std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
@@ -96,6 +138,12 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
       ->capture_default_str();
   cmd.add_option("--hull-frame", o->hull_frame, "Frame whose hull is scored")
       ->capture_default_str();
+  cmd.add_option("--model-sequence", o->model_sequence,
+                 "Sequence whose frame 0 gives the oracle model")
+      ->capture_default_str();
+  cmd.add_option("--track-sequence", o->track_sequence, "Sequence to track")
+      ->capture_default_str();
+  cmd.add_flag("--no-track", o->no_track, "Skip the oracle model, tracking and its scores");
   AddRenderOverrideOptions(cmd, &o->render);
   *action = [o]() { return RunDemo(*o); };
 }
@@ -104,6 +152,6 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
 }  // namespace sfsat
 
 SFSAT_REGISTER_COMMAND(demo,
-                       "The built-in default job: render the demo suite, build and score a "
-                       "visual hull against ground truth",
+                       "The built-in default job: render the demo suite, score a visual hull, "
+                       "track KICK with the oracle model and score it against ground truth",
                        sfsat::SetUp);

@@ -10,50 +10,14 @@
 
 #include "apps/command_registry.h"
 #include "apps/eval_subcommands.h"
-#include "core/io/text_file.h"
-#include "metrics/report/track_metrics_json.h"
-#include "metrics/track/track_evaluation.h"
-#include "reports/plots/track_plots.h"
+#include "apps/pipeline/evaluate_track.h"
 
 namespace sfsat {
 namespace {
 
-namespace fs = std::filesystem;
-
-struct EvalTrackOptions {
-  std::string track_dir;
-  std::string sequence;
-  std::string output;  // default <track_dir>/eval.json
-  bool plots = false;
-  std::string plots_dir;  // default <track_dir>/plots
-  TrackEvaluationOptions evaluation;
-};
-
 Status RunEvalTrack(const EvalTrackOptions& o) {
-  SFSAT_ASSIGN_OR_RETURN(const TrackEvaluation evaluation,
-                         EvaluateTrackDirectory(o.track_dir, o.sequence, o.evaluation));
-  nlohmann::json metrics = TrackEvaluationToJson(evaluation);
-  metrics["track_dir"] = o.track_dir;
-  metrics["sequence"] = o.sequence;
-  const std::string output =
-      o.output.empty() ? (fs::path(o.track_dir) / "eval.json").string() : o.output;
-  const fs::path parent = fs::path(output).parent_path();
-  if (!parent.empty()) {
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    if (ec) return Status::Error(parent.string() + ": cannot create directory: " + ec.message());
-  }
-  SFSAT_RETURN_IF_ERROR(WriteTextFile(output, metrics.dump(2) + "\n"));
-  std::cout << FormatMetricTable(o.track_dir + "  vs  " + o.sequence + "/gt",
-                                 TrackEvaluationRows(evaluation));
-  std::cerr << "eval track: wrote " << output << "\n";
-  if (o.plots) {
-    const std::string plots_dir =
-        o.plots_dir.empty() ? (fs::path(o.track_dir) / "plots").string() : o.plots_dir;
-    SFSAT_ASSIGN_OR_RETURN(const std::vector<std::string> files,
-                           WriteTrackPlots(evaluation, plots_dir));
-    std::cerr << "eval track: wrote " << files.size() << " plots into " << plots_dir << "\n";
-  }
+  SFSAT_ASSIGN_OR_RETURN(const TrackEvaluationRun run, RunTrackEvaluation(o));
+  std::cout << run.table;
   return Status::Ok();
 }
 

@@ -1,0 +1,20 @@
+# punch_rigid: punch with the spine and chest held still, so the paper's 9-part model (one rigid torso from pelvis to head) can represent it exactly, as in the paper's synthetic sequences
+name: punch_rigid
+description: "rigid torso: guard, straight punches, a hook, a forearm against the belly (the paper's synthetic PUNCH)"
+avatar:
+  source: builtin:default
+rig:
+  num_cameras: 8
+  radius_m: 3.5
+  height_m: 1.4
+  target_in_world: [0.0, 0.0, 0.95]
+  width: 640
+  height: 480
+  horizontal_fov_deg: 50
+motion:
+  type: keyframes
+  path: motions/punch_rigid_torso.yaml
+num_frames: 72
+fps: 30
+noise_profile: clean
+seed: 1
