@@ -25,6 +25,9 @@ Status ArticulatedAlignmentOptions::Check() const {
   if (max_outer_iterations < 1) return Status::Error("max_outer_iterations: expected >= 1");
   if (max_lm_iterations < 1) return Status::Error("max_lm_iterations: expected >= 1");
   if (!(outer_step_tolerance >= 0.0)) return Status::Error("outer_step_tolerance: expected >= 0");
+  if (!(outer_visibility_change >= 0.0 && outer_visibility_change <= 1.0)) {
+    return Status::Error("outer_visibility_change: expected a fraction in [0, 1]");
+  }
   if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
   if (linear_solver != "dense_normal_cholesky" && linear_solver != "sparse_normal_cholesky") {
     return Status::Error("linear_solver: expected \"dense_normal_cholesky\" or "
@@ -86,6 +89,7 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
 
   ArticulatedAlignmentSummary summary;
   std::vector<Eigen::Vector3d> moved(model.points.size());
+  std::vector<uint8_t> previous_visibility;
   for (int outer = 0; outer < options.max_outer_iterations; ++outer) {
     const std::vector<double> before = *state;
     const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, *state);
@@ -98,6 +102,10 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     }
     summary.num_forward_residual_blocks = 0;
     summary.num_backward_residual_blocks = 0;
+    // This outer iteration's visibility flags, in a fixed order (forward: camera,
+    // then moving point; backward: CSP, then reference camera), to compare with
+    // the previous one's.
+    std::vector<uint8_t> visibility;
 
     PartPointsCostTerms terms;
     terms.use_silhouette = options.use_silhouette;
@@ -127,7 +135,9 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
         std::vector<std::vector<Eigen::Vector3d>> points(chain.num_parts()), colors(chain.num_parts());
         for (size_t i = 0; i < model.points.size(); ++i) {
           const int part = point_part[i];
-          if (!visible[i] || !part_moves[part]) continue;
+          if (!part_moves[part]) continue;
+          visibility.push_back(visible[i]);
+          if (!visible[i]) continue;
           points[part].push_back(model.points[i].position_in_reference_m);
           colors[part].push_back(model.points[i].color_rgb);
         }
@@ -147,9 +157,10 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
         if (part < 0 || !part_moves[part]) continue;
         const Eigen::Vector3d in_reference = transforms[part].Inverse() * csp.position_in_world_m;
         for (size_t k = 0; k < num_reference; ++k) {
-          if (!reference->depth[k].IsVisible(in_reference, options.visibility.depth_tolerance_m)) {
-            continue;
-          }
+          const bool visible =
+              reference->depth[k].IsVisible(in_reference, options.visibility.depth_tolerance_m);
+          visibility.push_back(visible ? 1 : 0);
+          if (!visible) continue;
           points[k][part].push_back(csp.position_in_world_m);
           colors[k][part].push_back(csp.color_rgb);
         }
@@ -165,6 +176,20 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     if (summary.num_forward_residual_blocks + summary.num_backward_residual_blocks == 0) {
       return Status::Error("AlignArticulated: no visible residuals (is the model in view?)");
     }
+    // When the last LM run converged and the visibility it was solved with has
+    // (almost) not changed, this run would solve (almost) the same problem from its
+    // optimum: stop.
+    if (outer > 0 && summary.lm_converged && visibility.size() == previous_visibility.size()) {
+      size_t changed = 0;
+      for (size_t i = 0; i < visibility.size(); ++i) {
+        changed += visibility[i] != previous_visibility[i] ? 1 : 0;
+      }
+      if (static_cast<double>(changed) <=
+          options.outer_visibility_change * static_cast<double>(visibility.size())) {
+        break;
+      }
+    }
+    previous_visibility = std::move(visibility);
     if (options.add_extra_residuals) options.add_extra_residuals(is_free, state->data(), &problem);
     for (int b = 0; b < chain.num_blocks(); ++b) {
       if (!is_free[b]) problem.SetParameterBlockConstant(state->data() + chain.layout()[b].offset);

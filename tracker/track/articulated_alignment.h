@@ -63,6 +63,11 @@ struct ArticulatedAlignmentOptions {
   int max_lm_iterations = 50;
   // Stop the outer loop when no state entry moved more than this (rad or m).
   double outer_step_tolerance = 1e-5;
+  // Stop the outer loop, before its next LM run, when the last run converged and
+  // at most this fraction of the visibility flags (point, camera) changed with the
+  // refresh: 0 stops only when the next run would solve exactly the same problem
+  // from its optimum; larger skips refreshes that change little.
+  double outer_visibility_change = 0.0;
   PointVisibilityOptions visibility;
   int num_threads = 1;
   // Ceres linear solver: "dense_normal_cholesky" or "sparse_normal_cholesky". The

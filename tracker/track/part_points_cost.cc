@@ -5,6 +5,7 @@
 #include <array>
 
 #include "core/camera/camera.h"
+#include "tracker/track/bicubic_sampler.h"
 
 namespace sfsat {
 
@@ -22,8 +23,8 @@ PartPointsCost::PartPointsCost(const KinematicChain& chain, int part, const Prep
   CHECK(terms_.use_silhouette || terms_.use_color) << "PartPointsCost: no term enabled";
   CHECK(!terms_.use_color || colors_.size() == points_.size())
       << "PartPointsCost: one color per point needed";
-  CHECK(!terms_.use_silhouette || camera.distance_interpolator) << "distance not prepared";
-  CHECK(!terms_.use_color || camera.color_interpolator) << "color not prepared";
+  CHECK(!terms_.use_silhouette || !camera.distance_px.empty()) << "distance not prepared";
+  CHECK(!terms_.use_color || !camera.color_rgb.empty()) << "color not prepared";
   residuals_per_point_ = (terms_.use_silhouette ? 1 : 0) + (terms_.use_color ? 3 : 0);
   for (int block : chain.BlockPath(part)) {
     const int size = chain.layout()[block].size;
@@ -88,6 +89,7 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
   const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
   const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
   const bool want_jacobians = jacobians != nullptr;
+  const BicubicSampler sampler(*camera_);
 
   Eigen::Matrix<double, 3, N> d_mapped;
   Eigen::Matrix<double, 2, N> d_uv;
@@ -112,9 +114,10 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
 
     double* r = residuals + i * residuals_per_point_;
     int row = 0;
+    const BicubicSampler::Stencil stencil = sampler.MakeStencil(u, v);
     if (terms_.use_silhouette) {
       double d = 0, dd_dv = 0, dd_du = 0;
-      camera_->distance_interpolator->Evaluate(v, u, &d, &dd_dv, &dd_du);
+      sampler.SampleDistance(stencil, &d, &dd_du, &dd_dv);
       const double excess = d - terms_.boundary_offset_px;
       const bool outside = excess > 0.0;
       r[row] = outside ? terms_.sqrt_tau * excess : 0.0;
@@ -130,7 +133,7 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
     }
     if (terms_.use_color) {
       double c[3], dc_dv[3], dc_du[3];
-      camera_->color_interpolator->Evaluate(v, u, c, dc_dv, dc_du);
+      sampler.SampleColor(stencil, c, dc_du, dc_dv);
       for (int ch = 0; ch < 3; ++ch) {
         r[row + ch] = c[ch] - colors_[i][ch];
         if (want_jacobians) {

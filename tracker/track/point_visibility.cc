@@ -1,5 +1,6 @@
 #include "tracker/track/point_visibility.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -34,27 +35,59 @@ Status PointVisibilityOptions::Check() const {
   return Status::Ok();
 }
 
+std::vector<PointDepthBuffer::Splat> PointDepthBuffer::ProjectAll(
+    const Camera& camera, const std::vector<Eigen::Vector3d>& points_in_world) {
+  std::vector<Splat> splats(points_in_world.size());
+  for (size_t i = 0; i < points_in_world.size(); ++i) {
+    Splat& s = splats[i];
+    s.valid = DepthAndPixel(camera, points_in_world[i], &s.depth_m, &s.col, &s.row);
+  }
+  return splats;
+}
+
 PointDepthBuffer::PointDepthBuffer(const Camera& camera,
                                    const std::vector<Eigen::Vector3d>& points_in_world,
                                    int splat_radius_px)
-    : camera_(camera),
-      depth_m_(camera.intrinsics.height, camera.intrinsics.width, CV_32FC1,
-               cv::Scalar(std::numeric_limits<float>::infinity())) {
+    : PointDepthBuffer(camera, ProjectAll(camera, points_in_world), splat_radius_px) {}
+
+PointDepthBuffer::PointDepthBuffer(const Camera& camera, const std::vector<Splat>& splats,
+                                   int splat_radius_px)
+    : camera_(camera) {
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
-  for (const Eigen::Vector3d& p : points_in_world) {
-    double depth = 0;
-    int col = 0, row = 0;
-    if (!DepthAndPixel(camera, p, &depth, &col, &row)) continue;
-    const float d = static_cast<float>(depth);
-    for (int y = std::max(0, row - splat_radius_px); y <= std::min(h - 1, row + splat_radius_px);
-         ++y) {
-      float* line = depth_m_.ptr<float>(y);
-      for (int x = std::max(0, col - splat_radius_px); x <= std::min(w - 1, col + splat_radius_px);
-           ++x) {
+  int min_col = w, min_row = h, max_col = -1, max_row = -1;
+  for (const Splat& s : splats) {
+    if (!s.valid) continue;
+    min_col = std::min(min_col, s.col);
+    max_col = std::max(max_col, s.col);
+    min_row = std::min(min_row, s.row);
+    max_row = std::max(max_row, s.row);
+  }
+  if (max_col < 0) return;  // nothing in view: an empty window
+  min_col = std::max(0, min_col - splat_radius_px);
+  min_row = std::max(0, min_row - splat_radius_px);
+  max_col = std::min(w - 1, max_col + splat_radius_px);
+  max_row = std::min(h - 1, max_row + splat_radius_px);
+  window_ = cv::Rect(min_col, min_row, max_col - min_col + 1, max_row - min_row + 1);
+  depth_m_.create(window_.height, window_.width, CV_32FC1);
+  depth_m_.setTo(cv::Scalar(std::numeric_limits<float>::infinity()));
+  for (const Splat& s : splats) {
+    if (!s.valid) continue;
+    const float d = static_cast<float>(s.depth_m);
+    const int x0 = std::max(min_col, s.col - splat_radius_px) - min_col;
+    const int x1 = std::min(max_col, s.col + splat_radius_px) - min_col;
+    for (int y = std::max(min_row, s.row - splat_radius_px);
+         y <= std::min(max_row, s.row + splat_radius_px); ++y) {
+      float* line = depth_m_.ptr<float>(y - min_row);
+      for (int x = x0; x <= x1; ++x) {
         if (d < line[x]) line[x] = d;
       }
     }
   }
+}
+
+float PointDepthBuffer::DepthAt(int col, int row) const {
+  if (!window_.contains(cv::Point(col, row))) return std::numeric_limits<float>::infinity();
+  return depth_m_.at<float>(row - window_.y, col - window_.x);
 }
 
 bool PointDepthBuffer::IsVisible(const Eigen::Vector3d& p_in_world,
@@ -62,16 +95,21 @@ bool PointDepthBuffer::IsVisible(const Eigen::Vector3d& p_in_world,
   double depth = 0;
   int col = 0, row = 0;
   if (!DepthAndPixel(camera_, p_in_world, &depth, &col, &row)) return false;
-  return depth <= depth_m_.at<float>(row, col) + depth_tolerance_m;
+  return depth <= DepthAt(col, row) + depth_tolerance_m;
 }
 
 std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
                                             const std::vector<Eigen::Vector3d>& points_in_world,
                                             const PointVisibilityOptions& options) {
-  const PointDepthBuffer buffer(camera, points_in_world, options.splat_radius_px);
+  // Each point is projected once, for its splat and for its own test.
+  const std::vector<PointDepthBuffer::Splat> splats =
+      PointDepthBuffer::ProjectAll(camera, points_in_world);
+  const PointDepthBuffer buffer(camera, splats, options.splat_radius_px);
   std::vector<uint8_t> visible(points_in_world.size(), 0);
-  for (size_t i = 0; i < points_in_world.size(); ++i) {
-    visible[i] = buffer.IsVisible(points_in_world[i], options.depth_tolerance_m) ? 1 : 0;
+  for (size_t i = 0; i < splats.size(); ++i) {
+    const PointDepthBuffer::Splat& s = splats[i];
+    visible[i] =
+        s.valid && s.depth_m <= buffer.DepthAt(s.col, s.row) + options.depth_tolerance_m ? 1 : 0;
   }
   return visible;
 }

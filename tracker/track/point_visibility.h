@@ -33,19 +33,40 @@ struct PointVisibilityOptions {
   Status Check() const;
 };
 
+// The buffer covers only the bounding box of the splats (window()), not the
+// whole image: every pixel outside it is empty (+inf), so allocating and
+// clearing it costs in proportion to the body's image size, not the camera's.
 class PointDepthBuffer {
  public:
-  // Splats points_in_world into a buffer of the camera's image size.
+  // Splats points_in_world into a buffer over the camera's image.
   PointDepthBuffer(const Camera& camera, const std::vector<Eigen::Vector3d>& points_in_world,
                    int splat_radius_px);
   // True when the point is in front of the camera, projects into the image and
   // is no more than depth_tolerance_m behind the nearest splat at its pixel.
   bool IsVisible(const Eigen::Vector3d& p_in_world, double depth_tolerance_m) const;
-  // Nearest splatted depth (metres) per pixel, CV_32FC1, +inf where empty.
+  // Nearest splatted depth (metres) per pixel of window(), CV_32FC1, +inf where
+  // empty; pixel (col, row) of the image is depth_m()(row - window().y, col - window().x).
   const cv::Mat& depth_m() const { return depth_m_; }
+  // The image pixels the buffer covers (empty when no point projects into the image).
+  const cv::Rect& window() const { return window_; }
+  // Nearest splatted depth at an image pixel (+inf when none).
+  float DepthAt(int col, int row) const;
 
  private:
+  friend std::vector<uint8_t> ComputePointVisibility(const Camera&,
+                                                     const std::vector<Eigen::Vector3d>&,
+                                                     const PointVisibilityOptions&);
+  struct Splat {
+    int col = 0, row = 0;
+    double depth_m = 0;
+    bool valid = false;  // in front of the camera and inside the image
+  };
+  PointDepthBuffer(const Camera& camera, const std::vector<Splat>& splats, int splat_radius_px);
+  static std::vector<Splat> ProjectAll(const Camera& camera,
+                                       const std::vector<Eigen::Vector3d>& points_in_world);
+
   Camera camera_;
+  cv::Rect window_;
   cv::Mat depth_m_;
 };
 

@@ -94,6 +94,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
         {"max_outer_iterations", a.max_outer_iterations},
         {"max_lm_iterations", a.max_lm_iterations},
         {"outer_step_tolerance", a.outer_step_tolerance},
+        {"outer_visibility_change", a.outer_visibility_change},
         {"num_threads", a.num_threads},
         {"linear_solver", a.linear_solver}}},
       {"visibility",
@@ -171,6 +172,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   a.max_outer_iterations = ja["max_outer_iterations"];
   a.max_lm_iterations = ja["max_lm_iterations"];
   a.outer_step_tolerance = ja["outer_step_tolerance"];
+  a.outer_visibility_change = ja["outer_visibility_change"];
   a.num_threads = ja["num_threads"];
   a.linear_solver = ja["linear_solver"];
   a.visibility.splat_radius_px = j["visibility"]["splat_radius_px"];
