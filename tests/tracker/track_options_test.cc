@@ -56,6 +56,23 @@ TEST(TrackerOptionsJsonTest, ErrorsNameTheKey) {
                 .find("priors.hinge_limits_deg.left_knee"),
             std::string::npos);
   EXPECT_NE(error(json::array()).find("expected an object"), std::string::npos);
+  EXPECT_NE(error({{"backward_max_edges", -3}}).find("backward_max_edges: expected >= 0"),
+            std::string::npos);
+  EXPECT_NE(error({{"alignment", {{"outer_visibility_change", 1.5}}}})
+                .find("outer_visibility_change: expected a fraction"),
+            std::string::npos);
+}
+
+TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
+  TrackerOptions o;
+  const json given = {{"backward_max_edges", 1500},
+                      {"alignment", {{"outer_visibility_change", 0.05}}}};
+  ASSERT_TRUE(TrackerOptionsFromJson(given, &o).ok());
+  EXPECT_EQ(o.backward_max_edges, 1500);
+  EXPECT_DOUBLE_EQ(o.alignment.outer_visibility_change, 0.05);
+  const json back = TrackerOptionsToJson(o);
+  EXPECT_EQ(back["backward_max_edges"], 1500);
+  EXPECT_DOUBLE_EQ(back["alignment"]["outer_visibility_change"].get<double>(), 0.05);
 }
 
 TEST(ThinModelPointsTest, OnePointPerCellAndPartKeepingEveryPart) {

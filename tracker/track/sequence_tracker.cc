@@ -62,6 +62,7 @@ Status TrackerOptions::Check() const {
   SFSAT_RETURN_IF_ERROR(priors.Check().WithContext("priors"));
   if (remedy_attempts < 1) return Status::Error("remedy_attempts: expected >= 1");
   if (backward_max_csps < 0) return Status::Error("backward_max_csps: expected >= 0");
+  if (backward_max_edges < 0) return Status::Error("backward_max_edges: expected >= 0");
   if (!(remedy_perturbation_rad >= 0 && remedy_perturbation_rad <= 1.0)) {
     return Status::Error("remedy_perturbation_rad: expected [0, 1] radians");
   }
@@ -186,10 +187,34 @@ StatusOr<SequenceTracker::FrameData> SequenceTracker::PrepareFrameData(
   sfs.compute_csps = options_.alignment.use_backward;
   sfs.color_surface_voxels = false;
   if (sfs.compute_csps) sfs.prepare.prepare_color = true;  // CSPs need colors
+  // CSPs from an even subsample of the bounding edges (in edge order) when there
+  // are more than backward_max_edges: the CSP search along each edge is the
+  // costly part, and the backward term uses at most backward_max_csps of them.
+  const bool subsample_edges = sfs.compute_csps && options_.backward_max_edges > 0;
+  if (subsample_edges) sfs.compute_csps = false;
+  const auto start = std::chrono::steady_clock::now();
   FrameData data;
   SFSAT_ASSIGN_OR_RETURN(data.sfs, ComputeFrameHull(rig, images, masks, sfs));
+  if (subsample_edges && data.sfs.hull.num_occupied_voxels > 0) {
+    BoundingEdgeResult kept = data.sfs.edges;
+    const size_t max_edges = options_.backward_max_edges;
+    if (kept.edges.size() > max_edges) {
+      const double step = static_cast<double>(kept.edges.size()) / max_edges;
+      std::vector<BoundingEdge> subsample;
+      subsample.reserve(max_edges);
+      for (double next = 0; next < kept.edges.size(); next += step) {
+        subsample.push_back(kept.edges[static_cast<size_t>(next)]);
+      }
+      kept.edges = std::move(subsample);
+      kept.num_edges = static_cast<int>(kept.edges.size());
+    }
+    SFSAT_ASSIGN_OR_RETURN(data.sfs.csps, ExtractColoredSurfacePoints(data.sfs.observation,
+                                                                      data.sfs.hull, kept,
+                                                                      options_.sfs.csps));
+  }
+  const double total_ms = MillisecondsSince(start);
   data.prepare_ms = data.sfs.observation.prepare_time_s * 1e3;
-  data.sfs_ms = std::max(0.0, (data.sfs.total_time_s - data.sfs.observation.prepare_time_s) * 1e3);
+  data.sfs_ms = std::max(0.0, total_ms - data.prepare_ms);
   return data;
 }
 

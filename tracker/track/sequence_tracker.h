@@ -76,6 +76,9 @@ struct TrackerOptions {
   // At most this many CSPs (an even subsample, in edge order) enter the backward
   // term; 0 uses all.
   int backward_max_csps = 2000;
+  // CSPs are searched on at most this many bounding edges (an even subsample, in
+  // edge order); 0 searches every edge. Each edge gives at most one CSP.
+  int backward_max_edges = 0;
   CspSegmentationOptions segmentation;
   PosePrediction prediction = PosePrediction::kConstantVelocity;
 

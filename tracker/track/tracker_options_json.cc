@@ -108,6 +108,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
         {"boundary_step_px", o.sfs.edges.boundary_step_px},
         {"num_threads", o.sfs.hull.num_threads}}},
       {"backward_max_csps", o.backward_max_csps},
+      {"backward_max_edges", o.backward_max_edges},
       {"segmentation",
        {{"max_distance_m", o.segmentation.max_distance_m},
         {"ambiguity_ratio", o.segmentation.ambiguity_ratio}}},
@@ -187,6 +188,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.sfs.edges.num_threads = o.sfs.hull.num_threads;
   o.sfs.csps.num_threads = o.sfs.hull.num_threads;
   o.backward_max_csps = j["backward_max_csps"];
+  o.backward_max_edges = j["backward_max_edges"];
   o.segmentation.max_distance_m = j["segmentation"]["max_distance_m"];
   o.segmentation.ambiguity_ratio = j["segmentation"]["ambiguity_ratio"];
   o.collision_remedy = j["collision_remedy"];
