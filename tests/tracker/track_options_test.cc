@@ -56,6 +56,9 @@ TEST(TrackerOptionsJsonTest, ErrorsNameTheKey) {
                 .find("priors.hinge_limits_deg.left_knee"),
             std::string::npos);
   EXPECT_NE(error(json::array()).find("expected an object"), std::string::npos);
+  EXPECT_NE(error({{"refine_max_outer_iterations", -1}})
+                .find("refine_max_outer_iterations: expected >= 0"),
+            std::string::npos);
   EXPECT_NE(error({{"backward_max_edges", -3}}).find("backward_max_edges: expected >= 0"),
             std::string::npos);
   EXPECT_NE(error({{"alignment", {{"outer_visibility_change", 1.5}}}})

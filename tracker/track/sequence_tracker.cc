@@ -63,6 +63,9 @@ Status TrackerOptions::Check() const {
   if (remedy_attempts < 1) return Status::Error("remedy_attempts: expected >= 1");
   if (backward_max_csps < 0) return Status::Error("backward_max_csps: expected >= 0");
   if (backward_max_edges < 0) return Status::Error("backward_max_edges: expected >= 0");
+  if (refine_max_outer_iterations < 0) {
+    return Status::Error("refine_max_outer_iterations: expected >= 0");
+  }
   if (!(remedy_perturbation_rad >= 0 && remedy_perturbation_rad <= 1.0)) {
     return Status::Error("remedy_perturbation_rad: expected [0, 1] radians");
   }
@@ -257,9 +260,16 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
   const ReferenceViews* reference = reference_ ? &*reference_ : nullptr;
   ArticulatedAlignmentSummary total;
   bool first = true;
+  ArticulatedAlignmentOptions refinement = alignment;
+  if (options_.refine_max_outer_iterations > 0) {
+    refinement.max_outer_iterations = options_.refine_max_outer_iterations;
+  }
   for (const std::vector<int>& group : groups) {
-    StatusOr<ArticulatedAlignmentSummary> stage = AlignArticulated(
-        chain_, model_, frame.sfs.observation, reference, csps, group, alignment, state);
+    // The all-at-once refinement after the hierarchical stages (an empty group).
+    const bool is_refinement = options_.hierarchical && group.empty();
+    StatusOr<ArticulatedAlignmentSummary> stage =
+        AlignArticulated(chain_, model_, frame.sfs.observation, reference, csps, group,
+                         is_refinement ? refinement : alignment, state);
     if (!stage.ok()) return stage.status();
     if (first) total.initial_cost = stage->initial_cost;
     first = false;

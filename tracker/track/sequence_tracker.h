@@ -55,6 +55,13 @@ struct TrackerOptions {
   // at most refine_max_lm_iterations): the stages fix the torso before the limbs
   // are right, and the joint refinement removes that coupling error.
   bool refine_all_at_once = true;
+  // Visibility refreshes (LM runs) of that refinement; 0 uses
+  // alignment.max_outer_iterations. It starts from the stages' result, so its
+  // visibility changes little. Measured (docs/tracking.md, Speed): 1 instead of 3
+  // cuts the CPU time on KICK by a third with the joint rotation RMS (0.99 deg)
+  // and MPJPE (1.2 mm) unchanged, and the rendered-recovery test's worst joint
+  // (right shoulder) goes from 0.93 to 0.86 degrees (joint_clearance_m 0.08).
+  int refine_max_outer_iterations = 1;
   // Hierarchical (torso, then each limb) as in the paper, or all DOFs at once.
   bool hierarchical = true;
   // The tracker's default tau is 0.02 (ArticulatedAlignmentOptions' own default is

@@ -83,6 +83,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
       {"joint_clearance_m", o.joint_clearance_m},
       {"hierarchical", o.hierarchical},
       {"refine_all_at_once", o.refine_all_at_once},
+      {"refine_max_outer_iterations", o.refine_max_outer_iterations},
       {"prediction", PredictionName(o.prediction)},
       {"alignment",
        {{"use_forward", a.use_forward},
@@ -154,6 +155,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.joint_clearance_m = j["joint_clearance_m"];
   o.hierarchical = j["hierarchical"];
   o.refine_all_at_once = j["refine_all_at_once"];
+  o.refine_max_outer_iterations = j["refine_max_outer_iterations"];
   const std::string prediction = j["prediction"];
   if (prediction == "previous") {
     o.prediction = PosePrediction::kPrevious;
