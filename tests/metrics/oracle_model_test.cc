@@ -71,8 +71,12 @@ OracleModelOptions AlbedoOptions() {
 class OracleModelTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = (fs::path(SFSAT_TEST_TMP_DIR) / "oracle_model" / "seq").string();
-    fs::remove_all(dir_);
+    // One directory per test: ctest -j runs the cases of this suite in parallel.
+    dir_ = (fs::path(SFSAT_TEST_TMP_DIR) / "oracle_model" /
+            ::testing::UnitTest::GetInstance()->current_test_info()->name() / "seq")
+               .string();
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
     skeleton_ = NineJointSkeleton();
     ASSERT_TRUE(skeleton_.Validate().ok()) << skeleton_.Validate().message();
     RingRigOptions rig_options;
