@@ -7,8 +7,9 @@
 // reference mesh, per-frame posed meshes, part labels and depth.
 //
 // Pipeline: per frame, skin the mesh on the CPU once, render every camera
-// (MultiCameraRenderer: one GL context by default, llvmpipe parallelises
-// rasterisation itself; more contexts render cameras in parallel), and hand
+// (MultiCameraRenderer: two GL contexts on their own threads by default, each
+// camera always on the same one; llvmpipe parallelises rasterisation within
+// each), and hand
 // the images to a pool of writer threads that apply sensor noise and encode
 // PNGs, so PNG encoding overlaps rendering instead of serialising the pipeline.
 // Noise is seeded by (seed, camera, frame), so output is byte-identical for a
@@ -42,9 +43,12 @@ struct SequenceRenderOptions {
   int posed_mesh_every = 1;
   // PNG writer threads; 0 = hardware concurrency.
   int num_writer_threads = 0;
-  // GL contexts rendering cameras in parallel (MultiCameraRenderOptions). On
-  // 2 cores a second context did not measurably pay (README, Results), so 1.
-  int num_render_contexts = 1;
+  // GL contexts rendering cameras in parallel (MultiCameraRenderOptions), at
+  // most one per camera. On a quiet 2-core machine a second context renders
+  // ~25 % more camera-frames/s (it overlaps llvmpipe's single-threaded vertex
+  // and binning work with the other's rasterization); on a loaded machine it
+  // measured no gain (README, Results). Images do not depend on it.
+  int num_render_contexts = 2;
   // Progress lines on stderr.
   bool show_progress = true;
   // Overwrite an existing sequence directory.
