@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -98,7 +99,7 @@ const DinoHull& Dino() {
   }
 
 // The hull fills the published box on every side and lies inside it on every
-// side but the bottom (y min; see the disabled test below).
+// side but the bottom (y min; bounded by the box hull test below).
 TEST(MiddleburyDinoTest, HullFillsThePublishedBoxAndLiesInsideItAboveTheBottom) {
   SKIP_WITHOUT_DINO();
   const DinoHull& d = Dino();
@@ -108,7 +109,7 @@ TEST(MiddleburyDinoTest, HullFillsThePublishedBoxAndLiesInsideItAboveTheBottom) 
   for (int a = 0; a < 3; ++a) {
     std::printf("axis %d: hull [%.1f, %.1f] mm, box [%.1f, %.1f] mm\n", a, 1000 * d.extent.min()[a],
                 1000 * d.extent.max()[a], 1000 * kBoxMin[a], 1000 * kBoxMax[a]);
-    if (a != 1) {  // inside (y min: the disabled test below)
+    if (a != 1) {  // inside (y min: the box hull test below)
       EXPECT_GE(d.extent.min()[a], kBoxMin[a] - tol) << "axis " << a;
     }
     EXPECT_LE(d.extent.max()[a], kBoxMax[a] + tol) << "axis " << a;
@@ -117,19 +118,78 @@ TEST(MiddleburyDinoTest, HullFillsThePublishedBoxAndLiesInsideItAboveTheBottom) 
   }
 }
 
-// DISABLED (fails by 2.5 mm; the issue's 5 mm is not loosened here): the
-// hull's bottom reaches 7.5 mm below the box (y min), measured the same at
-// 1 mm and 0.3 mm voxels, with 15 or 16 views, thresholds 0.10-0.19, centre or
-// conservative carving. The cause is the capture geometry, not the carving:
-// every camera of the ring is ~15 deg above the dino (centres at y = 0.16-0.23 m
-// over an object spanning y = -0.019 .. 0.068 m), so the bottom is bounded
-// only by rays grazing it from above; opposite grazing rays meet in a keel
-// below the object, (half-width) * tan(15 deg) deep: 7.5 mm for a 28 mm
-// half-width. Every voxel of the keel projects inside all 15 silhouettes.
-TEST(MiddleburyDinoTest, DISABLED_HullBottomLiesWithinFiveMillimetresOfThePublishedBox) {
+// The lowest point of the published box's own visual hull in these 15 cameras
+// below the box's bottom face centre region: for every (x, z) of a grid over
+// the box's footprint, bisection on y for the lowest point that projects inside
+// the box's silhouette (the convex hull of its 8 projected corners) in every
+// view; the set of such y on one vertical line is an interval (an intersection
+// of convex cones), so bisection is exact to its tolerance. Independent of the
+// carving code: only core's projection and OpenCV's convex hull.
+double BoxHullLowestY(const std::vector<SilhouetteView>& views) {
+  std::vector<std::vector<cv::Point2f>> box_silhouettes;
+  for (const SilhouetteView& view : views) {
+    std::vector<cv::Point2f> corners, hull;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d corner((i & 1 ? kBoxMax : kBoxMin).x(), (i & 2 ? kBoxMax : kBoxMin).y(),
+                                   (i & 4 ? kBoxMax : kBoxMin).z());
+      const auto uv = view.camera.Project(corner);
+      EXPECT_TRUE(uv.has_value());
+      if (uv) corners.emplace_back(uv->x(), uv->y());
+    }
+    cv::convexHull(corners, hull);
+    box_silhouettes.push_back(hull);
+  }
+  auto inside_all = [&](const Eigen::Vector3d& p) {
+    for (size_t v = 0; v < views.size(); ++v) {
+      const auto uv = views[v].camera.Project(p);
+      if (!uv || cv::pointPolygonTest(box_silhouettes[v], cv::Point2f(uv->x(), uv->y()), false) < 0) {
+        return false;
+      }
+    }
+    return true;
+  };
+  double lowest = kBoxMin.y();
+  const int n = 40;
+  for (int i = 0; i <= n; ++i) {
+    for (int k = 0; k <= n; ++k) {
+      const double x = kBoxMin.x() + (kBoxMax.x() - kBoxMin.x()) * i / n;
+      const double z = kBoxMin.z() + (kBoxMax.z() - kBoxMin.z()) * k / n;
+      double in = kBoxMin.y() + 1e-6, out = kBoxMin.y() - 0.1;
+      if (!inside_all({x, in, z}) || inside_all({x, out, z})) continue;
+      while (in - out > 1e-5) {
+        const double mid = 0.5 * (in + out);
+        (inside_all({x, mid, z}) ? in : out) = mid;
+      }
+      lowest = std::min(lowest, in);
+    }
+  }
+  return lowest;
+}
+
+// The bottom (y min) is the one side where the issue's "inside the box within
+// 5 mm" cannot hold for this data set: the hull's bottom reaches ~7.5 mm below
+// the box, the same at 1 mm and 0.3 mm voxels, with 15 or 16 views, thresholds
+// 0.10-0.19, centre or conservative carving. The cause is the capture geometry,
+// not the carving: every camera of the ring is 15-22 deg above the dino's
+// bottom, so the bottom is bounded only by rays grazing its rim from above, and
+// opposite grazing rays meet in a keel below the object (depth about
+// half-width * tan(elevation)). Even the visual hull of the box itself has that
+// keel, and since the dino lies inside the box, its silhouettes lie inside the
+// box's and its hull inside the box's hull. So the oracle for the bottom is the
+// box's own visual hull in the same cameras (BoxHullLowestY, computed without
+// the carving code): the dino hull may not reach lower than it, give or take a
+// voxel and a pixel of silhouette (0.25 mm at the dino). A hull that failed to
+// carve below the object (a wrong outside-image policy, a dropped view) reaches
+// far lower; the other five sides are held to 5 mm above.
+TEST(MiddleburyDinoTest, HullBottomIsNoLowerThanTheVisualHullOfThePublishedBox) {
   SKIP_WITHOUT_DINO();
   const DinoHull& d = Dino();
-  EXPECT_GE(d.extent.min().y(), kBoxMin.y() - 0.005);
+  ASSERT_EQ(d.views.size(), 15u);
+  const double box_hull_lowest = BoxHullLowestY(d.views);
+  std::printf("bottom: dino hull %.2f mm, the box's visual hull %.2f mm, box %.2f mm\n",
+              1000 * d.extent.min().y(), 1000 * box_hull_lowest, 1000 * kBoxMin.y());
+  EXPECT_LT(box_hull_lowest, kBoxMin.y() - 0.005) << "the keel is deeper than 5 mm";
+  EXPECT_GE(d.extent.min().y(), box_hull_lowest - d.hull.grid.voxel_size_m - 0.00025);
 }
 
 TEST(MiddleburyDinoTest, HullReprojectsOntoTheSilhouettes) {
