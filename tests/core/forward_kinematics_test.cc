@@ -30,7 +30,9 @@ Skeleton Chain() {
   const Eigen::Vector3d ts[4] = {
       {0.1, 0.0, 1.0}, {0.0, 0.3, 0.1}, {0.25, 0.0, -0.05}, {0.0, -0.2, 0.3}};
   for (int i = 0; i < 4; ++i) {
-    joints[i].name = "j" + std::to_string(i);
+    std::string name = std::to_string(i);  // not "j" + ...: a GCC 12 false -Wrestrict
+    name.insert(name.begin(), 'j');
+    joints[i].name = std::move(name);
     joints[i].parent = i - 1;
     joints[i].parent_from_joint_rest = Rigid3d(QuaternionFromAngleAxis(aas[i]), ts[i]);
   }
