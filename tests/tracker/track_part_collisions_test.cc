@@ -80,6 +80,31 @@ TEST_F(PartCollisionsTest, ForearmFoldedIntoUpperArmCollides) {
   EXPECT_TRUE(At(State(Eigen::Vector3d::Zero(), 90 * M_PI / 180)).empty());
 }
 
+// A surface sampled more sparsely than the voxel (12 mm points, 10 mm voxels)
+// has gaps the outside flood leaks through: without the closing nothing is
+// enclosed, and Build says so instead of returning solids that never collide;
+// with it the solids are there and the arm through the torso is found.
+TEST(PartCollisionSparseSurfaceTest, ClosingSealsASparseSurface) {
+  const ArticulatedModel model = testing_fixtures::SyntheticArmBody(0.012, 320, 240);
+  auto chain = KinematicChain::FromModel(model);
+  ASSERT_TRUE(chain.ok()) << chain.message();
+  PartCollisionOptions open;
+  open.closing_voxels = 0;
+  auto leaking = PartCollisionChecker::Build(model, *chain, open);
+  ASSERT_FALSE(leaking.ok());
+  EXPECT_NE(leaking.message().find("closing_voxels"), std::string::npos) << leaking.message();
+  auto closed = PartCollisionChecker::Build(model, *chain, PartCollisionOptions());
+  ASSERT_TRUE(closed.ok()) << closed.message();
+  EXPECT_GT(closed->SolidVoxelCount(0), 15000);
+  EXPECT_GT(closed->SolidVoxelCount(1), 200);
+  EXPECT_GT(closed->SolidVoxelCount(2), 150);
+  std::vector<double> through(10, 0.0);
+  through[8] = 150 * M_PI / 180;
+  EXPECT_FALSE(closed->FindCollisions(PartTransformsRigid3d(*chain, through)).empty());
+  EXPECT_TRUE(closed->FindCollisions(PartTransformsRigid3d(*chain, std::vector<double>(10, 0.0)))
+                  .empty());
+}
+
 TEST(PartCollisionOptionsTest, ChecksRanges) {
   PartCollisionOptions o;
   o.voxel_size_m = 0;
@@ -87,6 +112,9 @@ TEST(PartCollisionOptionsTest, ChecksRanges) {
   o = PartCollisionOptions();
   o.min_fraction = 2;
   EXPECT_NE(o.Check().message().find("min_fraction"), std::string::npos);
+  o = PartCollisionOptions();
+  o.closing_voxels = -1;
+  EXPECT_NE(o.Check().message().find("closing_voxels"), std::string::npos);
 }
 
 }  // namespace

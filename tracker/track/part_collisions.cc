@@ -12,6 +12,9 @@ Status PartCollisionOptions::Check() const {
   if (!(voxel_size_m >= 0.002 && voxel_size_m <= 0.1)) {
     return Status::Error("voxel_size_m: expected a size in [0.002, 0.1] metres");
   }
+  if (closing_voxels < 0 || closing_voxels > 3) {
+    return Status::Error("closing_voxels: expected 0 to 3");
+  }
   if (!(max_point_distance_m > 0)) return Status::Error("max_point_distance_m: expected > 0");
   if (erosion_voxels < 0 || erosion_voxels > 5) {
     return Status::Error("erosion_voxels: expected 0 to 5");
@@ -69,6 +72,37 @@ StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedMode
     const Eigen::Vector3i v = voxel_of(p.position_in_reference_m);
     state[index(v.x(), v.y(), v.z())] = kSurface;
   }
+  // Closing: the surface marks are dilated by closing_voxels before the flood (a
+  // surface sampled about as densely as the voxel leaves 6-connected gaps through
+  // which the flood would reach every interior voxel), and the outside is grown
+  // back by as much after it, so the solid keeps its size.
+  const int c = options.closing_voxels;
+  const auto in_bounds = [&](int i, int j, int k) {
+    return i >= 0 && j >= 0 && k >= 0 && i < dims.x() && j < dims.y() && k < dims.z();
+  };
+  // Sets every voxel within a cube of radius r around a `from` voxel to `to` when
+  // it is currently `over`.
+  const auto grow = [&](uint8_t from, uint8_t over, uint8_t to, int r) {
+    if (r == 0) return;
+    const std::vector<uint8_t> before = state;
+    for (int k = 0; k < dims.z(); ++k) {
+      for (int j = 0; j < dims.y(); ++j) {
+        for (int i = 0; i < dims.x(); ++i) {
+          if (before[index(i, j, k)] != from) continue;
+          for (int dk = -r; dk <= r; ++dk) {
+            for (int dj = -r; dj <= r; ++dj) {
+              for (int di = -r; di <= r; ++di) {
+                if (!in_bounds(i + di, j + dj, k + dk)) continue;
+                uint8_t& s = state[index(i + di, j + dj, k + dk)];
+                if (s == over) s = to;
+              }
+            }
+          }
+        }
+      }
+    }
+  };
+  grow(kSurface, kUnknown, kSurface, c);
   std::vector<Eigen::Vector3i> stack = {Eigen::Vector3i(0, 0, 0)};
   state[0] = kOutside;
   while (!stack.empty()) {
@@ -86,9 +120,15 @@ StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedMode
       }
     }
   }
+  grow(kOutside, kSurface, kOutside, c);
+  if (std::find(state.begin(), state.end(), kUnknown) == state.end()) {
+    return Status::Error(
+        "PartCollisionChecker: the model's surface points enclose no interior at voxel_size_m " +
+        std::to_string(voxel) + " with closing_voxels " + std::to_string(c) +
+        " (the surface has holes wider than the closing): raise collisions.closing_voxels or "
+        "collisions.voxel_size_m");
+  }
 
-  // Label the solid's voxels by the part of the nearest model point (a subsample
-  // of about 6000 points is plenty for a label and keeps this fast).
   const size_t stride = std::max<size_t>(1, model.points.size() / 6000);
   std::vector<Eigen::Vector3d> point_positions;
   std::vector<int> point_parts;
@@ -122,9 +162,6 @@ StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedMode
     const int part = chain.PartIndex(voxel_part_ids[v]);
     if (part >= 0) label[centre_index[v]] = static_cast<uint8_t>(part + 1);
   }
-  const auto in_bounds = [&](int i, int j, int k) {
-    return i >= 0 && j >= 0 && k >= 0 && i < dims.x() && j < dims.y() && k < dims.z();
-  };
 
   // Erode: a voxel stays when its whole (2e+1)^3 neighbourhood has its label.
   const int e = options.erosion_voxels;
@@ -145,6 +182,15 @@ StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedMode
         }
         if (keep) checker.solid_label_[index(i, j, k)] = l;
       }
+    }
+  }
+  for (int part = 0; part < chain.num_parts(); ++part) {
+    if (checker.part_points_[part].empty()) continue;
+    if (checker.SolidVoxelCount(part) == 0) {
+      return Status::Error("PartCollisionChecker: part " + std::to_string(chain.part_id(part)) +
+                           " has no solid voxel left after erosion_voxels " + std::to_string(e) +
+                           " at voxel_size_m " + std::to_string(voxel) +
+                           " (thinner than the erosion, or its surface is not closed)");
     }
   }
 

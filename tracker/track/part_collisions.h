@@ -2,8 +2,9 @@
 // minima remedy of Cheung et al. Part II §3.3.3 (ALGORITHMS.md §7).
 //
 // Each part gets a solid once, at the model's reference pose: the model's surface
-// points are voxelised at voxel_size_m (the surface is closed and sampled more
-// densely than a voxel), the outside is flooded from the grid's border, and every
+// points are voxelised at voxel_size_m, the surface voxels are closed
+// (closing_voxels: dilated before the flood, the outside grown back after it),
+// the outside is flooded from the grid's border, and every
 // voxel the flood did not reach is labelled by the part of the nearest model point
 // (voxels far from every point are dropped), then each part's solid is eroded by
 // erosion_voxels so that touching parts do not overlap. (The reference views'
@@ -35,6 +36,11 @@ struct PartCollisionOptions {
   // Voxels farther than this from every model point are not part of any solid
   // (phantom hull volumes); must exceed half the thickness of the thickest part.
   double max_point_distance_m = 0.12;
+  // Morphological closing of the surface (voxels, cube structuring element)
+  // before the outside is flooded: a surface sampled about once per voxel has
+  // 6-connected gaps, and without it the flood fills every solid (found on the
+  // oracle model: 5 mm points, 1 cm voxels, all solids empty).
+  int closing_voxels = 1;
   // Erosion (voxels, cube structuring element) of each part's solid.
   int erosion_voxels = 1;
   // Points of A closer than this to a joint shared with B are not tested.
@@ -55,8 +61,9 @@ struct PartCollision {
 
 class PartCollisionChecker {
  public:
-  // Builds the part solids from the model's points (all of them: the surface must
-  // be sampled more densely than voxel_size_m).
+  // Builds the part solids from the model's points (all of them). Fails, naming
+  // the cause, when the points enclose no interior or a part's solid is empty:
+  // the remedy would silently never act.
   static StatusOr<PartCollisionChecker> Build(const ArticulatedModel& model,
                                               const KinematicChain& chain,
                                               const PartCollisionOptions& options);

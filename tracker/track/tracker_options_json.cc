@@ -116,6 +116,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
       {"collision_remedy", o.collision_remedy},
       {"collisions",
        {{"voxel_size_m", o.collisions.voxel_size_m},
+        {"closing_voxels", o.collisions.closing_voxels},
         {"erosion_voxels", o.collisions.erosion_voxels},
         {"joint_exclusion_m", o.collisions.joint_exclusion_m},
         {"min_points", o.collisions.min_points},
@@ -196,6 +197,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.collision_remedy = j["collision_remedy"];
   const json& jc = j["collisions"];
   o.collisions.voxel_size_m = jc["voxel_size_m"];
+  o.collisions.closing_voxels = jc["closing_voxels"];
   o.collisions.erosion_voxels = jc["erosion_voxels"];
   o.collisions.joint_exclusion_m = jc["joint_exclusion_m"];
   o.collisions.min_points = jc["min_points"];

@@ -1,0 +1,113 @@
+// The local minima remedy (Part II §3.3.3, issue 4 §3) acting on a rendered
+// frame. The default avatar stands in the reference pose (8 cameras, 320x240);
+// the tracker starts with the left arm swung 46 degrees into the torso (shoulder
+// angle-axis (0, -0.8, 0)). Inside the torso's silhouettes the arm's points have
+// no silhouette gradient, and LM stays in that minimum with the arm 65 degrees
+// off (measured; from the same angle in the four other directions tried LM
+// recovers by itself). Without the remedy the frame is accepted so; with it the
+// collision test finds the arm inside the torso, re-initialises the limb from
+// the prediction plus a perturbation, re-aligns it and flags the frame.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/skeleton/pose_builder.h"
+#include "metrics/oracle/oracle_model.h"
+#include "renderer/avatar/procedural_avatar.h"
+#include "renderer/sequence/render_sequence.h"
+#include "tracker/track/kinematic_chain.h"
+#include "tracker/track/sequence_tracker.h"
+
+namespace sfsat {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kFoldRad = -170.0 * M_PI / 180.0;
+
+class CollisionRemedyTest : public ::testing::Test {
+ protected:
+  // One directory per test case: ctest -j runs the cases as parallel processes.
+  void SetUp() override {
+    dir_ = (fs::path(SFSAT_TEST_TMP_DIR) / "track_collision_remedy" /
+            ::testing::UnitTest::GetInstance()->current_test_info()->name())
+               .string();
+    auto avatar = MakeProceduralAvatar(ProceduralAvatarParams());
+    ASSERT_TRUE(avatar.ok()) << avatar.message();
+    const Skeleton& skeleton = avatar->skeleton;
+    auto pose = PoseFromRoleNameRotations(skeleton, {}, Eigen::Vector3d::Zero());
+    ASSERT_TRUE(pose.ok()) << pose.message();
+    RingRigOptions rig_options;
+    rig_options.num_cameras = 8;
+    rig_options.width = 320;
+    rig_options.height = 240;
+    SequenceInfo info;
+    info.scenario = "track_collision_remedy";
+    SequenceRenderOptions render;
+    render.contact_sheet_frame = -2;
+    render.posed_mesh_every = 0;
+    render.show_progress = false;
+    auto rendered = RenderSequence(*avatar, MakeRingRig(rig_options), {*pose},
+                                   SkeletonPose::Rest(skeleton.num_joints()), info, dir_, render);
+    ASSERT_TRUE(rendered.ok()) << rendered.message();
+  }
+  // Tracks frame 0 from the reference state with the left arm swung into the
+  // torso; the largest part rotation error (deg; the truth is the reference
+  // state, the frame being the model's own) goes to *max_part_error_deg.
+  TrackFrameRecord TrackFromArmInTorso(bool remedy, double* max_part_error_deg) {
+    auto model = BuildOracleModel(dir_, 0, 0.005);
+    EXPECT_TRUE(model.ok()) << model.message();
+    if (!model.ok()) return {};
+    auto chain = KinematicChain::FromModel(*model);
+    EXPECT_TRUE(chain.ok()) << chain.message();
+    if (!chain.ok()) return {};
+    const int shoulder = model->FindJoint("left_shoulder");
+    EXPECT_GE(shoulder, 0) << "no left_shoulder joint in the oracle model";
+    if (shoulder < 0) return {};
+    std::vector<double> initial(chain->num_dof(), 0.0);
+    initial[chain->layout()[shoulder + 1].offset + 1] = -0.8;  // block j + 1 = joint j
+    TrackerOptions options;
+    options.collision_remedy = remedy;
+    options.initial_state = initial;
+    auto tracker = SequenceTracker::Create(*model, options);
+    EXPECT_TRUE(tracker.ok()) << tracker.message();
+    auto reader = SequenceReader::Open(dir_);
+    EXPECT_TRUE(reader.ok()) << reader.message();
+    if (!tracker.ok() || !reader.ok()) return {};
+    auto result = tracker->Track(*reader, 0, 0);
+    EXPECT_TRUE(result.ok()) << result.message();
+    if (!result.ok() || result->frames.size() != 1) return {};
+    *max_part_error_deg = 0;
+    for (const Rigid3d& part : PartTransformsRigid3d(tracker->chain(), result->frames[0].state)) {
+      *max_part_error_deg = std::max(
+          *max_part_error_deg, Eigen::AngleAxisd(part.rotation.normalized()).angle() * 180 / M_PI);
+    }
+    return result->frames[0];
+  }
+  std::string dir_;
+};
+
+TEST_F(CollisionRemedyTest, WithoutTheRemedyTheArmStaysInTheTorso) {
+  double error_deg = 0;
+  const TrackFrameRecord record = TrackFromArmInTorso(false, &error_deg);
+  EXPECT_EQ(record.status, TrackFrameStatus::kOk);
+  EXPECT_TRUE(record.collisions.empty()) << "no collision test with the remedy off";
+  EXPECT_GT(error_deg, 30.0) << "LM recovered the arm by itself: the test no longer "
+                                "exercises a local minimum";
+}
+
+TEST_F(CollisionRemedyTest, TheRemedyFindsTheCollisionAndRecoversTheArm) {
+  double error_deg = 0;
+  const TrackFrameRecord record = TrackFromArmInTorso(true, &error_deg);
+  EXPECT_EQ(record.status, TrackFrameStatus::kReinitialised);
+  ASSERT_FALSE(record.collisions.empty());
+  EXPECT_NE(std::find(record.collisions.begin(), record.collisions.end(), "left_upper_arm-torso"),
+            record.collisions.end())
+      << "collisions found: " << record.collisions.front() << " ...";
+  EXPECT_LT(error_deg, 2.0);
+}
+
+}  // namespace
+}  // namespace sfsat
