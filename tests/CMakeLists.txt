@@ -41,6 +41,13 @@ add_test(NAME cli.eval_hull_kick_small
          COMMAND sfsat eval hull ${cli_dir}/kick_small --frame 2 -o ${cli_dir}/kick_small_eval)
 set_tests_properties(cli.eval_hull_kick_small PROPERTIES FIXTURES_REQUIRED cli_kick_small
                      TIMEOUT 300 PASS_REGULAR_EXPRESSION "hull IoU +0\\.[6-9]")
+# Conservative carving contains the shape: (almost) every reference surface
+# sample lies in an occupied voxel (strict test, no tolerance).
+add_test(NAME cli.eval_hull_conservative_small
+         COMMAND sfsat eval hull ${cli_dir}/kick_small --frame 2 --conservative --no-csps)
+set_tests_properties(cli.eval_hull_conservative_small PROPERTIES FIXTURES_REQUIRED cli_kick_small
+                     TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "conservative.*mesh inside hull \\(strict\\) +(1\\.0000|0\\.99)")
 add_test(NAME cli.render_rejects_unknown_scenario
          COMMAND sfsat render no_such_scenario -o ${cli_dir}/none)
 set_tests_properties(cli.render_rejects_unknown_scenario PROPERTIES

@@ -35,15 +35,7 @@ void SetUpEvalHull(CLI::App& cmd, CommandAction* action) {
   cmd.add_option("sequence", o->sequence, "Sequence directory (with gt/)")->required();
   cmd.add_option("--frame", o->frame, "Frame index")->capture_default_str();
   cmd.add_option("-o,--output", o->output, "Write metrics.json and summary.json here");
-  cmd.add_option("--voxel-size-mm", o->voxel_size_mm, "Voxel edge (mm)")->capture_default_str();
-  cmd.add_option("--max-missed-views", o->max_missed_views,
-                 "Silhouettes a voxel may fall outside of")
-      ->capture_default_str();
-  cmd.add_option("--boundary-step-px", o->boundary_step_px,
-                 "Use every n-th silhouette boundary pixel for bounding edges")
-      ->capture_default_str();
-  cmd.add_option("--threads", o->threads, "Worker threads")->capture_default_str();
-  cmd.add_flag("--no-csps", o->no_csps, "Skip colored surface points");
+  AddHullRunOptions(cmd, &o->sfs);
   cmd.add_option("--mesh", o->mesh,
                  "Reference mesh PLY posed at the frame (default: gt/meshes/<frame>.ply, else "
                  "gt/mesh_reference.ply posed by gt/part_motions.csv)");

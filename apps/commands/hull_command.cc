@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "apps/command_registry.h"
+#include "apps/pipeline/hull_run_options.h"
 #include "core/io/ply.h"
 #include "core/sequence/sequence.h"
 #include "tracker/sfs/frame_hull.h"
@@ -20,13 +21,7 @@ struct HullCommandOptions {
   std::string sequence;
   std::string output;
   int frame = 0;
-  double voxel_size_mm = 5.0;
-  int max_missed_views = 0;
-  bool outside_unconstrained = false;
-  bool conservative = false;
-  int boundary_step_px = 2;
-  int threads = 2;
-  bool no_csps = false;
+  HullRunOptions sfs;
   bool ascii = false;
 };
 
@@ -36,24 +31,13 @@ std::array<uint8_t, 3> ToRgb8(const Eigen::Vector3f& c) {
 }
 
 Status RunHull(const HullCommandOptions& o) {
-  HullPipelineOptions options;
-  options.hull.voxel_size_m = o.voxel_size_mm * 1e-3;
-  options.hull.max_missed_views = o.max_missed_views;
-  options.hull.outside_image =
-      o.outside_unconstrained ? OutsideImagePolicy::kUnconstrained : OutsideImagePolicy::kEmpty;
-  if (o.conservative) options.hull.carving = CarvingMode::kConservative;
-  options.hull.num_threads = o.threads;
-  options.edges.outside_image = options.hull.outside_image;
-  options.edges.boundary_step_px = o.boundary_step_px;
-  options.edges.num_threads = o.threads;
-  options.csps.num_threads = o.threads;
-  options.compute_csps = !o.no_csps;
+  HullPipelineOptions options = ToHullPipelineOptions(o.sfs);
   SFSAT_RETURN_IF_ERROR(options.Check().WithContext("sfsat hull options"));
 
   std::cerr << "hull: opening " << o.sequence << "\n";
   SFSAT_ASSIGN_OR_RETURN(SequenceReader reader, SequenceReader::Open(o.sequence));
   std::cerr << "hull: frame " << o.frame << ", " << reader.calibration().size()
-            << " cameras, voxel " << o.voxel_size_mm << " mm\n";
+            << " cameras, voxel " << o.sfs.voxel_size_mm << " mm\n";
   SFSAT_ASSIGN_OR_RETURN(HullResult result, ComputeFrameHull(reader, o.frame, options));
   std::cerr << "hull: " << result.hull.num_occupied_voxels << " occupied voxels ("
             << result.hull.num_surface_voxels << " on the surface) in "
@@ -105,21 +89,7 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   cmd.add_option("sequence", o->sequence, "Sequence directory")->required();
   cmd.add_option("-o,--output", o->output, "Output directory")->required();
   cmd.add_option("--frame", o->frame, "Frame index")->capture_default_str();
-  cmd.add_option("--voxel-size-mm", o->voxel_size_mm, "Voxel edge (mm)")->capture_default_str();
-  cmd.add_option("--max-missed-views", o->max_missed_views,
-                 "Silhouettes a voxel may fall outside of")
-      ->capture_default_str();
-  cmd.add_flag("--outside-unconstrained", o->outside_unconstrained,
-               "Points projecting outside an image, beyond a side its silhouette reaches, are "
-               "not constrained by it");
-  cmd.add_flag("--conservative", o->conservative,
-               "Conservative carving: keep voxels whose projected cube touches every "
-               "silhouette (contains the shape; default: test voxel centres)");
-  cmd.add_option("--boundary-step-px", o->boundary_step_px,
-                 "Use every n-th silhouette boundary pixel for bounding edges")
-      ->capture_default_str();
-  cmd.add_option("--threads", o->threads, "Worker threads")->capture_default_str();
-  cmd.add_flag("--no-csps", o->no_csps, "Skip colored surface points");
+  AddHullRunOptions(cmd, &o->sfs);
   cmd.add_flag("--ascii", o->ascii, "Write ASCII PLY instead of binary");
   *action = [o]() { return RunHull(*o); };
 }

@@ -14,14 +14,7 @@ namespace sfsat {
 
 StatusOr<HullEvaluationRun> RunHullEvaluation(const EvalHullOptions& o) {
   HullEvaluationRun run;
-  HullPipelineOptions pipeline;
-  pipeline.hull.voxel_size_m = o.voxel_size_mm * 1e-3;
-  pipeline.hull.max_missed_views = o.max_missed_views;
-  pipeline.hull.num_threads = o.threads;
-  pipeline.edges.boundary_step_px = o.boundary_step_px;
-  pipeline.edges.num_threads = o.threads;
-  pipeline.csps.num_threads = o.threads;
-  pipeline.compute_csps = !o.no_csps;
+  HullPipelineOptions pipeline = ToHullPipelineOptions(o.sfs);
   pipeline.color_surface_voxels = false;  // not scored
   SFSAT_RETURN_IF_ERROR(pipeline.Check().WithContext("sfsat eval hull options"));
   HullEvaluationOptions evaluation_options;
@@ -82,7 +75,8 @@ StatusOr<HullEvaluationRun> RunHullEvaluation(const EvalHullOptions& o) {
   nlohmann::json metrics = HullEvaluationToJson(evaluation);
   metrics["sequence"] = o.sequence;
   metrics["frame"] = o.frame;
-  metrics["voxel_size_mm"] = o.voxel_size_mm;
+  metrics["voxel_size_mm"] = o.sfs.voxel_size_mm;
+  metrics["carving"] = o.sfs.conservative ? "conservative" : "centre";
   metrics["reference"]["mesh_path"] = reference.path;
   metrics["reference"]["mesh_source"] = ReferenceMeshSourceName(reference.source);
   metrics["hull"]["hull_time_s"] = hull.hull.total_time_s;
@@ -90,7 +84,8 @@ StatusOr<HullEvaluationRun> RunHullEvaluation(const EvalHullOptions& o) {
   if (evaluation.has_csps) metrics["csp"]["csp_time_s"] = hull.csps.time_s;
 
   run.table = FormatMetricTable(o.sequence + "  frame " + std::to_string(o.frame) + "  voxel " +
-                                    FormatFixed(o.voxel_size_mm, 1) + " mm",
+                                    FormatFixed(o.sfs.voxel_size_mm, 1) + " mm" +
+                                    (o.sfs.conservative ? "  conservative" : ""),
                                 HullEvaluationRows(evaluation));
   if (evaluation.iou.reference_exceeds_grid) {
     std::cerr << "eval hull: warning: the reference mesh extends beyond the hull's grid\n";

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "apps/pipeline/hull_run_options.h"
 #include "core/util/status.h"
 
 namespace sfsat {
@@ -18,11 +19,7 @@ struct EvalHullOptions {
   std::string sequence;
   std::string output;  // optional
   int frame = 0;
-  double voxel_size_mm = 5.0;
-  int max_missed_views = 0;
-  int boundary_step_px = 2;
-  int threads = 2;
-  bool no_csps = false;
+  HullRunOptions sfs;
   std::string mesh;  // explicit reference mesh (already posed at the frame)
   double mesh_spacing_mm = 2.0;
   double inside_tolerance_voxels = 0.5;
