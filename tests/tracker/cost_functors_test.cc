@@ -9,6 +9,7 @@
 
 #include "core/camera/rig.h"
 #include "tests/tracker/numeric_jacobian_check.h"
+#include "tests/tracker/track_test_fixtures.h"
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/track/alignment_costs.h"
 #include "tracker/track/kinematic_chain.h"
@@ -16,63 +17,10 @@
 namespace sfsat {
 namespace {
 
-// Torso, an upper limb (ball at x = 0.1) and a lower limb (hinge about Z at x = 0.3).
-ArticulatedModel ThreePartModel() {
-  ArticulatedModel model;
-  model.parts = {{1, "torso", 0}, {2, "upper", 1}, {3, "lower", 2}};
-  ModelJoint ball;
-  ball.role = "shoulder";
-  ball.child_part_id = 2;
-  ball.type = JointType::kBall;
-  ball.position_in_reference_m = Eigen::Vector3d(0.1, 0.0, 1.0);
-  ModelJoint hinge;
-  hinge.role = "elbow";
-  hinge.child_part_id = 3;
-  hinge.type = JointType::kHinge;
-  hinge.position_in_reference_m = Eigen::Vector3d(0.3, 0.0, 1.0);
-  hinge.hinge_axis_in_reference = Eigen::Vector3d(0.0, 0.2, 1.0).normalized();
-  model.joints = {ball, hinge};
-  model.torso_pivot_in_reference_m = Eigen::Vector3d(0.0, 0.0, 1.0);
-  return model;
-}
-
-Camera TestCamera() {
-  Camera camera;
-  camera.name = "cam";
-  camera.intrinsics.width = 160;
-  camera.intrinsics.height = 120;
-  camera.intrinsics.fx = camera.intrinsics.fy = 170.0;
-  camera.intrinsics.cx = 79.5;
-  camera.intrinsics.cy = 59.5;
-  camera.cam_from_world = LookAt({0.2, -3.0, 1.1}, {0.0, 0.0, 1.0});
-  return camera;
-}
-
-// A disc silhouette and a smooth color pattern.
-PreparedCamera PreparedTestCamera() {
-  const Camera camera = TestCamera();
-  cv::Mat mask = cv::Mat::zeros(120, 160, CV_8UC1);
-  cv::Mat image(120, 160, CV_8UC3);
-  for (int y = 0; y < 120; ++y) {
-    for (int x = 0; x < 160; ++x) {
-      if (std::hypot(x - 75.0, y - 62.0) < 22.0) mask.at<uint8_t>(y, x) = 255;
-      image.at<cv::Vec3b>(y, x) =
-          cv::Vec3b(static_cast<uint8_t>(127 + 100 * std::sin(x * 0.21)),
-                    static_cast<uint8_t>(127 + 100 * std::cos(y * 0.17 + 0.3)),
-                    static_cast<uint8_t>(127 + 100 * std::sin((x + y) * 0.11)));
-    }
-  }
-  auto prepared = PrepareCamera(camera, image, mask, PrepareOptions());
-  EXPECT_TRUE(prepared.ok()) << prepared.message();
-  return *prepared;
-}
-
-// World point on the viewing ray of pixel (u, v) at the given depth.
-Eigen::Vector3d PointAtPixel(const Camera& camera, double u, double v, double depth) {
-  const Eigen::Vector3d in_cam((u - camera.intrinsics.cx) / camera.intrinsics.fx * depth,
-                               (v - camera.intrinsics.cy) / camera.intrinsics.fy * depth, depth);
-  return camera.cam_from_world.Inverse() * in_cam;
-}
+using testing_fixtures::PointAtPixel;
+using testing_fixtures::PreparedTestCamera;
+using testing_fixtures::TestCamera;
+using testing_fixtures::ThreePartModel;
 
 // Checks the analytic Jacobians against central differences (relative
 // precision 1e-5, numeric_jacobian_check.h) and also insists that the gradient

@@ -16,7 +16,7 @@
 #include "core/skeleton/pose_builder.h"
 #include "metrics/oracle/oracle_model.h"
 #include "renderer/avatar/procedural_avatar.h"
-#include "renderer/sequence/render_sequence.h"
+#include "tests/tracker/track_rendered_scene.h"
 #include "tracker/track/kinematic_chain.h"
 #include "tracker/track/sequence_tracker.h"
 
@@ -39,18 +39,8 @@ class CollisionRemedyTest : public ::testing::Test {
     const Skeleton& skeleton = avatar->skeleton;
     auto pose = PoseFromRoleNameRotations(skeleton, {}, Eigen::Vector3d::Zero());
     ASSERT_TRUE(pose.ok()) << pose.message();
-    RingRigOptions rig_options;
-    rig_options.num_cameras = 8;
-    rig_options.width = 320;
-    rig_options.height = 240;
-    SequenceInfo info;
-    info.scenario = "track_collision_remedy";
-    SequenceRenderOptions render;
-    render.contact_sheet_frame = -2;
-    render.posed_mesh_every = 0;
-    render.show_progress = false;
-    auto rendered = RenderSequence(*avatar, MakeRingRig(rig_options), {*pose},
-                                   SkeletonPose::Rest(skeleton.num_joints()), info, dir_, render);
+    const Status rendered = testing_fixtures::RenderRingSequence(
+        *avatar, {*pose}, 320, 240, "track_collision_remedy", dir_);
     ASSERT_TRUE(rendered.ok()) << rendered.message();
   }
   // Tracks frame 0 from the reference state with the left arm swung into the

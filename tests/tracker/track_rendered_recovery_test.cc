@@ -13,7 +13,7 @@
 #include "core/skeleton/pose_builder.h"
 #include "metrics/oracle/oracle_model.h"
 #include "renderer/avatar/procedural_avatar.h"
-#include "renderer/sequence/render_sequence.h"
+#include "tests/tracker/track_rendered_scene.h"
 #include "tracker/track/sequence_tracker.h"
 
 namespace sfsat {
@@ -55,20 +55,10 @@ class RenderedRecoveryTest : public ::testing::Test {
     auto pose1 = PoseFromRoleNameRotations(skeleton, perturbed, Eigen::Vector3d(0.03, 0.04, 0.0));
     ASSERT_TRUE(pose0.ok() && pose1.ok());
 
-    RingRigOptions rig_options;
-    rig_options.num_cameras = 8;
     // At 320x240 the errors are 1.3-1.8 degrees (measured): one pixel is 8 mm at
     // the subject, too coarse for the 1 degree the issue asks for.
-    rig_options.width = 640;
-    rig_options.height = 480;
-    SequenceInfo info;
-    info.scenario = "track_rendered_recovery";
-    SequenceRenderOptions render;
-    render.contact_sheet_frame = -2;
-    render.posed_mesh_every = 0;
-    render.show_progress = false;
-    auto rendered = RenderSequence(*avatar, MakeRingRig(rig_options), {*pose0, *pose1},
-                                   SkeletonPose::Rest(skeleton.num_joints()), info, *dir_, render);
+    const Status rendered = testing_fixtures::RenderRingSequence(
+        *avatar, {*pose0, *pose1}, 640, 480, "track_rendered_recovery", *dir_);
     ASSERT_TRUE(rendered.ok()) << rendered.message();
   }
   static void TearDownTestSuite() { delete dir_; }
