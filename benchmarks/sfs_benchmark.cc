@@ -5,6 +5,8 @@
 //
 // Targets (2 cores): hull at 5 mm <= 10 ms; bounding edges + CSPs <= 30 ms.
 // Counters give the voxel, edge and CSP counts the times were measured at.
+// Times are wall clock (UseRealTime); the CPU column is the whole process's
+// CPU time (MeasureProcessCPUTime), so CPU ~ 2x wall means both cores worked.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -79,7 +81,7 @@ void BM_PrepareFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(obs);
   }
 }
-BENCHMARK(BM_PrepareFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PrepareFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 void BM_CarveHull(benchmark::State& state) {
   const BenchFrame& f = Frame();
@@ -105,7 +107,8 @@ BENCHMARK(BM_CarveHull)
     ->Args({5, 1, 1})
     ->Args({5, 0, 0})
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void BM_BoundingEdges(benchmark::State& state) {
   const BenchFrame& f = Frame();
@@ -121,7 +124,12 @@ void BM_BoundingEdges(benchmark::State& state) {
   state.counters["rays"] = rays;
   state.counters["edges"] = edges;
 }
-BENCHMARK(BM_BoundingEdges)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BoundingEdges)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void BM_Csps(benchmark::State& state) {
   const BenchFrame& f = Frame();
@@ -135,7 +143,12 @@ void BM_Csps(benchmark::State& state) {
   state.counters["edges"] = f.edges.num_edges;
   state.counters["csps"] = csps;
 }
-BENCHMARK(BM_Csps)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Csps)
+    ->Arg(0)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // Bounding edges + CSPs together, as the 30 ms target counts them.
 void BM_EdgesAndCsps(benchmark::State& state) {
@@ -153,7 +166,12 @@ void BM_EdgesAndCsps(benchmark::State& state) {
   state.counters["edges"] = edges;
   state.counters["csps"] = csps;
 }
-BENCHMARK(BM_EdgesAndCsps)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EdgesAndCsps)
+    ->Arg(0)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace sfsat

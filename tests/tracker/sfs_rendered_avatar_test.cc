@@ -17,7 +17,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "core/camera/rig.h"
 #include "metrics/shape/mesh_surface_distance.h"
@@ -28,6 +30,8 @@
 #include "tracker/sfs/bounding_edges.h"
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/sfs/colored_surface_points.h"
+#include "tracker/sfs/hull_depth_map.h"
+#include "tracker/sfs/hull_visibility.h"
 #include "tracker/sfs/visual_hull.h"
 
 namespace sfsat {
@@ -145,6 +149,70 @@ TEST(SfsRenderedAvatarTest, ConservativeHullContainsTheSurfaceAndCspsLieOnIt) {
   std::printf("CSPs %d of %d edges: distance to the surface median %.2f mm, p95 %.2f mm\n",
               csps->num_csps, csps->num_edges, 1000 * median, 1000 * p95);
   EXPECT_LE(p95, 2 * voxel);
+}
+
+// CSP visibility with the hull's depth maps (the default) against the voxel
+// march alone (the oracle), at every sample CSP extraction scores: the same
+// decision every time, most of them by a lookup, and identical CSPs.
+TEST(SfsRenderedAvatarTest, DepthMapVisibilityMatchesTheVoxelMarch) {
+  const AvatarFrame& f = RenderedAvatar();
+  auto frame = PrepareFrame(f.rig, f.images, f.masks, PrepareOptions());
+  ASSERT_TRUE(frame.ok()) << frame.message();
+  VisualHullOptions hull_options;
+  hull_options.voxel_size_m = 0.005;
+  auto hull = CarveVisualHull(*frame, hull_options);
+  ASSERT_TRUE(hull.ok()) << hull.message();
+  BoundingEdgeOptions edge_options;
+  edge_options.boundary_step_px = 2;
+  edge_options.bounding_box = hull->bounding_box;
+  auto edges = ComputeBoundingEdges(SilhouetteViews(*frame), edge_options);
+  ASSERT_TRUE(edges.ok()) << edges.message();
+
+  const CspOptions defaults;
+  const auto maps = BuildHullDepthMaps(*hull, f.rig.cameras, 2);
+  const double offset_voxels = defaults.visibility_start_offset_voxels;
+  int64_t total = 0, visible = 0, by_lookup = 0, mismatches = 0;
+  for (const BoundingEdge& e : edges->edges) {
+    const int n = std::max(1, int(std::ceil(e.length_m() / defaults.sample_spacing_m)));
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d p = e.PointAt(e.start_m + (i + 0.5) * e.length_m() / n);
+      for (int l = 0; l < f.rig.size(); ++l) {
+        if (l == e.camera) continue;
+        const Camera& cam = f.rig.cameras[l];
+        const ViewProjector projector(cam);
+        Eigen::Vector2d uv;
+        if (!projector.Project(p, &uv) || !cam.InImage(uv)) continue;
+        const bool march = VisibleThroughHull(hull->grid, p, cam.CenterInWorld(), offset_voxels);
+        const bool with_map = VisibleThroughHullWithDepthMap(hull->grid, maps[l], projector,
+                                                             cam.CenterInWorld(), p, offset_voxels);
+        ++total;
+        visible += march;
+        mismatches += march != with_map;
+        by_lookup += VisibleInDepthMap(maps[l], projector.ToCamera(p), uv.x(), uv.y(),
+                                       offset_voxels * hull_options.voxel_size_m) ==
+                     DepthMapVisibility::kVisible;
+      }
+    }
+  }
+  std::printf("visibility tests %ld: %ld visible, %ld by a lookup, %ld mismatches\n", long(total),
+              long(visible), long(by_lookup), long(mismatches));
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(visible, total / 10);
+  EXPECT_GE(by_lookup, visible / 2);
+
+  CspOptions march_options;
+  march_options.visibility = CspVisibility::kVoxelMarch;
+  auto by_maps = ExtractColoredSurfacePoints(*frame, *hull, *edges, CspOptions());
+  auto by_march = ExtractColoredSurfacePoints(*frame, *hull, *edges, march_options);
+  ASSERT_TRUE(by_maps.ok() && by_march.ok()) << by_maps.message() << by_march.message();
+  std::printf("CSPs: depth maps %d in %.1f ms, march %d in %.1f ms\n", by_maps->num_csps,
+              1e3 * by_maps->time_s, by_march->num_csps, 1e3 * by_march->time_s);
+  ASSERT_EQ(by_maps->num_csps, by_march->num_csps);
+  for (int i = 0; i < by_maps->num_csps; ++i) {
+    EXPECT_EQ(by_maps->points[i].edge, by_march->points[i].edge);
+    EXPECT_EQ(by_maps->points[i].position_in_world, by_march->points[i].position_in_world);
+    EXPECT_EQ(by_maps->points[i].num_views, by_march->points[i].num_views);
+  }
 }
 
 }  // namespace

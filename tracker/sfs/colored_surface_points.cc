@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "tracker/sfs/hull_depth_map.h"
 #include "tracker/sfs/hull_visibility.h"
 #include "tracker/sfs/parallel_for.h"
 
@@ -23,22 +24,47 @@ struct EdgeScratch {
   int samples = 0;
 };
 
+// Distance of every silhouette pixel to the nearest background pixel, over the
+// silhouette's bounding box (offset: the box's top-left pixel); background
+// elsewhere.
+struct InnerDistance {
+  bool enabled = false;
+  cv::Mat distance_px;  // CV_32FC1 over the box
+  cv::Point offset;
+};
+
 // Whether pixel (u, v) lies at least the minimum distance inside the silhouette
-// (inner_distance: distance of each pixel to the nearest background pixel;
-// empty when the test is off).
-inline bool FarFromBoundary(const cv::Mat& inner_distance, double min_px,
-                            const Eigen::Vector2d& uv) {
-  if (inner_distance.empty()) return true;
-  const int c = PixelIndex(uv.x()), r = PixelIndex(uv.y());
-  if (c < 0 || r < 0 || c >= inner_distance.cols || r >= inner_distance.rows) return false;
-  return inner_distance.at<float>(r, c) >= min_px;
+// (always true when the test is off).
+inline bool FarFromBoundary(const InnerDistance& inner, double min_px, const Eigen::Vector2d& uv) {
+  if (!inner.enabled) return true;
+  const int c = PixelIndex(uv.x()) - inner.offset.x, r = PixelIndex(uv.y()) - inner.offset.y;
+  if (c < 0 || r < 0 || c >= inner.distance_px.cols || r >= inner.distance_px.rows) return false;
+  return inner.distance_px.at<float>(r, c) >= min_px;
 }
 
+// Per-extraction visibility state: one depth map per view (empty for the
+// march alone). With maps the decisions are still the march's
+// (hull_depth_map.h), found by a lookup or a shortened march.
+struct Visibility {
+  const VoxelGrid* grid;
+  const std::vector<ViewProjector>* projectors;
+  const std::vector<Eigen::Vector3d>* centres;
+  std::vector<HullDepthMap> depth_maps;
+  double start_offset_voxels;
+
+  bool Visible(int view, const Eigen::Vector3d& p_in_world) const {
+    if (depth_maps.empty()) {
+      return VisibleThroughHull(*grid, p_in_world, (*centres)[view], start_offset_voxels);
+    }
+    return VisibleThroughHullWithDepthMap(*grid, depth_maps[view], (*projectors)[view],
+                                          (*centres)[view], p_in_world, start_offset_voxels);
+  }
+};
+
 EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewProjector>& projectors,
-                        const std::vector<cv::Mat>& inner_distances,
-                        const std::vector<Eigen::Vector3d>& centres, const VoxelGrid& grid,
-                        const BoundingEdge& edge, const CspOptions& options, EdgeScratch* scratch,
-                        ColoredSurfacePoint* csp) {
+                        const std::vector<InnerDistance>& inner_distances,
+                        const Visibility& visibility, const BoundingEdge& edge,
+                        const CspOptions& options, EdgeScratch* scratch, ColoredSurfacePoint* csp) {
   const int num_views = static_cast<int>(frame.cameras.size());
   const double length = edge.length_m();
   const int n = std::max(1, static_cast<int>(std::ceil(length / options.sample_spacing_m)));
@@ -73,7 +99,7 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
       uint8_t& vis = scratch->visible[static_cast<size_t>(j) * num_views + l];
       if (vis == 2) {
         ++scratch->visibility_tests;
-        vis = VisibleThroughHull(grid, p_vis, centres[l], options.visibility_start_offset_voxels);
+        vis = visibility.Visible(l, p_vis);
       }
       if (!vis) continue;
       // A seeing view that reads the sample's color near its silhouette
@@ -177,19 +203,35 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
                            std::to_string(num_views) + " cameras");
     }
   }
-  // Distance of every silhouette pixel to the background (0 on background).
-  std::vector<cv::Mat> inner_distances(num_views);
+  // Distance of every silhouette pixel to the background, over the silhouette's
+  // bounding box padded by one background pixel: every path from inside the box
+  // to background beyond it crosses that 4-connected ring, so the distances
+  // equal those of the whole image (pixels outside the image count as
+  // background).
+  std::vector<InnerDistance> inner_distances(num_views);
+  Visibility visibility{
+      &hull.grid, &projectors, &centres, {}, options.visibility_start_offset_voxels};
   if (options.min_boundary_distance_px > 0) {
     ParallelFor(num_views, NumWorkers(options.num_threads, num_views), [&](int64_t l, int) {
       const cv::Mat& mask = frame.cameras[l].mask;
       if (mask.type() != CV_8UC1 || mask.empty()) return;
-      // Pixels outside the image count as background (a 1-pixel zero border).
+      InnerDistance& inner = inner_distances[l];
+      inner.enabled = true;
+      const cv::Rect box = cv::boundingRect(mask);
+      if (box.empty()) return;  // no silhouette pixel: every lookup is background
       cv::Mat padded;
-      cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+      cv::copyMakeBorder(mask(box), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
       cv::Mat distance;
       cv::distanceTransform(padded, distance, cv::DIST_L2, cv::DIST_MASK_3);
-      inner_distances[l] = distance(cv::Rect(1, 1, mask.cols, mask.rows)).clone();
+      inner.distance_px = distance(cv::Rect(1, 1, box.width, box.height));
+      inner.offset = box.tl();
     });
+  }
+  if (options.visibility == CspVisibility::kHullDepthMap &&
+      (hull.num_occupied_voxels == 0 || !hull.surface_voxels.empty())) {
+    std::vector<Camera> cameras;
+    for (const PreparedCamera& cam : frame.cameras) cameras.push_back(cam.camera);
+    visibility.depth_maps = BuildHullDepthMaps(hull, cameras, options.num_threads);
   }
   CspResult result;
   result.num_edges = static_cast<int>(edges.edges.size());
@@ -200,8 +242,8 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
   const int workers = NumWorkers(options.num_threads, num_edges);
   std::vector<EdgeScratch> scratch(workers);
   ParallelFor(num_edges, workers, [&](int64_t i, int worker) {
-    outcomes[i] = ProcessEdge(frame, projectors, inner_distances, centres, hull.grid,
-                              edges.edges[i], options, &scratch[worker], &candidates[i]);
+    outcomes[i] = ProcessEdge(frame, projectors, inner_distances, visibility, edges.edges[i],
+                              options, &scratch[worker], &candidates[i]);
     candidates[i].edge = static_cast<int>(i);
   });
   for (const EdgeScratch& s : scratch) {
@@ -239,10 +281,14 @@ std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
   std::vector<int> counts(n, 0);
   std::vector<ViewProjector> projectors;
   std::vector<Eigen::Vector3d> centres;
+  std::vector<Camera> cameras;
   for (const PreparedCamera& cam : frame.cameras) {
     projectors.emplace_back(cam.camera);
     centres.push_back(cam.camera.CenterInWorld());
+    cameras.push_back(cam.camera);
   }
+  // The march's decisions, mostly by a lookup (hull_depth_map.h).
+  const std::vector<HullDepthMap> maps = BuildHullDepthMaps(hull, cameras, num_threads);
   ParallelFor(static_cast<int64_t>(n), NumWorkers(num_threads, n), [&](int64_t i, int) {
     const Eigen::Vector3d p = hull.grid.Center(hull.surface_voxels[i]);
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -252,7 +298,10 @@ std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
       if (cam.color_rgb.empty()) continue;
       Eigen::Vector2d uv;
       if (!projectors[l].Project(p, &uv) || !cam.camera.InImage(uv)) continue;
-      if (!VisibleThroughHull(hull.grid, p, centres[l], start_offset_voxels)) continue;
+      if (!VisibleThroughHullWithDepthMap(hull.grid, maps[l], projectors[l], centres[l], p,
+                                          start_offset_voxels)) {
+        continue;
+      }
       sum += BilinearColor(cam.color_rgb, uv.x(), uv.y());
       ++count;
     }

@@ -4,7 +4,11 @@
 // Each edge is sampled every sample_spacing_m. A sample is seen by view l (not
 // the generating view) when it projects inside l's image and the segment from
 // it towards l's camera centre crosses no occupied voxel of the frame's hull,
-// starting visibility_start_offset_voxels out (hull_visibility.h). Its score is
+// starting visibility_start_offset_voxels out (hull_visibility.h). By default
+// per-camera depth maps of the hull, built once per extraction, turn most
+// tests into a lookup and shorten the other marches to a few voxels, with the
+// same decisions (hull_depth_map.h); CspVisibility::kVoxelMarch marches every
+// test through the grid. Its score is
 // the color variance over the seeing views: the mean squared distance of their
 // bilinearly read colors (RGB in [0, 1], from the smoothed images of
 // camera_frame.h) to their mean, i.e. the sum of the three channel variances.
@@ -32,6 +36,12 @@
 #include "tracker/sfs/visual_hull.h"
 
 namespace sfsat {
+
+// How CSP extraction decides whether a view sees a sample (see above).
+enum class CspVisibility {
+  kHullDepthMap,  // depth maps of the hull's surface voxels, then a shortened march
+  kVoxelMarch,    // 3D DDA through the voxel grid for every test (the oracle)
+};
 
 struct CspOptions {
   // Spacing (metres) of the samples along an edge: about half a voxel. Finer
@@ -63,11 +73,17 @@ struct CspOptions {
   // The distinctiveness test needs at least this many scored samples on the
   // edge (a short edge pins the position down by itself).
   int min_samples_for_distinctiveness = 3;
-  // Visibility march starts this many voxels from the sample towards the camera.
+  // Visibility test: hull depth maps, then the march (default), or the march
+  // alone. Both give the same decisions (tests/tracker/hull_depth_map_test.cc,
+  // sfs_rendered_avatar_test.cc); the default is faster.
+  CspVisibility visibility = CspVisibility::kHullDepthMap;
+  // Visibility is tested from this many voxels from the sample towards the camera
+  // (a point on the hull surface sits in or next to an occupied voxel).
   double visibility_start_offset_voxels = 2.0;
   // Visibility is evaluated at points spaced this far apart along the edge and
   // shared by the samples nearest to each (0: at every sample). Visibility
-  // changes slowly along an edge; sharing saves most of the marching time.
+  // changes slowly along an edge; sharing saves most of the marching time
+  // (kVoxelMarch); with depth maps most visible samples cost one lookup.
   double visibility_spacing_m = 0.0;
   int num_threads = 2;  // <= 0: hardware concurrency
 

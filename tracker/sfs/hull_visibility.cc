@@ -28,6 +28,16 @@ bool SegmentHitsOccupiedVoxel(const VoxelGrid& grid, const Eigen::Vector3d& from
     s1 = std::min(s1, tb);
   }
   if (!(s1 > s0)) return false;
+  if (s0 == 0) {
+    // The segment starts inside the grid: its first voxel is the start's (the
+    // march below would test it first; hidden points mostly stop here).
+    const int x = static_cast<int>(std::floor(qa.x())), y = static_cast<int>(std::floor(qa.y())),
+              z = static_cast<int>(std::floor(qa.z()));
+    if (x >= 0 && y >= 0 && z >= 0 && x < grid.dims.x() && y < grid.dims.y() && z < grid.dims.z() &&
+        grid.occupancy[grid.Index(x, y, z)]) {
+      return true;
+    }
+  }
   const Eigen::Vector3d q = qa + s0 * d;
   int v[3], step[3];
   double t_max[3], t_delta[3];
