@@ -20,6 +20,40 @@ double SecondsSince(Clock::time_point start) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Foreground runs of a mask along one axis: for line i (a row, or a column),
+// the runs [first, last] (inclusive pixel indices along the line) are
+// runs[offsets[i - line0] .. offsets[i - line0 + 1]). Lines outside
+// [line0, line0 + num_lines) hold none.
+struct MaskRuns {
+  int line0 = 0, num_lines = 0;
+  std::vector<int> offsets;
+  std::vector<std::pair<int, int>> runs;
+};
+
+// Runs of the rows of `region` (a CV_8UC1 view), indices offset by (index0 along
+// the row, line0 across).
+MaskRuns RowRuns(const cv::Mat& region, int line0, int index0) {
+  MaskRuns m;
+  m.line0 = line0;
+  m.num_lines = region.rows;
+  m.offsets.reserve(region.rows + 1);
+  for (int r = 0; r < region.rows; ++r) {
+    m.offsets.push_back(static_cast<int>(m.runs.size()));
+    const uint8_t* row = region.ptr<uint8_t>(r);
+    for (int c = 0; c < region.cols;) {
+      if (!row[c]) {
+        ++c;
+        continue;
+      }
+      const int first = c;
+      while (c < region.cols && row[c]) ++c;
+      m.runs.emplace_back(index0 + first, index0 + c - 1);
+    }
+  }
+  m.offsets.push_back(static_cast<int>(m.runs.size()));
+  return m;
+}
+
 // Precomputed per-view data for clipping.
 struct ClipView {
   const SilhouetteView* view;
@@ -28,16 +62,24 @@ struct ClipView {
   bool has_foreground;
   cv::Rect box;          // silhouette bounding box (pixels)
   int border_sides = 0;  // SilhouetteBorderSides
+  MaskRuns row_runs;     // along rows (lines = rows, indices = columns)
+  MaskRuns column_runs;  // along columns (lines = columns, indices = rows)
   explicit ClipView(const SilhouetteView& v)
       : view(&v), projector(v.camera), width(v.mask.cols), height(v.mask.rows) {
-    has_foreground = cv::countNonZero(v.mask) > 0;
-    if (has_foreground) box = cv::boundingRect(v.mask);
+    box = cv::boundingRect(v.mask);
+    has_foreground = box.area() > 0;
     border_sides = SilhouetteBorderSides(v.mask);
+    if (has_foreground) {
+      const cv::Mat region = v.mask(box);
+      row_runs = RowRuns(region, box.y, box.x);
+      cv::Mat transposed;
+      cv::transpose(region, transposed);
+      column_runs = RowRuns(transposed, box.x, box.y);
+    }
   }
   bool Inside(const Eigen::Vector3d& p, OutsideImagePolicy outside) const {
     return InsideView(*view, projector, p, outside, border_sides);
   }
-  bool MaskAt(int c, int r) const { return view->mask.at<uint8_t>(r, c) != 0; }
 };
 
 // Intersects [*lo, *hi] with {t : alpha + beta t >= 0}.
@@ -84,47 +126,60 @@ void AppendInterval(double lo, double hi, RayIntervals* out) {
   }
 }
 
-// Exact inside runs of the pixel march over [lo, hi] (inside the image rectangle
-// and in front of the camera).
+// Exact inside runs of the projected segment over [lo, hi] (inside the image
+// rectangle and in front of the camera), from the mask's runs. Both image
+// coordinates are monotone in t there (Möbius functions without a pole), so
+// the segment crosses the lines of pixels (rows, or columns when it is
+// steeper) in order: within the band of line i it spans a monotone range of
+// the other coordinate, which meets each run [a, b] of that line in the cells
+// [a - 1/2, b + 1/2); the crossing t of every boundary is solved in closed
+// form (as the pixel march over every crossing would, in O(lines + runs)).
 void MarchInterval(const ClipView& cv_, const CameraRay& ray, double lo, double hi,
-                   std::vector<double>* crossings, RayIntervals* out) {
-  crossings->clear();
-  crossings->push_back(lo);
+                   RayIntervals* out) {
   const double u0 = ray.U(lo), u1 = ray.U(hi), v0 = ray.V(lo), v1 = ray.V(hi);
-  {
-    const double a = std::min(u0, u1), b = std::max(u0, u1);
-    for (double k = std::ceil(a - 0.5) + 0.5; k < b; k += 1.0) {
-      const double t = ray.TAtU(k);
-      if (t > lo && t < hi) crossings->push_back(t);
+  // Lines across the dominant direction: few bands, long runs.
+  const bool by_rows = std::abs(v1 - v0) <= std::abs(u1 - u0);
+  const MaskRuns& runs = by_rows ? cv_.row_runs : cv_.column_runs;
+  const double across0 = by_rows ? v0 : u0, across1 = by_rows ? v1 : u1;
+  auto along = [&](double t) { return by_rows ? ray.U(t) : ray.V(t); };
+  auto t_at_along = [&](double x) { return by_rows ? ray.TAtU(x) : ray.TAtV(x); };
+  auto t_at_across = [&](double x) { return by_rows ? ray.TAtV(x) : ray.TAtU(x); };
+  const int line_count = by_rows ? cv_.height : cv_.width;
+  const int first_line = std::clamp(PixelIndex(across0), 0, line_count - 1);
+  const int last_line = std::clamp(PixelIndex(across1), 0, line_count - 1);
+  const int step = last_line >= first_line ? 1 : -1;
+  double band_lo = lo;
+  for (int line = first_line;; line += step) {
+    // The band of this line ends where the segment crosses into the next one.
+    double band_hi = hi;
+    if (line != last_line) {
+      band_hi = std::clamp(t_at_across(line + 0.5 * step), band_lo, hi);
     }
-  }
-  {
-    const double a = std::min(v0, v1), b = std::max(v0, v1);
-    for (double k = std::ceil(a - 0.5) + 0.5; k < b; k += 1.0) {
-      const double t = ray.TAtV(k);
-      if (t > lo && t < hi) crossings->push_back(t);
+    const int k = line - runs.line0;
+    if (band_hi > band_lo && k >= 0 && k < runs.num_lines) {
+      const double a0 = along(band_lo), a1 = along(band_hi);
+      const bool increasing = a1 >= a0;
+      const double a_min = std::min(a0, a1), a_max = std::max(a0, a1);
+      const int begin = runs.offsets[k], end = runs.offsets[k + 1];
+      // Runs in increasing t: in index order when `along` increases.
+      for (int n = 0; n < end - begin; ++n) {
+        const auto& [first, last] = runs.runs[increasing ? begin + n : end - 1 - n];
+        const double cell_lo = first - 0.5, cell_hi = last + 0.5;
+        if (!(cell_hi > a_min && cell_lo < a_max)) continue;
+        double t_in, t_out;
+        if (increasing) {
+          t_in = cell_lo > a_min ? t_at_along(cell_lo) : band_lo;
+          t_out = cell_hi < a_max ? t_at_along(cell_hi) : band_hi;
+        } else {
+          t_in = cell_hi < a_max ? t_at_along(cell_hi) : band_lo;
+          t_out = cell_lo > a_min ? t_at_along(cell_lo) : band_hi;
+        }
+        AppendInterval(std::max(t_in, band_lo), std::min(t_out, band_hi), out);
+      }
     }
+    if (line == last_line) break;
+    band_lo = band_hi;
   }
-  crossings->push_back(hi);
-  std::sort(crossings->begin() + 1, crossings->end() - 1);
-  double run_start = 0;
-  bool in_run = false;
-  for (size_t i = 0; i + 1 < crossings->size(); ++i) {
-    const double t0 = (*crossings)[i], t1 = (*crossings)[i + 1];
-    if (!(t1 > t0)) continue;
-    const double tm = 0.5 * (t0 + t1);
-    const int c = std::clamp(PixelIndex(ray.U(tm)), 0, cv_.width - 1);
-    const int r = std::clamp(PixelIndex(ray.V(tm)), 0, cv_.height - 1);
-    const bool inside = cv_.MaskAt(c, r);
-    if (inside && !in_run) {
-      run_start = t0;
-      in_run = true;
-    } else if (!inside && in_run) {
-      AppendInterval(run_start, t0, out);
-      in_run = false;
-    }
-  }
-  if (in_run) AppendInterval(run_start, hi, out);
 }
 
 // Inside runs by sampling every step metres within [lo, hi].
@@ -231,7 +286,7 @@ void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen:
       AppendFreeOutside(cv_, ray, f_lo, std::min(f_hi, img_lo), scratch, &result);
     }
     const double m_lo = std::max(f_lo, box_lo), m_hi = std::min(f_hi, box_hi);
-    if (m_hi > m_lo) MarchInterval(cv_, ray, m_lo, m_hi, scratch, &result);
+    if (m_hi > m_lo) MarchInterval(cv_, ray, m_lo, m_hi, &result);
     if (unconstrained && image_nonempty) {
       AppendFreeOutside(cv_, ray, std::max(f_lo, img_hi), f_hi, scratch, &result);
     }
@@ -349,13 +404,23 @@ StatusOr<BoundingEdgeResult> ComputeBoundingEdges(const std::vector<SilhouetteVi
     cv::Point pixel;
   };
   std::vector<Ray> rays;
+  std::vector<std::optional<ClipView>> prepared(num_views);
+  std::vector<std::vector<std::vector<cv::Point>>> view_contours(num_views);
+  ParallelFor(num_views, NumWorkers(options.num_threads, num_views), [&](int64_t i, int) {
+    prepared[i].emplace(views[i]);
+    // Only the silhouette's box (plus a background ring) holds contours.
+    const cv::Rect box = prepared[i]->box;
+    if (box.area() == 0) return;
+    cv::Mat padded;
+    cv::copyMakeBorder(views[i].mask(box), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::findContours(padded, view_contours[i], cv::RETR_LIST, cv::CHAIN_APPROX_NONE,
+                     cv::Point(box.x - 1, box.y - 1));
+  });
   std::vector<ClipView> clip_views;
   clip_views.reserve(num_views);
   for (int i = 0; i < num_views; ++i) {
-    clip_views.emplace_back(views[i]);
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(views[i].mask.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
-    for (const auto& contour : contours) {
+    clip_views.push_back(std::move(*prepared[i]));
+    for (const auto& contour : view_contours[i]) {
       result.num_boundary_pixels += static_cast<int>(contour.size());
       for (size_t j = 0; j < contour.size(); j += options.boundary_step_px) {
         rays.push_back({i, contour[j]});
