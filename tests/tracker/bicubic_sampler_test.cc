@@ -30,6 +30,8 @@ void ExpectSameAsCeres(const PreparedCamera& camera, const BicubicSampler& sampl
   EXPECT_NEAR(d, d_ref, 1e-9);
   EXPECT_NEAR(dd_du, dd_du_ref, 1e-9);
   EXPECT_NEAR(dd_dv, dd_dv_ref, 1e-9);
+  // The fused and the value-only accessors give the same numbers bit for bit.
+  EXPECT_EQ(sampler.DistanceValue(s), d);
 
   double c[3], dc_du[3], dc_dv[3], c_ref[3], dc_du_ref[3], dc_dv_ref[3];
   sampler.SampleColor(s, c, dc_du, dc_dv);
@@ -38,6 +40,18 @@ void ExpectSameAsCeres(const PreparedCamera& camera, const BicubicSampler& sampl
     EXPECT_NEAR(c[ch], c_ref[ch], 1e-12);
     EXPECT_NEAR(dc_du[ch], dc_du_ref[ch], 1e-12);
     EXPECT_NEAR(dc_dv[ch], dc_dv_ref[ch], 1e-12);
+  }
+  double fd = 0, fd_du = 0, fd_dv = 0, fc[3], fc_du[3], fc_dv[3], vc_rgb[3];
+  sampler.SampleDistanceAndColor(s, &fd, &fd_du, &fd_dv, fc, fc_du, fc_dv);
+  sampler.ColorValue(s, vc_rgb);
+  EXPECT_EQ(fd, d);
+  EXPECT_EQ(fd_du, dd_du);
+  EXPECT_EQ(fd_dv, dd_dv);
+  for (int ch = 0; ch < 3; ++ch) {
+    EXPECT_EQ(fc[ch], c[ch]);
+    EXPECT_EQ(fc_du[ch], dc_du[ch]);
+    EXPECT_EQ(fc_dv[ch], dc_dv[ch]);
+    EXPECT_EQ(vc_rgb[ch], c[ch]);
   }
 }
 

@@ -133,6 +133,58 @@ TEST_P(PartPointsCostTest, SingleTermsKeepTheirRows) {
   }
 }
 
+// Ceres evaluates residuals alone for candidate steps and with Jacobians at
+// accepted ones: both must give the same residuals, bit for bit, for every term
+// set (the residual-only path skips all derivative work).
+TEST_P(PartPointsCostTest, ResidualsWithoutJacobiansEqualThoseWithJacobians) {
+  const bool inverse = GetParam();
+  PartPointsCostTerms both, silhouette_only, color_only;
+  both.sqrt_tau = silhouette_only.sqrt_tau = sqrt_tau_;
+  silhouette_only.use_color = false;
+  color_only.use_silhouette = false;
+  for (int part = 0; part < chain_.num_parts(); ++part) {
+    const std::vector<double*> blocks = PathParameterBlocks(chain_, part, state_.data());
+    for (const PartPointsCostTerms& terms : {both, silhouette_only, color_only}) {
+      const PartPointsCost cost(chain_, part, camera_, inverse, points_,
+                                terms.use_color ? colors_ : std::vector<Eigen::Vector3d>(), terms);
+      std::vector<double> with_jacobians;
+      Eigen::MatrixXd j;
+      EvaluateDense(cost, blocks, &with_jacobians, &j);
+      std::vector<double> alone(cost.num_residuals(), -1.0);
+      ASSERT_TRUE(cost.Evaluate(blocks.data(), alone.data(), nullptr));
+      int nonzero = 0;
+      for (size_t i = 0; i < alone.size(); ++i) {
+        EXPECT_EQ(alone[i], with_jacobians[i]) << "part " << part << " residual " << i;
+        nonzero += alone[i] != 0.0 ? 1 : 0;
+      }
+      EXPECT_GT(nonzero, 0);
+    }
+  }
+}
+
+// The packed image (tracker/track/packed_camera_image.h) changes only where the
+// lookups read: residuals and Jacobians equal bit for bit, with a window small
+// enough that some points fall back to the separate images.
+TEST_P(PartPointsCostTest, PackedImageGivesTheSameResidualsAndJacobians) {
+  PartPointsCostTerms terms;
+  terms.sqrt_tau = sqrt_tau_;
+  const PackedCameraImage packed = PackCameraImage(camera_, 6);
+  ASSERT_FALSE(packed.empty());
+  for (int part = 0; part < chain_.num_parts(); ++part) {
+    const std::vector<double*> blocks = PathParameterBlocks(chain_, part, state_.data());
+    std::vector<double> r_plain, r_packed;
+    Eigen::MatrixXd j_plain, j_packed;
+    EvaluateDense(PartPointsCost(chain_, part, camera_, GetParam(), points_, colors_, terms),
+                  blocks, &r_plain, &j_plain);
+    EvaluateDense(
+        PartPointsCost(chain_, part, camera_, GetParam(), points_, colors_, terms, &packed),
+        blocks, &r_packed, &j_packed);
+    ASSERT_EQ(r_plain.size(), r_packed.size());
+    for (size_t i = 0; i < r_plain.size(); ++i) EXPECT_EQ(r_plain[i], r_packed[i]);
+    EXPECT_EQ((j_plain - j_packed).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
 TEST_P(PartPointsCostTest, PointBehindTheCameraRejectsTheStep) {
   std::vector<Eigen::Vector3d> points = points_;
   points.push_back(camera_.camera.CenterInWorld() - camera_.camera.AxisInWorld());

@@ -50,6 +50,7 @@ StatusOr<ReferenceViews> PrepareReferenceViews(const ArticulatedModel& model,
   for (const Camera& camera : model.reference_cameras.cameras) {
     views.depth.emplace_back(camera, points, visibility.splat_radius_px);
   }
+  views.packed = PackFrameImages(views.observation);
   return views;
 }
 
@@ -57,8 +58,15 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
     const ReferenceViews* reference, const std::vector<BackwardPoint>& csps,
     const std::vector<int>& free_blocks, const ArticulatedAlignmentOptions& options,
-    std::vector<double>* state) {
+    std::vector<double>* state, const std::vector<PackedCameraImage>* frame_packed) {
   SFSAT_RETURN_IF_ERROR(options.Check().WithContext("AlignArticulated options"));
+  std::vector<PackedCameraImage> packed_here;
+  if (frame_packed == nullptr || frame_packed->size() != frame.cameras.size()) {
+    packed_here = PackFrameImages(frame);
+    frame_packed = &packed_here;
+  }
+  const bool reference_packed =
+      reference != nullptr && reference->packed.size() == reference->observation.cameras.size();
   if (static_cast<int>(state->size()) != chain.num_dof()) {
     return Status::Error("AlignArticulated: state has " + std::to_string(state->size()) +
                          " values, the chain " + std::to_string(chain.num_dof()));
@@ -114,13 +122,14 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     terms.boundary_offset_px = options.boundary_offset_px;
     // One residual block per (part, camera): PartPointsCost computes the part's
     // transform once per evaluation instead of once per point.
-    const auto add_part_points = [&](int part, const PreparedCamera& camera, bool inverse,
+    const auto add_part_points = [&](int part, const PreparedCamera& camera,
+                                     const PackedCameraImage* packed, bool inverse,
                                      std::vector<Eigen::Vector3d> points,
                                      std::vector<Eigen::Vector3d> colors, int* counter) {
       if (points.empty()) return;
       const int n = static_cast<int>(points.size());
       problem.AddResidualBlock(new PartPointsCost(chain, part, camera, inverse, std::move(points),
-                                                  std::move(colors), terms),
+                                                  std::move(colors), terms, packed),
                                nullptr, PathParameterBlocks(chain, part, state->data()));
       *counter += n * ((options.use_silhouette ? 1 : 0) + (options.use_color ? 1 : 0));
     };
@@ -129,7 +138,8 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
       for (size_t i = 0; i < model.points.size(); ++i) {
         moved[i] = transforms[point_part[i]] * model.points[i].position_in_reference_m;
       }
-      for (const PreparedCamera& camera : frame.cameras) {
+      for (size_t k = 0; k < frame.cameras.size(); ++k) {
+        const PreparedCamera& camera = frame.cameras[k];
         const std::vector<uint8_t> visible =
             ComputePointVisibility(camera.camera, moved, options.visibility);
         std::vector<std::vector<Eigen::Vector3d>> points(chain.num_parts()), colors(chain.num_parts());
@@ -142,7 +152,8 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
           colors[part].push_back(model.points[i].color_rgb);
         }
         for (int part = 0; part < chain.num_parts(); ++part) {
-          add_part_points(part, camera, /*inverse=*/false, std::move(points[part]),
+          add_part_points(part, camera, &(*frame_packed)[k], /*inverse=*/false,
+                          std::move(points[part]),
                           std::move(colors[part]), &summary.num_forward_residual_blocks);
         }
       }
@@ -167,7 +178,8 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
       }
       for (size_t k = 0; k < num_reference; ++k) {
         for (int part = 0; part < chain.num_parts(); ++part) {
-          add_part_points(part, reference->observation.cameras[k], /*inverse=*/true,
+          add_part_points(part, reference->observation.cameras[k],
+                          reference_packed ? &reference->packed[k] : nullptr, /*inverse=*/true,
                           std::move(points[k][part]), std::move(colors[k][part]),
                           &summary.num_backward_residual_blocks);
         }
@@ -234,10 +246,11 @@ StatusOr<ArticulatedAlignmentSummary> AlignHierarchical(
     const ArticulatedAlignmentOptions& options, std::vector<double>* state) {
   ArticulatedAlignmentSummary total;
   bool first = true;
+  const std::vector<PackedCameraImage> packed = PackFrameImages(frame);
   for (const std::vector<int>& group : chain.HierarchicalBlockGroups()) {
     SFSAT_ASSIGN_OR_RETURN(
         const ArticulatedAlignmentSummary stage,
-        AlignArticulated(chain, model, frame, reference, csps, group, options, state));
+        AlignArticulated(chain, model, frame, reference, csps, group, options, state, &packed));
     if (first) total.initial_cost = stage.initial_cost;
     first = false;
     total.final_cost = stage.final_cost;

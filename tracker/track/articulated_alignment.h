@@ -25,6 +25,7 @@
 #include "core/util/status.h"
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/track/kinematic_chain.h"
+#include "tracker/track/packed_camera_image.h"
 #include "tracker/track/point_visibility.h"
 
 namespace sfsat {
@@ -41,6 +42,9 @@ struct BackwardPoint {
 struct ReferenceViews {
   FrameObservation observation;
   std::vector<PointDepthBuffer> depth;  // one per reference camera
+  // Distance and color packed for the lookups (tracker/track/packed_camera_image.h),
+  // one per reference camera; may be empty (the lookups then read observation).
+  std::vector<PackedCameraImage> packed;
 };
 StatusOr<ReferenceViews> PrepareReferenceViews(const ArticulatedModel& model,
                                                const PrepareOptions& prepare,
@@ -102,12 +106,13 @@ struct ArticulatedAlignmentSummary {
 // values). frame: the run-time cameras (forward term). reference, csps: the model's
 // prepared reference views and the frame's CSPs (backward term; reference may be
 // null when options.use_backward is false). free_blocks: block indices that move
-// (empty = all).
+// (empty = all). frame_packed: PackFrameImages(frame), to pack a frame once for all
+// its stages; null packs it here (the results are the same either way).
 StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
     const ReferenceViews* reference, const std::vector<BackwardPoint>& csps,
     const std::vector<int>& free_blocks, const ArticulatedAlignmentOptions& options,
-    std::vector<double>* state);
+    std::vector<double>* state, const std::vector<PackedCameraImage>* frame_packed = nullptr);
 
 // Hierarchical alignment (Part II §3.3, the paper's default): the torso's 6 DOF
 // first, then each limb's blocks (KinematicChain::HierarchicalBlockGroups) about

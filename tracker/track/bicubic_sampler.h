@@ -6,7 +6,9 @@
 // Why it is faster: Ceres evaluates the 1D spline 5 times per channel with
 // per-value bounds clamping through Grid2D; here the spline weights of the point
 // are computed once, the 4x4 neighbourhood's clamped rows and columns once, and
-// shared by the distance and the three color channels.
+// shared by the distance and the three color channels; with a packed image
+// (tracker/track/packed_camera_image.h) one row of the neighbourhood is one
+// contiguous 64-byte read.
 //
 // Conventions: pixel (u, v) = (column, row), pixel centres at integer coordinates
 // (core/camera/camera.h); derivatives per pixel.
@@ -16,6 +18,7 @@
 #include <cmath>
 
 #include "tracker/sfs/camera_frame.h"
+#include "tracker/track/packed_camera_image.h"
 
 namespace sfsat {
 
@@ -40,8 +43,11 @@ class BicubicSampler {
   // camera's distance_px (CV_32FC1) and color_rgb (CV_32FC3) may each be empty;
   // the matching Sample* call must then not be made. The camera must outlive
   // the sampler.
-  explicit BicubicSampler(const PreparedCamera& camera)
-      : distance_(camera.distance_px.empty() ? nullptr : &camera.distance_px),
+  // packed: the camera's PackCameraImage, or null / empty to read only the
+  // separate images (the values are the same).
+  explicit BicubicSampler(const PreparedCamera& camera, const PackedCameraImage* packed = nullptr)
+      : packed_(packed != nullptr && !packed->empty() ? packed : nullptr),
+        distance_(camera.distance_px.empty() ? nullptr : &camera.distance_px),
         color_(camera.color_rgb.empty() ? nullptr : &camera.color_rgb),
         width_(camera.distance_px.empty() ? camera.color_rgb.cols : camera.distance_px.cols),
         height_(camera.distance_px.empty() ? camera.color_rgb.rows : camera.distance_px.rows) {}
@@ -97,6 +103,77 @@ class BicubicSampler {
     *dd_dv = fv;
   }
 
+  // Distance and RGB together (one pass over the neighbourhood), each with its
+  // derivatives: the same values, bit for bit, as SampleDistance + SampleColor
+  // (the same operations in the same order). Reads the packed image when the
+  // neighbourhood lies in its window. Needs both images.
+  void SampleDistanceAndColor(const Stencil& s, double* d, double* dd_du, double* dd_dv,
+                              double rgb[3], double drgb_du[3], double drgb_dv[3]) const {
+    double f[4] = {0, 0, 0, 0}, fu[4] = {0, 0, 0, 0}, fv[4] = {0, 0, 0, 0};
+    ForEachRow(s, [&](int i, const float* const distance[4], const float* const color[4]) {
+      double g[4] = {0, 0, 0, 0}, h[4] = {0, 0, 0, 0};
+      for (int j = 0; j < 4; ++j) {
+        const double tap[4] = {distance[j][0], color[j][0], color[j][1], color[j][2]};
+        for (int ch = 0; ch < 4; ++ch) {
+          g[ch] += s.wc[j] * tap[ch];
+          h[ch] += s.dwc[j] * tap[ch];
+        }
+      }
+      for (int ch = 0; ch < 4; ++ch) {
+        f[ch] += s.wr[i] * g[ch];
+        fv[ch] += s.dwr[i] * g[ch];
+        fu[ch] += s.wr[i] * h[ch];
+      }
+    });
+    *d = f[0];
+    *dd_du = fu[0];
+    *dd_dv = fv[0];
+    for (int ch = 0; ch < 3; ++ch) {
+      rgb[ch] = f[1 + ch];
+      drgb_du[ch] = fu[1 + ch];
+      drgb_dv[ch] = fv[1 + ch];
+    }
+  }
+
+  // Values only (no derivatives), equal bit for bit to the values of the calls
+  // above: for residual-only evaluations. Needs both images.
+  void DistanceAndColorValue(const Stencil& s, double* d, double rgb[3]) const {
+    double f[4] = {0, 0, 0, 0};
+    ForEachRow(s, [&](int i, const float* const distance[4], const float* const color[4]) {
+      double g[4] = {0, 0, 0, 0};
+      for (int j = 0; j < 4; ++j) {
+        const double tap[4] = {distance[j][0], color[j][0], color[j][1], color[j][2]};
+        for (int ch = 0; ch < 4; ++ch) g[ch] += s.wc[j] * tap[ch];
+      }
+      for (int ch = 0; ch < 4; ++ch) f[ch] += s.wr[i] * g[ch];
+    });
+    *d = f[0];
+    for (int ch = 0; ch < 3; ++ch) rgb[ch] = f[1 + ch];
+  }
+  double DistanceValue(const Stencil& s) const {
+    double f = 0;
+    for (int i = 0; i < 4; ++i) {
+      const float* line = distance_->ptr<float>(s.rows[i]);
+      double g = 0;
+      for (int j = 0; j < 4; ++j) g += s.wc[j] * static_cast<double>(line[s.cols[j]]);
+      f += s.wr[i] * g;
+    }
+    return f;
+  }
+  void ColorValue(const Stencil& s, double rgb[3]) const {
+    double f[3] = {0, 0, 0};
+    for (int i = 0; i < 4; ++i) {
+      const float* line = color_->ptr<float>(s.rows[i]);
+      double g[3] = {0, 0, 0};
+      for (int j = 0; j < 4; ++j) {
+        const float* p = line + 3 * s.cols[j];
+        for (int ch = 0; ch < 3; ++ch) g[ch] += s.wc[j] * static_cast<double>(p[ch]);
+      }
+      for (int ch = 0; ch < 3; ++ch) f[ch] += s.wr[i] * g[ch];
+    }
+    for (int ch = 0; ch < 3; ++ch) rgb[ch] = f[ch];
+  }
+
   // RGB in [0, 1] and its derivatives along u and v (3 values each).
   void SampleColor(const Stencil& s, double rgb[3], double drgb_du[3], double drgb_dv[3]) const {
     double f[3] = {0, 0, 0}, fu[3] = {0, 0, 0}, fv[3] = {0, 0, 0};
@@ -124,6 +201,36 @@ class BicubicSampler {
   }
 
  private:
+  // Calls fn(i, distance, color) for the neighbourhood's rows i = 0..3 with
+  // pointers to the 4 taps' distance and RGB, from the packed image when the
+  // whole neighbourhood lies in its window, else from the separate images.
+  template <typename Fn>
+  void ForEachRow(const Stencil& s, Fn fn) const {
+    const float* distance[4];
+    const float* color[4];
+    if (packed_ != nullptr && packed_->Holds(s.rows[0], s.rows[3], s.cols[0], s.cols[3])) {
+      for (int i = 0; i < 4; ++i) {
+        const float* line = packed_->taps.ptr<float>(s.rows[i] - packed_->window.y);
+        for (int j = 0; j < 4; ++j) {
+          distance[j] = line + 4 * (s.cols[j] - packed_->window.x);
+          color[j] = distance[j] + 1;
+        }
+        fn(i, distance, color);
+      }
+      return;
+    }
+    for (int i = 0; i < 4; ++i) {
+      const float* distance_line = distance_->ptr<float>(s.rows[i]);
+      const float* color_line = color_->ptr<float>(s.rows[i]);
+      for (int j = 0; j < 4; ++j) {
+        distance[j] = distance_line + s.cols[j];
+        color[j] = color_line + 3 * s.cols[j];
+      }
+      fn(i, distance, color);
+    }
+  }
+
+  const PackedCameraImage* packed_;
   const cv::Mat* distance_;
   const cv::Mat* color_;
   int width_;

@@ -8,14 +8,22 @@
 #include "tracker/track/bicubic_sampler.h"
 
 namespace sfsat {
+namespace {
+
+// ProjectPointInCamera's default: points nearer the camera plane are "behind".
+constexpr double kMinDepthM = 1e-6;
+
+}  // namespace
 
 PartPointsCost::PartPointsCost(const KinematicChain& chain, int part, const PreparedCamera& camera,
                                bool inverse, std::vector<Eigen::Vector3d> points,
                                std::vector<Eigen::Vector3d> colors,
-                               const PartPointsCostTerms& terms)
+                               const PartPointsCostTerms& terms,
+                               const PackedCameraImage* packed)
     : chain_(&chain),
       part_(part),
       camera_(&camera),
+      packed_(packed),
       inverse_(inverse),
       points_(std::move(points)),
       colors_(std::move(colors)),
@@ -89,60 +97,87 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
   const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
   const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
   const bool want_jacobians = jacobians != nullptr;
-  const BicubicSampler sampler(*camera_);
+  const BicubicSampler sampler(*camera_, packed_);
 
   Eigen::Matrix<double, 3, N> d_mapped;
   Eigen::Matrix<double, 2, N> d_uv;
   Eigen::Matrix<double, 4, N> d_residual;
   using Jet3 = ceres::Jet<double, 3>;
+  const bool both_terms = terms_.use_silhouette && terms_.use_color;
   for (size_t i = 0; i < points_.size(); ++i) {
     const Eigen::Vector3d& p = points_[i];
     const Eigen::Vector3d mapped = rotation * p + translation;
     const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
+    double* r = residuals + i * residuals_per_point_;
+    if (!want_jacobians) {
+      // Residuals only: no derivatives. The projection divides as ceres::Jet does
+      // (x * (1 / z)), so these residuals equal those of a Jacobian evaluation at
+      // the same parameters bit for bit.
+      if (!(in_cam[2] > kMinDepthM)) return false;
+      const double inverse_depth = 1.0 / in_cam[2];
+      const double normalized[3] = {in_cam[0] * inverse_depth, in_cam[1] * inverse_depth, 1.0};
+      double uv[2];
+      ProjectPointInCamera(camera.intrinsics, normalized, uv, kMinDepthM);
+      const BicubicSampler::Stencil stencil = sampler.MakeStencil(uv[0], uv[1]);
+      double d = 0, c[3];
+      if (both_terms) {
+        sampler.DistanceAndColorValue(stencil, &d, c);
+      } else if (terms_.use_silhouette) {
+        d = sampler.DistanceValue(stencil);
+      } else {
+        sampler.ColorValue(stencil, c);
+      }
+      int row = 0;
+      if (terms_.use_silhouette) {
+        const double excess = d - terms_.boundary_offset_px;
+        r[row++] = excess > 0.0 ? terms_.sqrt_tau * excess : 0.0;
+      }
+      if (terms_.use_color) {
+        for (int ch = 0; ch < 3; ++ch) r[row + ch] = c[ch] - colors_[i][ch];
+      }
+      continue;
+    }
     const Jet3 in_cam_jet[3] = {Jet3(in_cam[0], 0), Jet3(in_cam[1], 1), Jet3(in_cam[2], 2)};
     Jet3 uv_jet[2];
-    if (!ProjectPointInCamera(camera.intrinsics, in_cam_jet, uv_jet)) return false;
+    if (!ProjectPointInCamera(camera.intrinsics, in_cam_jet, uv_jet, kMinDepthM)) return false;
     const double u = uv_jet[0].a;
     const double v = uv_jet[1].a;
-    if (want_jacobians) {
-      for (int k = 0; k < slot; ++k) d_mapped.col(k) = d_rotation[k] * p + d_translation[k];
-      Eigen::Matrix<double, 2, 3> d_uv_d_cam;
-      d_uv_d_cam.row(0) = uv_jet[0].v.transpose();
-      d_uv_d_cam.row(1) = uv_jet[1].v.transpose();
-      d_uv.leftCols(slot) = (d_uv_d_cam * cam_rotation) * d_mapped.leftCols(slot);
-    }
+    for (int k = 0; k < slot; ++k) d_mapped.col(k) = d_rotation[k] * p + d_translation[k];
+    Eigen::Matrix<double, 2, 3> d_uv_d_cam;
+    d_uv_d_cam.row(0) = uv_jet[0].v.transpose();
+    d_uv_d_cam.row(1) = uv_jet[1].v.transpose();
+    d_uv.leftCols(slot) = (d_uv_d_cam * cam_rotation) * d_mapped.leftCols(slot);
 
-    double* r = residuals + i * residuals_per_point_;
     int row = 0;
     const BicubicSampler::Stencil stencil = sampler.MakeStencil(u, v);
-    if (terms_.use_silhouette) {
-      double d = 0, dd_dv = 0, dd_du = 0;
+    double d = 0, dd_dv = 0, dd_du = 0;
+    double c[3], dc_dv[3], dc_du[3];
+    if (both_terms) {
+      sampler.SampleDistanceAndColor(stencil, &d, &dd_du, &dd_dv, c, dc_du, dc_dv);
+    } else if (terms_.use_silhouette) {
       sampler.SampleDistance(stencil, &d, &dd_du, &dd_dv);
+    } else {
+      sampler.SampleColor(stencil, c, dc_du, dc_dv);
+    }
+    if (terms_.use_silhouette) {
       const double excess = d - terms_.boundary_offset_px;
       const bool outside = excess > 0.0;
       r[row] = outside ? terms_.sqrt_tau * excess : 0.0;
-      if (want_jacobians) {
-        if (outside) {
-          d_residual.row(row).head(slot) =
-              terms_.sqrt_tau * (dd_du * d_uv.row(0).head(slot) + dd_dv * d_uv.row(1).head(slot));
-        } else {
-          d_residual.row(row).head(slot).setZero();
-        }
+      if (outside) {
+        d_residual.row(row).head(slot) =
+            terms_.sqrt_tau * (dd_du * d_uv.row(0).head(slot) + dd_dv * d_uv.row(1).head(slot));
+      } else {
+        d_residual.row(row).head(slot).setZero();
       }
       ++row;
     }
     if (terms_.use_color) {
-      double c[3], dc_dv[3], dc_du[3];
-      sampler.SampleColor(stencil, c, dc_du, dc_dv);
       for (int ch = 0; ch < 3; ++ch) {
         r[row + ch] = c[ch] - colors_[i][ch];
-        if (want_jacobians) {
-          d_residual.row(row + ch).head(slot) =
-              dc_du[ch] * d_uv.row(0).head(slot) + dc_dv[ch] * d_uv.row(1).head(slot);
-        }
+        d_residual.row(row + ch).head(slot) =
+            dc_du[ch] * d_uv.row(0).head(slot) + dc_dv[ch] * d_uv.row(1).head(slot);
       }
     }
-    if (!want_jacobians) continue;
     for (int b = 0; b < num_blocks; ++b) {
       if (jacobians[b] == nullptr) continue;
       const int size = parameter_block_sizes()[b];

@@ -26,6 +26,7 @@
 
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/track/kinematic_chain.h"
+#include "tracker/track/packed_camera_image.h"
 
 namespace sfsat {
 
@@ -44,10 +45,12 @@ class PartPointsCost : public ceres::CostFunction {
 
   // points: reference-frame model points (inverse = false) or world CSPs
   // (inverse = true); colors: their RGB in [0, 1], same length (may be empty when
-  // the color term is off).
+  // the color term is off). packed: the camera's PackCameraImage
+  // (tracker/track/packed_camera_image.h) or null; it changes only the speed of
+  // the lookups, not their values, and must outlive the cost.
   PartPointsCost(const KinematicChain& chain, int part, const PreparedCamera& camera, bool inverse,
                  std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> colors,
-                 const PartPointsCostTerms& terms);
+                 const PartPointsCostTerms& terms, const PackedCameraImage* packed = nullptr);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -63,6 +66,7 @@ class PartPointsCost : public ceres::CostFunction {
   const KinematicChain* chain_;
   int part_;
   const PreparedCamera* camera_;
+  const PackedCameraImage* packed_;
   bool inverse_;
   std::vector<Eigen::Vector3d> points_;
   std::vector<Eigen::Vector3d> colors_;

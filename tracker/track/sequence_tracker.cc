@@ -118,6 +118,7 @@ void FillFrameKinematics(const ArticulatedModel& model, const KinematicChain& ch
 
 struct SequenceTracker::FrameData {
   HullResult sfs;
+  std::vector<PackedCameraImage> packed;  // of sfs.observation, for the alignment
   double prepare_ms = 0;
   double sfs_ms = 0;
 };
@@ -181,8 +182,8 @@ std::vector<std::vector<int>> SequenceTracker::AlignmentGroups() const {
 }
 
 StatusOr<SequenceTracker::FrameData> SequenceTracker::PrepareFrameData(
-    const CameraRig& rig, const std::vector<cv::Mat>& images,
-    const std::vector<cv::Mat>& masks) const {
+    const CameraRig& rig, const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks,
+    std::vector<PackedCameraImage>* reuse) const {
   HullPipelineOptions sfs = options_.sfs;
   sfs.prepare.prepare_color = options_.alignment.use_color;
   sfs.prepare.prepare_distance = true;
@@ -215,9 +216,13 @@ StatusOr<SequenceTracker::FrameData> SequenceTracker::PrepareFrameData(
                                                                       data.sfs.hull, kept,
                                                                       options_.sfs.csps));
   }
-  const double total_ms = MillisecondsSince(start);
-  data.prepare_ms = data.sfs.observation.prepare_time_s * 1e3;
-  data.sfs_ms = std::max(0.0, total_ms - data.prepare_ms);
+  const double sfs_end_ms = MillisecondsSince(start);
+  const auto pack_start = std::chrono::steady_clock::now();
+  if (reuse != nullptr) data.packed = std::move(*reuse);
+  RepackFrameImages(data.sfs.observation, kPackedWindowMarginPx, &data.packed);
+  // Packing is part of the per-frame image preparation.
+  data.prepare_ms = data.sfs.observation.prepare_time_s * 1e3 + MillisecondsSince(pack_start);
+  data.sfs_ms = std::max(0.0, sfs_end_ms - data.sfs.observation.prepare_time_s * 1e3);
   return data;
 }
 
@@ -269,7 +274,7 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
     const bool is_refinement = options_.hierarchical && group.empty();
     StatusOr<ArticulatedAlignmentSummary> stage =
         AlignArticulated(chain_, model_, frame.sfs.observation, reference, csps, group,
-                         is_refinement ? refinement : alignment, state);
+                         is_refinement ? refinement : alignment, state, &frame.packed);
     if (!stage.ok()) return stage.status();
     if (first) total.initial_cost = stage->initial_cost;
     first = false;
@@ -384,6 +389,7 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
   const CameraRig& rig = sequence.calibration();
   const int num_cameras = rig.size();
 
+  std::vector<PackedCameraImage> packed_buffers;  // reused from frame to frame
   for (int f = first_frame; f <= last_frame; ++f) {
     std::vector<cv::Mat> images(num_cameras), masks(num_cameras);
     for (int k = 0; k < num_cameras; ++k) {
@@ -391,7 +397,7 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
       SFSAT_ASSIGN_OR_RETURN(masks[k], sequence.ReadMask(k, f));
     }
     const auto frame_start = std::chrono::steady_clock::now();
-    StatusOr<FrameData> frame_or = PrepareFrameData(rig, images, masks);
+    StatusOr<FrameData> frame_or = PrepareFrameData(rig, images, masks, &packed_buffers);
     if (!frame_or.ok()) return frame_or.status().WithContext("frame " + std::to_string(f));
     const FrameData& frame = *frame_or;
 
@@ -496,6 +502,7 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
     history.push_back(state);
     if (history.size() > 3) history.erase(history.begin());
     result.frames.push_back(std::move(record));
+    packed_buffers = std::move(frame_or->packed);
     if (progress) progress(f - first_frame + 1, last_frame - first_frame + 1);
   }
   return result;

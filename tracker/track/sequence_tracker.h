@@ -140,8 +140,10 @@ class SequenceTracker {
 
  private:
   struct FrameData;
+  // reuse: a previous frame's FrameData::packed whose buffers are reused (may be null).
   StatusOr<FrameData> PrepareFrameData(const CameraRig& rig, const std::vector<cv::Mat>& images,
-                                       const std::vector<cv::Mat>& masks) const;
+                                       const std::vector<cv::Mat>& masks,
+                                       std::vector<PackedCameraImage>* reuse = nullptr) const;
   StatusOr<ArticulatedAlignmentSummary> Align(const FrameData& frame,
                                               const std::vector<double>& prior_state,
                                               const std::vector<std::vector<int>>& groups,
