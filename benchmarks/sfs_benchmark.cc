@@ -89,13 +89,17 @@ void BM_CarveHull(benchmark::State& state) {
   options.voxel_size_m = state.range(0) * 1e-3;
   options.coarse_to_fine = state.range(1) != 0;
   if (state.range(2) != 0) options.carving = CarvingMode::kConservative;
-  int64_t occupied = 0, surface = 0, voxels = 0;
+  int64_t occupied = 0, surface = 0, voxels = 0, block_tests = 0, voxel_tests = 0;
   for (auto _ : state) {
     auto hull = CarveVisualHull(f.observation, options);
     occupied = hull->num_occupied_voxels;
     surface = hull->num_surface_voxels;
     voxels = hull->grid.num_voxels();
+    block_tests = hull->num_block_tests;
+    voxel_tests = hull->num_voxel_tests;
   }
+  state.counters["block_tests"] = block_tests;
+  state.counters["voxel_tests"] = voxel_tests;
   state.counters["occupied_voxels"] = occupied;
   state.counters["surface_voxels"] = surface;
   state.counters["grid_voxels"] = voxels;
@@ -135,11 +139,16 @@ void BM_Csps(benchmark::State& state) {
   const BenchFrame& f = Frame();
   CspOptions options;
   options.visibility_spacing_m = state.range(0) * 1e-3;
-  int csps = 0;
+  int csps = 0, samples = 0;
+  int64_t visibility_tests = 0;
   for (auto _ : state) {
     auto r = ExtractColoredSurfacePoints(f.observation, f.hull, f.edges, options);
     csps = r->num_csps;
+    samples = r->num_samples;
+    visibility_tests = r->num_visibility_tests;
   }
+  state.counters["samples"] = samples;
+  state.counters["visibility_tests"] = visibility_tests;
   state.counters["edges"] = f.edges.num_edges;
   state.counters["csps"] = csps;
 }

@@ -19,7 +19,8 @@ enum class EdgeOutcome { kCsp, kTooFewViews, kHighVariance, kNotDistinctive };
 
 struct EdgeScratch {
   std::vector<double> variances;
-  std::vector<uint8_t> visible;  // [visibility point][view]
+  std::vector<uint8_t> visible;               // [visibility point][view]
+  std::vector<Eigen::Vector3d> ray_a, ray_b;  // the edge in each view's camera frame
   int64_t visibility_tests = 0;
   int samples = 0;
 };
@@ -80,6 +81,16 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
   int best_views = 0;
   Eigen::Vector3d best_position = Eigen::Vector3d::Zero();
   Eigen::Vector3f best_color = Eigen::Vector3f::Zero();
+  // The edge in every distortion-free view's camera frame, a + t b: a sample's
+  // projection costs a division instead of a rotation.
+  std::vector<Eigen::Vector3d>& ray_a = scratch->ray_a;
+  std::vector<Eigen::Vector3d>& ray_b = scratch->ray_b;
+  ray_a.resize(num_views);
+  ray_b.resize(num_views);
+  for (int l = 0; l < num_views; ++l) {
+    ray_a[l] = projectors[l].ToCamera(edge.ray_origin_in_world);
+    ray_b[l] = projectors[l].rotation() * edge.ray_direction_in_world;
+  }
   for (int i = 0; i < n; ++i) {
     const double t = edge.start_m + (i + 0.5) * length / n;
     const Eigen::Vector3d p = edge.PointAt(t);
@@ -93,7 +104,15 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
     for (int l = 0; l < num_views && count < 64; ++l) {
       if (l == edge.camera) continue;
       Eigen::Vector2d uv;
-      if (!projectors[l].Project(p, &uv)) continue;
+      if (projectors[l].distorted()) {
+        if (!projectors[l].Project(p, &uv)) continue;
+      } else {
+        const Eigen::Vector3d q = ray_a[l] + t * ray_b[l];
+        if (!(q.z() > kMinDepthM)) continue;
+        const CameraIntrinsics& k = projectors[l].intrinsics();
+        const double inv_z = 1.0 / q.z();
+        uv = Eigen::Vector2d(k.fx * q.x() * inv_z + k.cx, k.fy * q.y() * inv_z + k.cy);
+      }
       const PreparedCamera& cam = frame.cameras[l];
       if (!cam.camera.InImage(uv)) continue;
       uint8_t& vis = scratch->visible[static_cast<size_t>(j) * num_views + l];

@@ -14,6 +14,15 @@ bool SegmentHitsOccupiedVoxel(const VoxelGrid& grid, const Eigen::Vector3d& from
       (from_in_world - grid.origin_in_world) / grid.voxel_size_m + Eigen::Vector3d::Constant(0.5);
   const Eigen::Vector3d qb =
       (to_in_world - grid.origin_in_world) / grid.voxel_size_m + Eigen::Vector3d::Constant(0.5);
+  {
+    // A segment that starts in an occupied voxel hits it first (the march below
+    // would test it first too); hidden points mostly stop here.
+    const double x = std::floor(qa.x()), y = std::floor(qa.y()), z = std::floor(qa.z());
+    if (x >= 0 && y >= 0 && z >= 0 && x < grid.dims.x() && y < grid.dims.y() && z < grid.dims.z() &&
+        grid.occupancy[grid.Index(int(x), int(y), int(z))]) {
+      return true;
+    }
+  }
   const Eigen::Vector3d d = qb - qa;
   double s0 = 0, s1 = 1;
   for (int a = 0; a < 3; ++a) {
@@ -28,16 +37,6 @@ bool SegmentHitsOccupiedVoxel(const VoxelGrid& grid, const Eigen::Vector3d& from
     s1 = std::min(s1, tb);
   }
   if (!(s1 > s0)) return false;
-  if (s0 == 0) {
-    // The segment starts inside the grid: its first voxel is the start's (the
-    // march below would test it first; hidden points mostly stop here).
-    const int x = static_cast<int>(std::floor(qa.x())), y = static_cast<int>(std::floor(qa.y())),
-              z = static_cast<int>(std::floor(qa.z()));
-    if (x >= 0 && y >= 0 && z >= 0 && x < grid.dims.x() && y < grid.dims.y() && z < grid.dims.z() &&
-        grid.occupancy[grid.Index(x, y, z)]) {
-      return true;
-    }
-  }
   const Eigen::Vector3d q = qa + s0 * d;
   int v[3], step[3];
   double t_max[3], t_delta[3];

@@ -261,6 +261,65 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
   const int x1 = std::min(x0 + size, g.dims.x()), y1 = std::min(y0 + size, g.dims.y()),
             z1 = std::min(z0 + size, g.dims.z());
   if (x0 >= x1 || y0 >= y1 || z0 >= z1) return;
+  if (size <= 2 && !ctx.conservative) {
+    // A block of 2^3 voxel centres: its footprint rectangle is spanned by the
+    // projections of those very centres, so classifying it first would cost as
+    // many projections as testing them, and the test is needed anyway where it
+    // is partial. Test the centres in every undecided view, view by view.
+    const int nx = x1 - x0, ny = y1 - y0, nz = z1 - z0;
+    int voxel_misses[8];
+    const int count = nx * ny * nz;
+    for (int i = 0; i < count; ++i) voxel_misses[i] = misses;
+    int alive = count;
+    for (int v : undecided) {
+      const ViewData& vd = (*ctx.views)[v];
+      scratch->voxel_tests += count;
+      if (vd.projector.distorted()) {
+        for (int i = 0; i < count; ++i) {
+          if (voxel_misses[i] > ctx.max_missed) continue;
+          const Eigen::Vector3d p = g.Center(x0 + i % nx, y0 + (i / nx) % ny, z0 + i / (nx * ny));
+          if (!InsideView(*vd.view, vd.projector, p, ctx.outside, vd.border_sides) &&
+              ++voxel_misses[i] > ctx.max_missed) {
+            --alive;
+          }
+        }
+      } else {
+        // Camera coordinates are affine in the voxel index.
+        const Eigen::Vector3d q0 = vd.projector.ToCamera(g.Center(x0, y0, z0));
+        const Eigen::Matrix3d step = g.voxel_size_m * vd.projector.rotation();
+        const CameraIntrinsics& k = vd.projector.intrinsics();
+        const uint8_t* mask = vd.view->mask.data;
+        const size_t mask_step = vd.view->mask.step;
+        for (int i = 0; i < count; ++i) {
+          if (voxel_misses[i] > ctx.max_missed) continue;
+          const int dx = i % nx, dy = (i / nx) % ny, dz = i / (nx * ny);
+          const Eigen::Vector3d q = q0 + step.col(0) * dx + step.col(1) * dy + step.col(2) * dz;
+          bool inside = false;
+          if (q.z() > kMinDepthM) {
+            const double inv = 1.0 / q.z();
+            // Clamp before converting (as InsideView): far off-axis points.
+            const int c = PixelIndex(std::clamp(k.fx * q.x() * inv + k.cx, -1e8, 1e8));
+            const int r = PixelIndex(std::clamp(k.fy * q.y() * inv + k.cy, -1e8, 1e8));
+            if (c < 0 || r < 0 || c >= vd.width || r >= vd.height) {
+              inside = ctx.outside == OutsideImagePolicy::kUnconstrained &&
+                       OutsidePixelIsFree(c, r, vd.width, vd.height, vd.border_sides);
+            } else {
+              inside = mask[r * mask_step + c] != 0;
+            }
+          }
+          if (!inside && ++voxel_misses[i] > ctx.max_missed) --alive;
+        }
+      }
+      if (alive == 0) break;
+    }
+    for (int i = 0; i < count; ++i) {
+      if (voxel_misses[i] <= ctx.max_missed) {
+        ctx.occupancy[g.Index(x0 + i % nx, y0 + (i / nx) % ny, z0 + i / (nx * ny))] = 1;
+      }
+    }
+    record->push_back({x0, y0, z0, x1, y1, z1, false});
+    return;
+  }
   std::vector<int>& partial = scratch->level_views[depth];
   partial.clear();
   // Centre mode bounds the block's voxel centres, conservative mode its voxels' cubes.
@@ -312,20 +371,43 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
 }
 
 bool IsSurface(const VoxelGrid& g, int x, int y, int z) {
-  return !g.Occupied(x - 1, y, z) || !g.Occupied(x + 1, y, z) || !g.Occupied(x, y - 1, z) ||
-         !g.Occupied(x, y + 1, z) || !g.Occupied(x, y, z - 1) || !g.Occupied(x, y, z + 1);
+  const int nx = g.dims.x(), ny = g.dims.y(), nz = g.dims.z();
+  if (x == 0 || y == 0 || z == 0 || x == nx - 1 || y == ny - 1 || z == nz - 1) return true;
+  const int64_t i = g.Index(x, y, z), sy = nx, sz = int64_t(nx) * ny;
+  const uint8_t* o = g.occupancy.data();
+  return !(o[i - 1] && o[i + 1] && o[i - sy] && o[i + sy] && o[i - sz] && o[i + sz]);
 }
 
-void SurfaceOfSubBlock(const VoxelGrid& g, const SubBlock& b, std::vector<Eigen::Vector3i>* out) {
+// Surface voxels of a sub-block, appended to *out; returns its occupied count.
+int64_t SurfaceOfSubBlock(const VoxelGrid& g, const SubBlock& b, bool want_surface,
+                          std::vector<Eigen::Vector3i>* out) {
+  if (b.full) {
+    const int64_t occupied = int64_t(b.x1 - b.x0) * (b.y1 - b.y0) * (b.z1 - b.z0);
+    if (!want_surface) return occupied;
+    // Only the faces of a filled block can be surface.
+    for (int z = b.z0; z < b.z1; ++z) {
+      for (int y = b.y0; y < b.y1; ++y) {
+        const bool face = z == b.z0 || z == b.z1 - 1 || y == b.y0 || y == b.y1 - 1;
+        const int step = face ? 1 : std::max(1, b.x1 - 1 - b.x0);
+        for (int x = b.x0; x < b.x1; x += step) {
+          if (IsSurface(g, x, y, z)) out->emplace_back(x, y, z);
+        }
+      }
+    }
+    return occupied;
+  }
+  int64_t occupied = 0;
   for (int z = b.z0; z < b.z1; ++z) {
     for (int y = b.y0; y < b.y1; ++y) {
-      const bool face = !b.full || z == b.z0 || z == b.z1 - 1 || y == b.y0 || y == b.y1 - 1;
-      const int step = face ? 1 : std::max(1, b.x1 - 1 - b.x0);
-      for (int x = b.x0; x < b.x1; x += step) {
-        if (g.occupancy[g.Index(x, y, z)] && IsSurface(g, x, y, z)) out->emplace_back(x, y, z);
+      const uint8_t* row = g.occupancy.data() + g.Index(0, y, z);
+      for (int x = b.x0; x < b.x1; ++x) {
+        if (!row[x]) continue;
+        ++occupied;
+        if (want_surface && IsSurface(g, x, y, z)) out->emplace_back(x, y, z);
       }
     }
   }
+  return occupied;
 }
 
 }  // namespace
@@ -579,29 +661,22 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
   hull.carve_time_s = SecondsSince(carve_start);
 
   const auto surface_start = Clock::now();
+  // Occupied counts and surface voxels over the recorded sub-blocks (cheaper
+  // than a full scan), in parallel, concatenated in record order.
+  std::vector<std::vector<Eigen::Vector3i>> surface(records.size());
+  std::vector<int64_t> occupied_per_record(records.size(), 0);
+  ParallelFor(static_cast<int64_t>(records.size()), NumWorkers(options.num_threads, records.size()),
+              [&](int64_t i, int) {
+                for (const SubBlock& s : records[i]) {
+                  occupied_per_record[i] +=
+                      SurfaceOfSubBlock(grid, s, options.compute_surface, &surface[i]);
+                }
+              });
   int64_t occupied = 0;
-  {
-    // Count occupied voxels over the recorded sub-blocks (cheaper than a full scan).
-    for (const auto& rec : records) {
-      for (const SubBlock& s : rec) {
-        if (s.full) {
-          occupied += int64_t(s.x1 - s.x0) * (s.y1 - s.y0) * (s.z1 - s.z0);
-        } else {
-          for (int z = s.z0; z < s.z1; ++z)
-            for (int y = s.y0; y < s.y1; ++y)
-              for (int x = s.x0; x < s.x1; ++x) occupied += grid.occupancy[grid.Index(x, y, z)];
-        }
-      }
-    }
-  }
+  for (int64_t n : occupied_per_record) occupied += n;
   hull.num_occupied_voxels = occupied;
   hull.volume_m3 = occupied * v * v * v;
   if (options.compute_surface) {
-    std::vector<std::vector<Eigen::Vector3i>> surface(records.size());
-    ParallelFor(static_cast<int64_t>(records.size()),
-                NumWorkers(options.num_threads, records.size()), [&](int64_t i, int) {
-                  for (const SubBlock& s : records[i]) SurfaceOfSubBlock(grid, s, &surface[i]);
-                });
     size_t total = 0;
     for (const auto& s : surface) total += s.size();
     hull.surface_voxels.reserve(total);
