@@ -178,18 +178,46 @@ Footprint ClassifyBox(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen
   if (touches) *touches = false;
   double u_min = 1e300, u_max = -1e300, v_min = 1e300, v_max = -1e300;
   int behind = 0;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
-                            corner & 4 ? hi.z() : lo.z());
-    Eigen::Vector2d uv;
-    if (!vd.projector.Project(p, &uv)) {
-      ++behind;
-      continue;
+  if (vd.projector.distorted()) {
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
+                              corner & 4 ? hi.z() : lo.z());
+      Eigen::Vector2d uv;
+      if (!vd.projector.Project(p, &uv)) {
+        ++behind;
+        continue;
+      }
+      u_min = std::min(u_min, uv.x());
+      u_max = std::max(u_max, uv.x());
+      v_min = std::min(v_min, uv.y());
+      v_max = std::max(v_max, uv.y());
     }
-    u_min = std::min(u_min, uv.x());
-    u_max = std::max(u_max, uv.x());
-    v_min = std::min(v_min, uv.y());
-    v_max = std::max(v_max, uv.y());
+  } else {
+    // Corners in camera coordinates: one rotation, then the box's edges added
+    // (the rounding differs from projecting each corner by ~1e-15 relative,
+    // far inside the 1e-7 px slack below).
+    const Eigen::Vector3d q_lo = vd.projector.ToCamera(lo);
+    const Eigen::Matrix3d& rot = vd.projector.rotation();
+    const Eigen::Vector3d ex = rot.col(0) * (hi.x() - lo.x());
+    const Eigen::Vector3d ey = rot.col(1) * (hi.y() - lo.y());
+    const Eigen::Vector3d ez = rot.col(2) * (hi.z() - lo.z());
+    const CameraIntrinsics& k = vd.projector.intrinsics();
+    for (int corner = 0; corner < 8; ++corner) {
+      Eigen::Vector3d q = q_lo;
+      if (corner & 1) q += ex;
+      if (corner & 2) q += ey;
+      if (corner & 4) q += ez;
+      if (!(q.z() > kMinDepthM)) {
+        ++behind;
+        continue;
+      }
+      const double inv = 1.0 / q.z();
+      const double u = k.fx * q.x() * inv + k.cx, v = k.fy * q.y() * inv + k.cy;
+      u_min = std::min(u_min, u);
+      u_max = std::max(u_max, u);
+      v_min = std::min(v_min, v);
+      v_max = std::max(v_max, v);
+    }
   }
   if (behind == 8) return Footprint::kOut;
   if (behind > 0) return Footprint::kPartial;
