@@ -138,7 +138,12 @@ void Combinations(int n, int k, int start, std::vector<int>* current,
 struct ViewData {
   const SilhouetteView* view = nullptr;
   ViewProjector projector;
-  cv::Mat integral;  // CV_32S, (h + 1) x (w + 1), sums of the 0/255 mask
+  // CV_32S integral image of the 0/255 mask over its silhouette box
+  // (box.height + 1) x (box.width + 1): outside the box the mask is 0, so a
+  // rectangle's sum is that of its part within the box (a smaller table that
+  // stays in cache, and less to build).
+  cv::Mat integral;
+  cv::Rect box;
   int width = 0, height = 0;
   int border_sides = 0;  // SilhouetteBorderSides (kUnconstrained)
   double margin_px = 0;
@@ -249,10 +254,15 @@ Footprint ClassifyBox(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen
   if (col_class[1] && row_class[1]) {
     const int c0 = std::max(c_lo, 0), c1 = std::min(c_hi, w - 1);
     const int r0 = std::max(r_lo, 0), r1 = std::min(r_hi, h - 1);
-    const int* top = vd.integral.ptr<int>(r0);
-    const int* bottom = vd.integral.ptr<int>(r1 + 1);
-    sum = int64_t(bottom[c1 + 1]) - bottom[c0] - top[c1 + 1] + top[c0];
     area = int64_t(c1 - c0 + 1) * (r1 - r0 + 1);
+    // The part within the silhouette box, in box coordinates.
+    const int bc0 = std::max(c0 - vd.box.x, 0), bc1 = std::min(c1 - vd.box.x, vd.box.width - 1);
+    const int br0 = std::max(r0 - vd.box.y, 0), br1 = std::min(r1 - vd.box.y, vd.box.height - 1);
+    if (bc0 <= bc1 && br0 <= br1) {
+      const int* top = vd.integral.ptr<int>(br0);
+      const int* bottom = vd.integral.ptr<int>(br1 + 1);
+      sum = int64_t(bottom[bc1 + 1]) - bottom[bc0] - top[bc1 + 1] + top[bc0];
+    }
   }
   if (sum == 0 && !any_free) return Footprint::kOut;
   if (touches) *touches = true;
@@ -627,7 +637,10 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
     if (options.outside_image == OutsideImagePolicy::kUnconstrained) {
       vd.border_sides = SilhouetteBorderSides(vd.view->mask);
     }
-    if (need_integral) cv::integral(vd.view->mask, vd.integral, CV_32S);
+    if (need_integral) {
+      vd.box = cv::boundingRect(vd.view->mask);
+      if (vd.box.area() > 0) cv::integral(vd.view->mask(vd.box), vd.integral, CV_32S);
+    }
   });
   CarveContext ctx{&grid,
                    grid.occupancy.data(),
