@@ -64,6 +64,15 @@ TEST(TrackerOptionsJsonTest, ErrorsNameTheKey) {
   EXPECT_NE(error({{"alignment", {{"outer_visibility_change", 1.5}}}})
                 .find("outer_visibility_change: expected a fraction"),
             std::string::npos);
+  EXPECT_NE(error({{"alignment", {{"function_tolerance", 0.0}}}})
+                .find("alignment: function_tolerance: expected a number in (0, 1)"),
+            std::string::npos);
+  EXPECT_NE(error({{"refine_max_lm_iterations", -2}})
+                .find("refine_max_lm_iterations: expected >= 0"),
+            std::string::npos);
+  EXPECT_NE(error({{"limb_outer_visibility_change", 2.0}})
+                .find("limb_outer_visibility_change: expected a fraction <= 1"),
+            std::string::npos);
 }
 
 TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
@@ -76,6 +85,19 @@ TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
   const json back = TrackerOptionsToJson(o);
   EXPECT_EQ(back["backward_max_edges"], 1500);
   EXPECT_DOUBLE_EQ(back["alignment"]["outer_visibility_change"].get<double>(), 0.05);
+
+  TrackerOptions p;
+  const json stages = {{"refine_max_lm_iterations", 4},
+                       {"limb_outer_visibility_change", 0.03},
+                       {"alignment", {{"function_tolerance", 1e-7}}}};
+  ASSERT_TRUE(TrackerOptionsFromJson(stages, &p).ok());
+  EXPECT_EQ(p.refine_max_lm_iterations, 4);
+  EXPECT_DOUBLE_EQ(p.limb_outer_visibility_change, 0.03);
+  EXPECT_DOUBLE_EQ(p.alignment.function_tolerance, 1e-7);
+  const json p_back = TrackerOptionsToJson(p);
+  EXPECT_EQ(p_back["refine_max_lm_iterations"], 4);
+  EXPECT_DOUBLE_EQ(p_back["limb_outer_visibility_change"].get<double>(), 0.03);
+  EXPECT_DOUBLE_EQ(p_back["alignment"]["function_tolerance"].get<double>(), 1e-7);
 }
 
 TEST(ThinModelPointsTest, OnePointPerCellAndPartKeepingEveryPart) {

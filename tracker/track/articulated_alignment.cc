@@ -28,6 +28,9 @@ Status ArticulatedAlignmentOptions::Check() const {
   if (!(outer_visibility_change >= 0.0 && outer_visibility_change <= 1.0)) {
     return Status::Error("outer_visibility_change: expected a fraction in [0, 1]");
   }
+  if (!(function_tolerance > 0.0 && function_tolerance < 1.0)) {
+    return Status::Error("function_tolerance: expected a number in (0, 1)");
+  }
   if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
   if (linear_solver != "dense_normal_cholesky" && linear_solver != "sparse_normal_cholesky") {
     return Status::Error("linear_solver: expected \"dense_normal_cholesky\" or "
@@ -214,9 +217,7 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
                                             ? ceres::DENSE_NORMAL_CHOLESKY
                                             : ceres::SPARSE_NORMAL_CHOLESKY;
     solver_options.max_num_iterations = options.max_lm_iterations;
-    // Ceres' default (1e-6 relative cost change) stops LM while sub-degree
-    // improvements remain on these large, flat costs.
-    solver_options.function_tolerance = 1e-9;
+    solver_options.function_tolerance = options.function_tolerance;
     solver_options.num_threads = options.num_threads;
     solver_options.logging_type = ceres::SILENT;
     solver_options.minimizer_progress_to_stdout = false;

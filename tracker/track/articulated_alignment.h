@@ -72,6 +72,14 @@ struct ArticulatedAlignmentOptions {
   // refresh: 0 stops only when the next run would solve exactly the same problem
   // from its optimum; larger skips refreshes that change little.
   double outer_visibility_change = 0.0;
+  // LM stops when the relative cost decrease of an iteration falls below this
+  // (Ceres' function_tolerance; its default). Each stage's outer loop restarts LM
+  // after the visibility refresh, so a run need not squeeze the last 1e-9 out.
+  // Measured (docs/tracking.md, Speed): 1e-9 -> 1e-6 halves the LM iterations on
+  // KICK (95 -> 44 per frame) with the rotation RMS (1.02 deg) and MPJPE (1.2 mm)
+  // unchanged, and the rendered-recovery test's worst joint 0.860 -> 0.863 deg;
+  // 1e-5 moves that joint to 0.92 deg.
+  double function_tolerance = 1e-6;
   PointVisibilityOptions visibility;
   int num_threads = 1;
   // Ceres linear solver: "dense_normal_cholesky" or "sparse_normal_cholesky". The

@@ -63,6 +63,11 @@ Status TrackerOptions::Check() const {
   if (remedy_attempts < 1) return Status::Error("remedy_attempts: expected >= 1");
   if (backward_max_csps < 0) return Status::Error("backward_max_csps: expected >= 0");
   if (backward_max_edges < 0) return Status::Error("backward_max_edges: expected >= 0");
+  if (refine_max_lm_iterations < 0) return Status::Error("refine_max_lm_iterations: expected >= 0");
+  if (!(limb_outer_visibility_change <= 1.0)) {
+    return Status::Error(
+        "limb_outer_visibility_change: expected a fraction <= 1 (negative: alignment's)");
+  }
   if (refine_max_outer_iterations < 0) {
     return Status::Error("refine_max_outer_iterations: expected >= 0");
   }
@@ -269,12 +274,22 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
   if (options_.refine_max_outer_iterations > 0) {
     refinement.max_outer_iterations = options_.refine_max_outer_iterations;
   }
+  if (options_.refine_max_lm_iterations > 0) {
+    refinement.max_lm_iterations = options_.refine_max_lm_iterations;
+  }
+  ArticulatedAlignmentOptions limb = alignment;
+  if (options_.limb_outer_visibility_change >= 0) {
+    limb.outer_visibility_change = options_.limb_outer_visibility_change;
+  }
   for (const std::vector<int>& group : groups) {
     // The all-at-once refinement after the hierarchical stages (an empty group).
     const bool is_refinement = options_.hierarchical && group.empty();
-    StatusOr<ArticulatedAlignmentSummary> stage =
-        AlignArticulated(chain_, model_, frame.sfs.observation, reference, csps, group,
-                         is_refinement ? refinement : alignment, state, &frame.packed);
+    // A hierarchical limb stage: the group does not hold the torso's block 0.
+    const bool is_limb = options_.hierarchical && !group.empty() &&
+                         std::find(group.begin(), group.end(), 0) == group.end();
+    StatusOr<ArticulatedAlignmentSummary> stage = AlignArticulated(
+        chain_, model_, frame.sfs.observation, reference, csps, group,
+        is_refinement ? refinement : is_limb ? limb : alignment, state, &frame.packed);
     if (!stage.ok()) return stage.status();
     if (first) total.initial_cost = stage->initial_cost;
     first = false;

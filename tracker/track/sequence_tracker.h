@@ -62,6 +62,12 @@ struct TrackerOptions {
   // and MPJPE (1.2 mm) unchanged, and the rendered-recovery test's worst joint
   // (right shoulder) goes from 0.93 to 0.86 degrees (joint_clearance_m 0.08).
   int refine_max_outer_iterations = 1;
+  // LM iterations per run of that refinement; 0 uses alignment.max_lm_iterations.
+  int refine_max_lm_iterations = 0;
+  // alignment.outer_visibility_change for the hierarchical limb stages only (the
+  // torso stage and the refinement keep alignment's); a negative value uses
+  // alignment's. See docs/tracking.md, Speed.
+  double limb_outer_visibility_change = -1.0;
   // Hierarchical (torso, then each limb) as in the paper, or all DOFs at once.
   bool hierarchical = true;
   // The tracker's default tau is 0.02 (ArticulatedAlignmentOptions' own default is

@@ -84,6 +84,8 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
       {"hierarchical", o.hierarchical},
       {"refine_all_at_once", o.refine_all_at_once},
       {"refine_max_outer_iterations", o.refine_max_outer_iterations},
+      {"refine_max_lm_iterations", o.refine_max_lm_iterations},
+      {"limb_outer_visibility_change", o.limb_outer_visibility_change},
       {"prediction", PredictionName(o.prediction)},
       {"alignment",
        {{"use_forward", a.use_forward},
@@ -96,6 +98,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
         {"max_lm_iterations", a.max_lm_iterations},
         {"outer_step_tolerance", a.outer_step_tolerance},
         {"outer_visibility_change", a.outer_visibility_change},
+        {"function_tolerance", a.function_tolerance},
         {"num_threads", a.num_threads},
         {"linear_solver", a.linear_solver}}},
       {"visibility",
@@ -157,6 +160,8 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.hierarchical = j["hierarchical"];
   o.refine_all_at_once = j["refine_all_at_once"];
   o.refine_max_outer_iterations = j["refine_max_outer_iterations"];
+  o.refine_max_lm_iterations = j["refine_max_lm_iterations"];
+  o.limb_outer_visibility_change = j["limb_outer_visibility_change"];
   const std::string prediction = j["prediction"];
   if (prediction == "previous") {
     o.prediction = PosePrediction::kPrevious;
@@ -177,6 +182,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   a.max_lm_iterations = ja["max_lm_iterations"];
   a.outer_step_tolerance = ja["outer_step_tolerance"];
   a.outer_visibility_change = ja["outer_visibility_change"];
+  a.function_tolerance = ja["function_tolerance"];
   a.num_threads = ja["num_threads"];
   a.linear_solver = ja["linear_solver"];
   a.visibility.splat_radius_px = j["visibility"]["splat_radius_px"];
