@@ -93,9 +93,12 @@ TEST_F(CollisionRemedyTest, TheRemedyFindsTheCollisionAndRecoversTheArm) {
   const TrackFrameRecord record = TrackFromArmInTorso(true, &error_deg);
   EXPECT_EQ(record.status, TrackFrameStatus::kReinitialised);
   ASSERT_FALSE(record.collisions.empty());
-  EXPECT_NE(std::find(record.collisions.begin(), record.collisions.end(), "left_upper_arm-torso"),
-            record.collisions.end())
-      << "collisions found: " << record.collisions.front() << " ...";
+  // The left upper arm or forearm against the torso, depending on how LM left it.
+  const bool left_arm_in_torso =
+      std::any_of(record.collisions.begin(), record.collisions.end(), [](const std::string& c) {
+        return c.rfind("left_", 0) == 0 && c.find("arm-torso") != std::string::npos;
+      });
+  EXPECT_TRUE(left_arm_in_torso) << "collisions found: " << record.collisions.front() << " ...";
   EXPECT_LT(error_deg, 2.0);
 }
 

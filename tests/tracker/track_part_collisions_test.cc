@@ -59,7 +59,12 @@ TEST_F(PartCollisionsTest, ReferencePoseAndLoweredArmDoNotCollide) {
 }
 
 TEST_F(PartCollisionsTest, ArmThroughTorsoCollides) {
-  const std::vector<PartCollision> c = At(State(Eigen::Vector3d(0, 0, 150 * M_PI / 180), 0.0));
+  // Swung 170 degrees about +Z the upper arm runs back through the torso box; at
+  // 150 degrees it only grazes the front face (y = 0.1) over a few centimetres,
+  // below the default min_fraction, and at the true poses of the library motions
+  // such grazes are skin against skin, not tracking errors (part_collisions.h).
+  const std::vector<PartCollision> c = At(State(Eigen::Vector3d(0, 0, 170 * M_PI / 180), 0.0));
+  EXPECT_TRUE(At(State(Eigen::Vector3d(0, 0, 150 * M_PI / 180), 0.0)).empty());
   ASSERT_FALSE(c.empty());
   bool arm_torso = false;
   for (const PartCollision& x : c) {
@@ -99,7 +104,7 @@ TEST(PartCollisionSparseSurfaceTest, ClosingSealsASparseSurface) {
   EXPECT_GT(closed->SolidVoxelCount(1), 200);
   EXPECT_GT(closed->SolidVoxelCount(2), 150);
   std::vector<double> through(10, 0.0);
-  through[8] = 150 * M_PI / 180;
+  through[8] = 170 * M_PI / 180;
   EXPECT_FALSE(closed->FindCollisions(PartTransformsRigid3d(*chain, through)).empty());
   EXPECT_TRUE(closed->FindCollisions(PartTransformsRigid3d(*chain, std::vector<double>(10, 0.0)))
                   .empty());

@@ -233,7 +233,7 @@ std::vector<PartCollision> PartCollisionChecker::FindCollisions(
     for (const auto& [from, into] : {std::pair<int, int>(a, b), std::pair<int, int>(b, a)}) {
       // Points of `from` in the reference frame of `into`: M_into^-1 M_from X.
       const Rigid3d into_from = part_transforms[into].Inverse() * part_transforms[from];
-      int inside = 0;
+      int inside = 0, tested = 0;
       for (const Eigen::Vector3d& x : part_points_[from]) {
         bool excluded = false;
         for (const Eigen::Vector3d& joint : shared_joints_[n]) {
@@ -241,11 +241,11 @@ std::vector<PartCollision> PartCollisionChecker::FindCollisions(
           if ((x - joint).norm() < options_.joint_exclusion_m) excluded = true;
         }
         if (excluded) continue;
+        ++tested;
         if (InsideSolid(into, into_from * x)) ++inside;
       }
-      const int needed = std::max(
-          options_.min_points,
-          static_cast<int>(std::ceil(options_.min_fraction * part_points_[from].size())));
+      const int needed = std::max(options_.min_points,
+                                  static_cast<int>(std::ceil(options_.min_fraction * tested)));
       if (inside >= needed) worst = std::max(worst, inside);
     }
     if (worst > 0) collisions.push_back({a, b, worst});

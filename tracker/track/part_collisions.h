@@ -44,11 +44,22 @@ struct PartCollisionOptions {
   // Erosion (voxels, cube structuring element) of each part's solid.
   int erosion_voxels = 1;
   // Points of A closer than this to a joint shared with B are not tested.
-  double joint_exclusion_m = 0.07;
-  // A collides with B when at least this many of A's points are inside B and they
-  // make at least min_fraction of A's points.
+  double joint_exclusion_m = 0.12;
+  // A collides with B when at least this many of A's tested points (those not
+  // excluded near a shared joint) are inside B and they make at least
+  // min_fraction of them.
   int min_points = 8;
-  double min_fraction = 0.005;
+  double min_fraction = 0.25;
+  // The defaults (exclusion 0.12 m, fraction 0.25 of the tested points, erosion
+  // 1) were measured on the true poses of the library's KICK, PUNCH, THROW and
+  // KUNGFU with the oracle model: no collision in any of their 487 frames (the
+  // paper's remedy assumes a collision is a tracking error). The first
+  // defaults (0.07 m, 0.005 of all points) flagged 138 of KUNGFU's 200 true
+  // frames (thighs against the torso in the horse stance, the crossed legs,
+  // whose skins interpenetrate), 32 of KICK's, 11 of PUNCH's and 31 of THROW's;
+  // fraction 0.2 still flags 2 KUNGFU frames (crossed shins). A limb swung
+  // into the torso is still found (tests/tracker/track_collision_remedy_test.cc,
+  // track_part_collisions_test.cc).
 
   Status Check() const;
 };
