@@ -436,8 +436,15 @@ StatusOr<BoundingEdgeResult> ComputeBoundingEdges(const std::vector<SilhouetteVi
   std::vector<std::vector<BoundingEdge>> chunk_edges(num_chunks);
   std::vector<int> chunk_rays_with_edges(num_chunks, 0);
   const int workers = NumWorkers(options.num_threads, num_chunks);
-  std::vector<std::vector<double>> scratch(workers);
+  struct alignas(64) Scratch {  // per worker, on its own cache line
+    std::vector<double> cuts;
+  };
+  std::vector<Scratch> scratch(workers);
   ParallelFor(num_chunks, workers, [&](int64_t chunk, int worker) {
+    // Results gathered locally and stored once: neighbouring chunks run on the
+    // other worker, and their vector headers share cache lines.
+    std::vector<BoundingEdge> local_edges;
+    int local_rays_with_edges = 0;
     const size_t end = std::min(rays.size(), static_cast<size_t>((chunk + 1) * kChunk));
     for (size_t r = chunk * kChunk; r < end; ++r) {
       const Ray& ray = rays[r];
@@ -456,7 +463,7 @@ StatusOr<BoundingEdgeResult> ComputeBoundingEdges(const std::vector<SilhouetteVi
       double t0, t1;
       if (!RayBox(*result.bounding_box, origin, dir, &t0, &t1)) continue;
       const RayIntervals intervals =
-          ClipRay(clip_views, ray.view, origin, dir, t0, t1, options, &scratch[worker]);
+          ClipRay(clip_views, ray.view, origin, dir, t0, t1, options, &scratch[worker].cuts);
       bool any = false;
       for (const auto& [lo, hi] : intervals) {
         if (hi - lo < options.min_edge_length_m || !(hi > lo)) continue;
@@ -468,11 +475,13 @@ StatusOr<BoundingEdgeResult> ComputeBoundingEdges(const std::vector<SilhouetteVi
         e.ray_direction_in_world = dir;
         e.start_m = lo;
         e.end_m = hi;
-        chunk_edges[chunk].push_back(e);
+        local_edges.push_back(e);
         any = true;
       }
-      if (any) ++chunk_rays_with_edges[chunk];
+      if (any) ++local_rays_with_edges;
     }
+    chunk_edges[chunk] = std::move(local_edges);
+    chunk_rays_with_edges[chunk] = local_rays_with_edges;
   });
   for (int64_t c = 0; c < num_chunks; ++c) {
     result.num_rays_with_edges += chunk_rays_with_edges[c];

@@ -17,7 +17,9 @@ using Clock = std::chrono::steady_clock;
 
 enum class EdgeOutcome { kCsp, kTooFewViews, kHighVariance, kNotDistinctive };
 
-struct EdgeScratch {
+// One per worker thread, on its own cache line (its counters are written on
+// every sample; two workers sharing a line would stall each other).
+struct alignas(64) EdgeScratch {
   std::vector<double> variances;
   std::vector<uint8_t> visible;               // [visibility point][view]
   std::vector<Eigen::Vector3d> ray_a, ray_b;  // the edge in each view's camera frame

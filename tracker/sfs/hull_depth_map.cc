@@ -137,9 +137,13 @@ std::vector<HullDepthMap> BuildHullDepthMaps(const VisualHull& hull,
   std::vector<HullDepthMap> maps(cameras.size());
   const int64_t num_cameras = static_cast<int64_t>(cameras.size());
   const int workers = NumWorkers(num_threads, num_cameras);
-  std::vector<std::vector<Splat>> splats(workers);
+  // Per-worker splat lists, each on its own cache line (pushed on every splat).
+  struct alignas(64) Splats {
+    std::vector<Splat> list;
+  };
+  std::vector<Splats> splats(workers);
   ParallelFor(num_cameras, workers, [&](int64_t c, int worker) {
-    SplatCamera(hull, empty_bits, cameras[c], &splats[worker], &maps[c]);
+    SplatCamera(hull, empty_bits, cameras[c], &splats[worker].list, &maps[c]);
   });
   return maps;
 }

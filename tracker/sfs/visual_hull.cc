@@ -166,8 +166,11 @@ struct SubBlock {
   bool full;  // true: filled without per-voxel tests (only its faces can be surface)
 };
 
-struct WorkerScratch {
+// One per worker thread, on its own cache line: the counters are written on
+// every test, and two workers sharing a line would stall each other.
+struct alignas(64) WorkerScratch {
   std::vector<std::vector<int>> level_views;  // undecided views per recursion depth
+  std::vector<SubBlock> records;              // sub-blocks of the current top-level block
   int64_t block_tests = 0;
   int64_t voxel_tests = 0;
 };
@@ -306,8 +309,18 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
     // is partial. Test the centres in every undecided view, view by view.
     const int nx = x1 - x0, ny = y1 - y0, nz = z1 - z0;
     int voxel_misses[8];
-    const int count = nx * ny * nz;
-    for (int i = 0; i < count; ++i) voxel_misses[i] = misses;
+    int offset_x[8], offset_y[8], offset_z[8];  // voxel i of the block, from (x0, y0, z0)
+    int count = 0;
+    for (int dz = 0; dz < nz; ++dz) {
+      for (int dy = 0; dy < ny; ++dy) {
+        for (int dx = 0; dx < nx; ++dx, ++count) {
+          offset_x[count] = dx;
+          offset_y[count] = dy;
+          offset_z[count] = dz;
+          voxel_misses[count] = misses;
+        }
+      }
+    }
     int alive = count;
     for (int v : undecided) {
       const ViewData& vd = (*ctx.views)[v];
@@ -315,7 +328,7 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
       if (vd.projector.distorted()) {
         for (int i = 0; i < count; ++i) {
           if (voxel_misses[i] > ctx.max_missed) continue;
-          const Eigen::Vector3d p = g.Center(x0 + i % nx, y0 + (i / nx) % ny, z0 + i / (nx * ny));
+          const Eigen::Vector3d p = g.Center(x0 + offset_x[i], y0 + offset_y[i], z0 + offset_z[i]);
           if (!InsideView(*vd.view, vd.projector, p, ctx.outside, vd.border_sides) &&
               ++voxel_misses[i] > ctx.max_missed) {
             --alive;
@@ -330,8 +343,8 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
         const size_t mask_step = vd.view->mask.step;
         for (int i = 0; i < count; ++i) {
           if (voxel_misses[i] > ctx.max_missed) continue;
-          const int dx = i % nx, dy = (i / nx) % ny, dz = i / (nx * ny);
-          const Eigen::Vector3d q = q0 + step.col(0) * dx + step.col(1) * dy + step.col(2) * dz;
+          const Eigen::Vector3d q = q0 + step.col(0) * offset_x[i] + step.col(1) * offset_y[i] +
+                                    step.col(2) * offset_z[i];
           bool inside = false;
           if (q.z() > kMinDepthM) {
             const double inv = 1.0 / q.z();
@@ -352,7 +365,7 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
     }
     for (int i = 0; i < count; ++i) {
       if (voxel_misses[i] <= ctx.max_missed) {
-        ctx.occupancy[g.Index(x0 + i % nx, y0 + (i / nx) % ny, z0 + i / (nx * ny))] = 1;
+        ctx.occupancy[g.Index(x0 + offset_x[i], y0 + offset_y[i], z0 + offset_z[i])] = 1;
       }
     }
     record->push_back({x0, y0, z0, x1, y1, z1, false});
@@ -670,8 +683,12 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
       const int bx = static_cast<int>(index % blocks.x());
       const int by = static_cast<int>((index / blocks.x()) % blocks.y());
       const int bz = static_cast<int>(index / (int64_t(blocks.x()) * blocks.y()));
-      CarveBlock(ctx, bx * b, by * b, bz * b, b, 0, 0, all_views, &scratch[worker],
-                 &records[index]);
+      // Recorded locally, stored once: neighbouring blocks run on the other
+      // worker, and their vector headers share cache lines.
+      WorkerScratch& ws = scratch[worker];
+      ws.records.clear();
+      CarveBlock(ctx, bx * b, by * b, bz * b, b, 0, 0, all_views, &ws, &ws.records);
+      records[index] = ws.records;
     });
     for (const WorkerScratch& s : scratch) {
       hull.num_block_tests += s.block_tests;
@@ -684,17 +701,19 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
     std::vector<int64_t> tests(workers, 0);
     ParallelFor(dims.z(), workers, [&](int64_t zi, int worker) {
       const int z = static_cast<int>(zi);
+      int64_t slice_tests = 0;  // local: the workers' counters share a cache line
       for (int y = 0; y < dims.y(); ++y) {
         for (int x = 0; x < dims.x(); ++x) {
           const Eigen::Vector3d p = grid.Center(x, y, z);
           int misses = 0;
           for (const ViewData& vd : view_data) {
-            ++tests[worker];
+            ++slice_tests;
             if (!VoxelInside(vd, p, 0.5 * v, ctx) && ++misses > options.max_missed_views) break;
           }
           if (misses <= options.max_missed_views) grid.occupancy[grid.Index(x, y, z)] = 1;
         }
       }
+      tests[worker] += slice_tests;
       records[z].push_back({0, 0, z, dims.x(), dims.y(), z + 1, false});
     });
     for (int64_t t : tests) hull.num_voxel_tests += t;
@@ -708,10 +727,14 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
   std::vector<int64_t> occupied_per_record(records.size(), 0);
   ParallelFor(static_cast<int64_t>(records.size()), NumWorkers(options.num_threads, records.size()),
               [&](int64_t i, int) {
+                // Local results, stored once per record (no shared cache lines).
+                std::vector<Eigen::Vector3i> local;
+                int64_t count = 0;
                 for (const SubBlock& s : records[i]) {
-                  occupied_per_record[i] +=
-                      SurfaceOfSubBlock(grid, s, options.compute_surface, &surface[i]);
+                  count += SurfaceOfSubBlock(grid, s, options.compute_surface, &local);
                 }
+                occupied_per_record[i] = count;
+                surface[i] = std::move(local);
               });
   int64_t occupied = 0;
   for (int64_t n : occupied_per_record) occupied += n;
