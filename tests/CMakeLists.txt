@@ -103,6 +103,13 @@ add_test(NAME cli.track_rejects_unknown_option
 set_tests_properties(cli.track_rejects_unknown_option PROPERTIES
                      FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
                      PASS_REGULAR_EXPRESSION "alignment.use_bakward: unknown option")
+# A frame range in the wrong form is an error naming the flag (std::stoi once read
+# "0-19" as frame 0 without a word).
+add_test(NAME cli.track_rejects_bad_frame_range
+         COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/none --frames 0-19)
+set_tests_properties(cli.track_rejects_bad_frame_range PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--frames 0-19: expected FIRST:LAST, FIRST: or N")
 add_test(NAME cli.eval_track_kick_small
          COMMAND sfsat eval track ${cli_dir}/kick_small_track ${cli_dir}/kick_track_small --plots)
 set_tests_properties(cli.eval_track_kick_small PROPERTIES FIXTURES_REQUIRED cli_kick_small_track

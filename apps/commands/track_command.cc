@@ -3,6 +3,7 @@
 // tracker option has a key (docs/tracking.md): give them in --config FILE
 // (JSON or YAML) or as --set key=value; the flags below are shortcuts for the
 // common ablations.
+#include <charconv>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -24,20 +25,30 @@ struct TrackCommandOptions {
   int threads = 0;
 };
 
+// A whole string as a non-negative integer ("12"; not "", "1-19", "3x", "-1").
+bool ParseFrameIndex(const std::string& text, int* value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
+  return ec == std::errc() && ptr == end && *value >= 0;
+}
+
+// --frames: FIRST:LAST (inclusive), FIRST: (to the end, *last = -1) or N.
 Status ParseFrameRange(const std::string& text, int* first, int* last) {
+  const std::string expected = "--frames " + text + ": expected FIRST:LAST, FIRST: or N";
   const size_t colon = text.find(':');
-  try {
-    if (colon == std::string::npos) {
-      *first = *last = std::stoi(text);
-    } else {
-      *first = colon == 0 ? 0 : std::stoi(text.substr(0, colon));
-      *last = colon + 1 == text.size() ? -1 : std::stoi(text.substr(colon + 1));
-    }
-  } catch (const std::exception&) {
-    return Status::Error("--frames " + text + ": expected FIRST:LAST, FIRST: or N");
+  if (colon == std::string::npos) {
+    if (!ParseFrameIndex(text, first)) return Status::Error(expected);
+    *last = *first;
+    return Status::Ok();
   }
-  if (*first < 0 || (*last >= 0 && *last < *first)) {
-    return Status::Error("--frames " + text + ": expected 0 <= FIRST <= LAST");
+  *first = 0;
+  *last = -1;
+  if (colon > 0 && !ParseFrameIndex(text.substr(0, colon), first)) return Status::Error(expected);
+  if (colon + 1 < text.size() && !ParseFrameIndex(text.substr(colon + 1), last)) {
+    return Status::Error(expected);
+  }
+  if (*last >= 0 && *last < *first) {
+    return Status::Error("--frames " + text + ": expected FIRST <= LAST");
   }
   return Status::Ok();
 }
@@ -50,11 +61,11 @@ Status RunTrackCommand(TrackCommandOptions o) {
     std::stringstream ss(o.overlay_frames);
     std::string item;
     while (std::getline(ss, item, ',')) {
-      try {
-        o.run.overlay_frames.push_back(std::stoi(item));
-      } catch (const std::exception&) {
+      int frame = 0;
+      if (!ParseFrameIndex(item, &frame)) {
         return Status::Error("--overlay-frames " + o.overlay_frames + ": expected N,N,...");
       }
+      o.run.overlay_frames.push_back(frame);
     }
   }
   nlohmann::json& j = o.run.overrides;
