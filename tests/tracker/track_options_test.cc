@@ -25,6 +25,7 @@ TEST(TrackerOptionsJsonTest, GivenKeysOverrideAndOthersKeepDefaults) {
                       {"alignment", {{"use_backward", false}, {"tau", 0.2}}},
                       {"priors", {{"joint_limits", true}, {"hinge_limits_deg", {{"left_elbow", {0, 90}}}}}},
                       {"prediction", "previous"},
+                      {"remedy_failure", "aligned"},
                       {"initial_state", std::vector<double>(22, 0.1)}};
   ASSERT_TRUE(TrackerOptionsFromJson(given, &o).ok());
   EXPECT_FALSE(o.hierarchical);
@@ -35,6 +36,8 @@ TEST(TrackerOptionsJsonTest, GivenKeysOverrideAndOthersKeepDefaults) {
   ASSERT_EQ(o.priors.hinge_limits_deg.size(), 1u);  // the map is replaced, not merged
   EXPECT_DOUBLE_EQ(o.priors.hinge_limits_deg.at("left_elbow").second, 90.0);
   EXPECT_EQ(o.prediction, PosePrediction::kPrevious);
+  EXPECT_EQ(o.remedy_failure, RemedyFailure::kAligned);
+  EXPECT_EQ(TrackerOptionsToJson(o)["remedy_failure"], "aligned");
   ASSERT_TRUE(o.initial_state.has_value());
   EXPECT_EQ(o.initial_state->size(), 22u);
 }
@@ -51,6 +54,9 @@ TEST(TrackerOptionsJsonTest, ErrorsNameTheKey) {
   EXPECT_NE(error({{"remedy_attempts", 2.5}}).find("remedy_attempts: expected an integer"),
             std::string::npos);
   EXPECT_NE(error({{"prediction", "psychic"}}).find("prediction"), std::string::npos);
+  EXPECT_NE(error({{"remedy_failure", "retry"}}).find("remedy_failure: expected \"previous\""),
+            std::string::npos);
+  EXPECT_NE(error({{"remedy_failure", 1}}).find("remedy_failure"), std::string::npos);
   EXPECT_NE(error({{"alignment", {{"tau", -1.0}}}}).find("tau"), std::string::npos);
   EXPECT_NE(error({{"priors", {{"hinge_limits_deg", {{"left_knee", {5}}}}}}})
                 .find("priors.hinge_limits_deg.left_knee"),

@@ -497,7 +497,7 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
           record.status = TrackFrameStatus::kReinitialised;
         } else {
           record.status = TrackFrameStatus::kFailed;
-          if (!previous.empty()) {
+          if (!previous.empty() && options_.remedy_failure == RemedyFailure::kPrevious) {
             for (const std::vector<int>& group : limbs) {
               for (int block : group) {
                 const DofBlock& layout = chain_.layout()[block];

@@ -38,6 +38,8 @@ enum class PosePrediction {
   kConstantVelocity,  // previous + (previous - the one before)
 };
 
+enum class RemedyFailure { kPrevious, kAligned };
+
 struct TrackerOptions {
   // Model points are thinned to about one per model_point_spacing_m (a voxel grid
   // keeps the point nearest each cell's centre) before tracking. 0 keeps all.
@@ -102,6 +104,13 @@ struct TrackerOptions {
   PartCollisionOptions collisions;
   int remedy_attempts = 3;                 // perturbed re-initialisations per frame
   double remedy_perturbation_rad = 0.15;   // std. dev. of the perturbation per DOF
+  // When every re-initialisation still collides: keep the previous frame's angles
+  // for the limbs involved (the paper's rule, kPrevious) or keep this frame's
+  // aligned state (kAligned); either way the frame is flagged failed. Measured on
+  // THROW (README): where the collision comes from a wrong torso (the rigid torso
+  // cannot bend with the spine) kPrevious freezes the fast arm and loses it for 4
+  // frames, kAligned loses nothing; KICK, PUNCH and KUNGFU never fail either way.
+  RemedyFailure remedy_failure = RemedyFailure::kPrevious;
   unsigned seed = 1;
 
   // Beyond the paper, each off by default.

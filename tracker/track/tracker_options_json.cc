@@ -126,6 +126,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
         {"min_fraction", o.collisions.min_fraction}}},
       {"remedy_attempts", o.remedy_attempts},
       {"remedy_perturbation_rad", o.remedy_perturbation_rad},
+      {"remedy_failure", o.remedy_failure == RemedyFailure::kAligned ? "aligned" : "previous"},
       {"seed", o.seed},
       {"priors",
        {{"joint_limits", o.priors.joint_limits},
@@ -210,6 +211,15 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.collisions.min_fraction = jc["min_fraction"];
   o.remedy_attempts = j["remedy_attempts"];
   o.remedy_perturbation_rad = j["remedy_perturbation_rad"];
+  const std::string remedy_failure = j["remedy_failure"];
+  if (remedy_failure == "previous") {
+    o.remedy_failure = RemedyFailure::kPrevious;
+  } else if (remedy_failure == "aligned") {
+    o.remedy_failure = RemedyFailure::kAligned;
+  } else {
+    return Status::Error("remedy_failure: expected \"previous\" or \"aligned\", got \"" +
+                         remedy_failure + "\"");
+  }
   o.seed = j["seed"];
   const json& jp = j["priors"];
   o.priors.joint_limits = jp["joint_limits"];
