@@ -25,7 +25,7 @@ TEST(TrackerOptionsJsonTest, GivenKeysOverrideAndOthersKeepDefaults) {
                       {"alignment", {{"use_backward", false}, {"tau", 0.2}}},
                       {"priors", {{"joint_limits", true}, {"hinge_limits_deg", {{"left_elbow", {0, 90}}}}}},
                       {"prediction", "previous"},
-                      {"remedy_failure", "aligned"},
+                      {"remedy_failure", "previous"},
                       {"initial_state", std::vector<double>(22, 0.1)}};
   ASSERT_TRUE(TrackerOptionsFromJson(given, &o).ok());
   EXPECT_FALSE(o.hierarchical);
@@ -36,8 +36,8 @@ TEST(TrackerOptionsJsonTest, GivenKeysOverrideAndOthersKeepDefaults) {
   ASSERT_EQ(o.priors.hinge_limits_deg.size(), 1u);  // the map is replaced, not merged
   EXPECT_DOUBLE_EQ(o.priors.hinge_limits_deg.at("left_elbow").second, 90.0);
   EXPECT_EQ(o.prediction, PosePrediction::kPrevious);
-  EXPECT_EQ(o.remedy_failure, RemedyFailure::kAligned);
-  EXPECT_EQ(TrackerOptionsToJson(o)["remedy_failure"], "aligned");
+  EXPECT_EQ(o.remedy_failure, RemedyFailure::kPrevious);  // the default is kAligned
+  EXPECT_EQ(TrackerOptionsToJson(o)["remedy_failure"], "previous");
   ASSERT_TRUE(o.initial_state.has_value());
   EXPECT_EQ(o.initial_state->size(), 22u);
 }

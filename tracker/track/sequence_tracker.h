@@ -105,12 +105,14 @@ struct TrackerOptions {
   int remedy_attempts = 3;                 // perturbed re-initialisations per frame
   double remedy_perturbation_rad = 0.15;   // std. dev. of the perturbation per DOF
   // When every re-initialisation still collides: keep the previous frame's angles
-  // for the limbs involved (the paper's rule, kPrevious) or keep this frame's
-  // aligned state (kAligned); either way the frame is flagged failed. Measured on
-  // THROW (README): where the collision comes from a wrong torso (the rigid torso
-  // cannot bend with the spine) kPrevious freezes the fast arm and loses it for 4
-  // frames, kAligned loses nothing; KICK, PUNCH and KUNGFU never fail either way.
-  RemedyFailure remedy_failure = RemedyFailure::kPrevious;
+  // for the limbs involved (kPrevious, the paper's rule) or keep this frame's
+  // aligned state (kAligned, the default); either way the frame is flagged failed.
+  // Measured on THROW (README): the collisions that survive come from a wrong
+  // torso (the rigid torso cannot bend with the spine), and kPrevious freezes the
+  // fast throwing arm and loses it for 4 frames (rotation RMS 11.07 deg, MPJPE
+  // 8.1 mm), kAligned loses nothing (10.50 deg, 7.8 mm; remedy off: 10.60 deg,
+  // 7.8 mm); KICK, PUNCH and KUNGFU have no failed frame either way.
+  RemedyFailure remedy_failure = RemedyFailure::kAligned;
   unsigned seed = 1;
 
   // Beyond the paper, each off by default.
