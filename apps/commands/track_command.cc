@@ -106,7 +106,8 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   cmd.add_option("sequence", o->run.sequence, "Sequence directory")->required();
   cmd.add_option("-o,--output", o->run.output, "Output directory")->required();
   cmd.add_option("--frames", o->frames, "Frames to track: FIRST:LAST (inclusive), FIRST: or N");
-  cmd.add_option("--config", o->run.config_file, "Tracker options (JSON or YAML, docs/tracking.md)");
+  cmd.add_option("--config", o->run.config_file,
+                 "Tracker options (JSON or YAML, docs/tracking.md)");
   cmd.add_option("--set", o->run.settings, "Option key=value, e.g. alignment.tau=0.1 (repeatable)");
   cmd.add_option("--init", o->run.init_file,
                  "Initial state: a state.csv (first row) or one CSV row of DOF values");

@@ -81,8 +81,8 @@ TEST(BicubicSamplerTest, ClampsAtAndBeyondTheBorders) {
   const PreparedCamera camera = testing_fixtures::PreparedTestCamera();
   const BicubicSampler sampler(camera);
   const double w = camera.distance_px.cols, h = camera.distance_px.rows;
-  for (double u : {-10.0, -3.5, -2.5, -1.0, -0.3, w - 1.2, w - 0.5, w + 0.7, w + 1.5, w + 2.5,
-                   w + 40.0}) {
+  for (double u :
+       {-10.0, -3.5, -2.5, -1.0, -0.3, w - 1.2, w - 0.5, w + 0.7, w + 1.5, w + 2.5, w + 40.0}) {
     for (double v : {-7.0, -2.2, -0.6, 30.4, h - 0.4, h + 1.9, h + 3.0}) {
       ExpectSameAsCeres(camera, sampler, u, v);
     }

@@ -142,7 +142,8 @@ double BoxHullLowestY(const std::vector<SilhouetteView>& views) {
   auto inside_all = [&](const Eigen::Vector3d& p) {
     for (size_t v = 0; v < views.size(); ++v) {
       const auto uv = views[v].camera.Project(p);
-      if (!uv || cv::pointPolygonTest(box_silhouettes[v], cv::Point2f(uv->x(), uv->y()), false) < 0) {
+      if (!uv ||
+          cv::pointPolygonTest(box_silhouettes[v], cv::Point2f(uv->x(), uv->y()), false) < 0) {
         return false;
       }
     }

@@ -120,8 +120,8 @@ TEST_P(PartPointsCostTest, SingleTermsKeepTheirRows) {
   Eigen::MatrixXd j_both, j_sil, j_col;
   EvaluateDense(PartPointsCost(chain_, part, camera_, inverse, points_, colors_, both), blocks,
                 &r_both, &j_both);
-  EvaluateDense(PartPointsCost(chain_, part, camera_, inverse, points_, {}, silhouette_only), blocks,
-                &r_sil, &j_sil);
+  EvaluateDense(PartPointsCost(chain_, part, camera_, inverse, points_, {}, silhouette_only),
+                blocks, &r_sil, &j_sil);
   EvaluateDense(PartPointsCost(chain_, part, camera_, inverse, points_, colors_, color_only),
                 blocks, &r_col, &j_col);
   ASSERT_EQ(r_sil.size(), points_.size());
@@ -177,8 +177,8 @@ TEST_P(PartPointsCostTest, PackedImageGivesTheSameResidualsAndJacobians) {
     EvaluateDense(PartPointsCost(chain_, part, camera_, GetParam(), points_, colors_, terms),
                   blocks, &r_plain, &j_plain);
     EvaluateDense(
-        PartPointsCost(chain_, part, camera_, GetParam(), points_, colors_, terms, &packed),
-        blocks, &r_packed, &j_packed);
+        PartPointsCost(chain_, part, camera_, GetParam(), points_, colors_, terms, &packed), blocks,
+        &r_packed, &j_packed);
     ASSERT_EQ(r_plain.size(), r_packed.size());
     for (size_t i = 0; i < r_plain.size(); ++i) EXPECT_EQ(r_plain[i], r_packed[i]);
     EXPECT_EQ((j_plain - j_packed).cwiseAbs().maxCoeff(), 0.0);

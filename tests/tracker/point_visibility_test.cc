@@ -68,8 +68,10 @@ TEST(PointVisibilityTest, MatchesBruteForceZBuffer) {
   std::uniform_real_distribution<double> far_u(50, 150), far_v(40, 115);
   std::uniform_real_distribution<double> jitter(-0.01, 0.01);
   std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < 600; ++i) points.push_back(PointAtPixel(camera, near_u(rng), near_v(rng), 2.6 + jitter(rng)));
-  for (int i = 0; i < 900; ++i) points.push_back(PointAtPixel(camera, far_u(rng), far_v(rng), 3.2 + jitter(rng)));
+  for (int i = 0; i < 600; ++i)
+    points.push_back(PointAtPixel(camera, near_u(rng), near_v(rng), 2.6 + jitter(rng)));
+  for (int i = 0; i < 900; ++i)
+    points.push_back(PointAtPixel(camera, far_u(rng), far_v(rng), 3.2 + jitter(rng)));
   // Outside the image, and behind the camera.
   points.push_back(PointAtPixel(camera, -20.0, 50.0, 3.0));
   points.push_back(PointAtPixel(camera, 80.0, 500.0, 3.0));

@@ -12,8 +12,8 @@
 //
 // Measured (20k samples): conservative 1.000 strict; centre 0.683 strict,
 // 0.972 with the half-voxel tolerance. CSPs: 2455 of 5614 edges, distance to
-// the surface median 2.2 mm, p95 7.5 mm (session 3; 2492 and 8.2 mm before; 4253 CSPs and p95 8.4 mm without the
-// boundary exclusion of CspOptions.min_boundary_distance_px).
+// the surface median 2.2 mm, p95 7.5 mm (session 3; 2492 and 8.2 mm before; 4253 CSPs and p95 8.4
+// mm without the boundary exclusion of CspOptions.min_boundary_distance_px).
 #include <gtest/gtest.h>
 
 #include <algorithm>

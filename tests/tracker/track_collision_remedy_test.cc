@@ -39,8 +39,8 @@ class CollisionRemedyTest : public ::testing::Test {
     const Skeleton& skeleton = avatar->skeleton;
     auto pose = PoseFromRoleNameRotations(skeleton, {}, Eigen::Vector3d::Zero());
     ASSERT_TRUE(pose.ok()) << pose.message();
-    const Status rendered = testing_fixtures::RenderRingSequence(
-        *avatar, {*pose}, 320, 240, "track_collision_remedy", dir_);
+    const Status rendered = testing_fixtures::RenderRingSequence(*avatar, {*pose}, 320, 240,
+                                                                 "track_collision_remedy", dir_);
     ASSERT_TRUE(rendered.ok()) << rendered.message();
   }
   // Tracks frame 0 from the reference state with the left arm swung into the

@@ -21,12 +21,13 @@ TEST(TrackerOptionsJsonTest, DefaultsRoundTrip) {
 
 TEST(TrackerOptionsJsonTest, GivenKeysOverrideAndOthersKeepDefaults) {
   TrackerOptions o;
-  const json given = {{"hierarchical", false},
-                      {"alignment", {{"use_backward", false}, {"tau", 0.2}}},
-                      {"priors", {{"joint_limits", true}, {"hinge_limits_deg", {{"left_elbow", {0, 90}}}}}},
-                      {"prediction", "previous"},
-                      {"remedy_failure", "previous"},
-                      {"initial_state", std::vector<double>(22, 0.1)}};
+  const json given = {
+      {"hierarchical", false},
+      {"alignment", {{"use_backward", false}, {"tau", 0.2}}},
+      {"priors", {{"joint_limits", true}, {"hinge_limits_deg", {{"left_elbow", {0, 90}}}}}},
+      {"prediction", "previous"},
+      {"remedy_failure", "previous"},
+      {"initial_state", std::vector<double>(22, 0.1)}};
   ASSERT_TRUE(TrackerOptionsFromJson(given, &o).ok());
   EXPECT_FALSE(o.hierarchical);
   EXPECT_FALSE(o.alignment.use_backward);
@@ -73,9 +74,9 @@ TEST(TrackerOptionsJsonTest, ErrorsNameTheKey) {
   EXPECT_NE(error({{"alignment", {{"function_tolerance", 0.0}}}})
                 .find("alignment: function_tolerance: expected a number in (0, 1)"),
             std::string::npos);
-  EXPECT_NE(error({{"refine_max_lm_iterations", -2}})
-                .find("refine_max_lm_iterations: expected >= 0"),
-            std::string::npos);
+  EXPECT_NE(
+      error({{"refine_max_lm_iterations", -2}}).find("refine_max_lm_iterations: expected >= 0"),
+      std::string::npos);
   EXPECT_NE(error({{"limb_outer_visibility_change", 2.0}})
                 .find("limb_outer_visibility_change: expected a fraction <= 1"),
             std::string::npos);

@@ -2,11 +2,10 @@
 // torso + arm body: no collision at the reference pose or with the arm lowered
 // beside the torso; a collision when the arm swings through the torso, and when
 // the elbow folds the forearm back into the upper arm.
-#include "tracker/track/part_collisions.h"
-
 #include <gtest/gtest.h>
 
 #include "tests/tracker/track_synthetic_body.h"
+#include "tracker/track/part_collisions.h"
 
 namespace sfsat {
 namespace {
@@ -106,8 +105,8 @@ TEST(PartCollisionSparseSurfaceTest, ClosingSealsASparseSurface) {
   std::vector<double> through(10, 0.0);
   through[8] = 170 * M_PI / 180;
   EXPECT_FALSE(closed->FindCollisions(PartTransformsRigid3d(*chain, through)).empty());
-  EXPECT_TRUE(closed->FindCollisions(PartTransformsRigid3d(*chain, std::vector<double>(10, 0.0)))
-                  .empty());
+  EXPECT_TRUE(
+      closed->FindCollisions(PartTransformsRigid3d(*chain, std::vector<double>(10, 0.0))).empty());
 }
 
 TEST(PartCollisionOptionsTest, ChecksRanges) {

@@ -101,7 +101,8 @@ TEST_F(RenderedRecoveryTest, PerturbedPoseIsRecovered) {
   for (const ModelJoint& joint : m.joints) {
     const int child = chain.PartIndex(joint.child_part_id);
     const int parent = chain.parent(child);
-    const Eigen::Quaterniond q_est = estimated[parent].rotation.conjugate() * estimated[child].rotation;
+    const Eigen::Quaterniond q_est =
+        estimated[parent].rotation.conjugate() * estimated[child].rotation;
     const Eigen::Quaterniond q_true = truth[parent].rotation.conjugate() * truth[child].rotation;
     std::cout << joint.role << " " << AngleDeg(q_est.conjugate() * q_true) << " deg\n";
     EXPECT_LT(AngleDeg(q_est.conjugate() * q_true), 1.0)

@@ -33,8 +33,10 @@ Status ArticulatedAlignmentOptions::Check() const {
   }
   if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
   if (linear_solver != "dense_normal_cholesky" && linear_solver != "sparse_normal_cholesky") {
-    return Status::Error("linear_solver: expected \"dense_normal_cholesky\" or "
-                         "\"sparse_normal_cholesky\", got \"" + linear_solver + "\"");
+    return Status::Error(
+        "linear_solver: expected \"dense_normal_cholesky\" or "
+        "\"sparse_normal_cholesky\", got \"" +
+        linear_solver + "\"");
   }
   return visibility.Check().WithContext("visibility");
 }
@@ -145,7 +147,8 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
         const PreparedCamera& camera = frame.cameras[k];
         const std::vector<uint8_t> visible =
             ComputePointVisibility(camera.camera, moved, options.visibility);
-        std::vector<std::vector<Eigen::Vector3d>> points(chain.num_parts()), colors(chain.num_parts());
+        std::vector<std::vector<Eigen::Vector3d>> points(chain.num_parts()),
+            colors(chain.num_parts());
         for (size_t i = 0; i < model.points.size(); ++i) {
           const int part = point_part[i];
           if (!part_moves[part]) continue;
@@ -156,8 +159,8 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
         }
         for (int part = 0; part < chain.num_parts(); ++part) {
           add_part_points(part, camera, &(*frame_packed)[k], /*inverse=*/false,
-                          std::move(points[part]),
-                          std::move(colors[part]), &summary.num_forward_residual_blocks);
+                          std::move(points[part]), std::move(colors[part]),
+                          &summary.num_forward_residual_blocks);
         }
       }
     }

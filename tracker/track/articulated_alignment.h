@@ -98,15 +98,15 @@ struct ArticulatedAlignmentOptions {
 
 struct ArticulatedAlignmentSummary {
   int num_outer_iterations = 0;
-  int num_lm_iterations = 0;             // summed over outer iterations
+  int num_lm_iterations = 0;  // summed over outer iterations
   // Point terms of the last outer iteration: (visible point, camera, term) triples,
   // i.e. the number of per-point functors of alignment_costs.h the problem holds
   // (grouped into one PartPointsCost per part and camera).
   int num_forward_residual_blocks = 0;
   int num_backward_residual_blocks = 0;
-  double initial_cost = 0;               // of the first LM run
-  double final_cost = 0;                 // of the last LM run
-  bool lm_converged = false;             // last LM run reported convergence
+  double initial_cost = 0;    // of the first LM run
+  double final_cost = 0;      // of the last LM run
+  bool lm_converged = false;  // last LM run reported convergence
   double solve_time_s = 0;
 };
 

@@ -9,10 +9,9 @@ void RepackCameraImage(const PreparedCamera& camera, int margin_px, PackedCamera
   const cv::Rect box = camera.silhouette_bounding_box;
   if (box.empty()) return;
   const cv::Rect image(0, 0, camera.distance_px.cols, camera.distance_px.rows);
-  const cv::Rect window =
-      cv::Rect(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px,
-               box.height + 2 * margin_px) &
-      image;
+  const cv::Rect window = cv::Rect(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px,
+                                   box.height + 2 * margin_px) &
+                          image;
   if (window.empty()) return;
   packed->storage.create(image.height, image.width, CV_32FC4);  // no-op when unchanged
   packed->window = window;

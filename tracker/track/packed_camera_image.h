@@ -35,8 +35,8 @@ struct PackedCameraImage {
   // True when the pixel rows [row_first, row_last] and columns [col_first,
   // col_last] (full-image indices) are all in the window.
   bool Holds(int row_first, int row_last, int col_first, int col_last) const {
-    return row_first >= window.y && row_last < window.y + window.height &&
-           col_first >= window.x && col_last < window.x + window.width;
+    return row_first >= window.y && row_last < window.y + window.height && col_first >= window.x &&
+           col_last < window.x + window.width;
   }
 };
 

@@ -1,9 +1,9 @@
 #include "tracker/track/part_collisions.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include "tracker/track/csp_segmentation.h"
 
 namespace sfsat {
@@ -60,7 +60,9 @@ StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedMode
   if (num_voxels > 200'000'000) {
     return Status::Error("PartCollisionChecker: the model spans too many voxels at voxel_size_m");
   }
-  const auto index = [&](int i, int j, int k) { return i + int64_t(dims.x()) * (j + int64_t(dims.y()) * k); };
+  const auto index = [&](int i, int j, int k) {
+    return i + int64_t(dims.x()) * (j + int64_t(dims.y()) * k);
+  };
   const auto voxel_of = [&](const Eigen::Vector3d& p) -> Eigen::Vector3i {
     const Eigen::Vector3d q = (p - origin) / voxel;
     return Eigen::Vector3i(int(std::floor(q.x() + 0.5)), int(std::floor(q.y() + 0.5)),
@@ -175,8 +177,7 @@ StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedMode
         for (int dk = -e; dk <= e && keep; ++dk) {
           for (int dj = -e; dj <= e && keep; ++dj) {
             for (int di = -e; di <= e && keep; ++di) {
-              keep = in_bounds(i + di, j + dj, k + dk) &&
-                     label[index(i + di, j + dj, k + dk)] == l;
+              keep = in_bounds(i + di, j + dj, k + dk) && label[index(i + di, j + dj, k + dk)] == l;
             }
           }
         }

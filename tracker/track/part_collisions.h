@@ -9,9 +9,9 @@
 // (voxels far from every point are dropped), then each part's solid is eroded by
 // erosion_voxels so that touching parts do not overlap. (The reference views'
 // visual hull would also give a solid, but its phantom volumes, e.g. beside a
-// horizontal arm seen end-on, make parts collide that do not touch.) At a pose, part A collides with part B when enough of A's model
-// points, moved by M_A and mapped back into the reference frame by M_B^-1, fall
-// inside B's solid. For parts that share a joint (upper and lower limb, upper
+// horizontal arm seen end-on, make parts collide that do not touch.) At a pose, part A collides
+// with part B when enough of A's model points, moved by M_A and mapped back into the reference
+// frame by M_B^-1, fall inside B's solid. For parts that share a joint (upper and lower limb, upper
 // limb and torso) the points of A within joint_exclusion_m of that joint are not
 // tested: they touch B by construction.
 //

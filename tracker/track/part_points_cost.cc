@@ -18,8 +18,7 @@ constexpr double kMinDepthM = 1e-6;
 PartPointsCost::PartPointsCost(const KinematicChain& chain, int part, const PreparedCamera& camera,
                                bool inverse, std::vector<Eigen::Vector3d> points,
                                std::vector<Eigen::Vector3d> colors,
-                               const PartPointsCostTerms& terms,
-                               const PackedCameraImage* packed)
+                               const PartPointsCostTerms& terms, const PackedCameraImage* packed)
     : chain_(&chain),
       part_(part),
       camera_(&camera),

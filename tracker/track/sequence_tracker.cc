@@ -112,8 +112,7 @@ void FillFrameKinematics(const ArticulatedModel& model, const KinematicChain& ch
   for (const ModelJoint& joint : model.joints) {
     const int child = chain.PartIndex(joint.child_part_id);
     const int parent = chain.parent(child);
-    record->joint_positions.push_back(record->part_motions[parent] *
-                                      joint.position_in_reference_m);
+    record->joint_positions.push_back(record->part_motions[parent] * joint.position_in_reference_m);
   }
   for (const ModelEndSite& site : model.end_sites) {
     record->joint_positions.push_back(record->part_motions[chain.PartIndex(site.part_id)] *
@@ -151,16 +150,15 @@ StatusOr<SequenceTracker> SequenceTracker::Create(const ArticulatedModel& model,
   SFSAT_ASSIGN_OR_RETURN(tracker.chain_, KinematicChain::FromModel(tracker.model_));
   for (int part = 0; part < tracker.chain_.num_parts(); ++part) {
     const int id = tracker.chain_.part_id(part);
-    const bool has_points =
-        std::any_of(tracker.model_.points.begin(), tracker.model_.points.end(),
-                    [id](const ModelPoint& p) { return p.part_id == id; });
+    const bool has_points = std::any_of(tracker.model_.points.begin(), tracker.model_.points.end(),
+                                        [id](const ModelPoint& p) { return p.part_id == id; });
     if (!has_points) {
       return Status::Error("tracker model: part " + std::to_string(id) +
                            " has no surface points; the forward term cannot move it");
     }
   }
-  if (options.initial_state && static_cast<int>(options.initial_state->size()) !=
-                                   tracker.chain_.num_dof()) {
+  if (options.initial_state &&
+      static_cast<int>(options.initial_state->size()) != tracker.chain_.num_dof()) {
     return Status::Error("initial_state: expected " + std::to_string(tracker.chain_.num_dof()) +
                          " values, got " + std::to_string(options.initial_state->size()));
   }
@@ -172,8 +170,8 @@ StatusOr<SequenceTracker> SequenceTracker::Create(const ArticulatedModel& model,
                                                                      options.alignment.visibility));
   }
   if (options.collision_remedy) {
-    SFSAT_ASSIGN_OR_RETURN(tracker.collisions_, PartCollisionChecker::Build(
-                                                    model, tracker.chain_, options.collisions));
+    SFSAT_ASSIGN_OR_RETURN(tracker.collisions_,
+                           PartCollisionChecker::Build(model, tracker.chain_, options.collisions));
   }
   return tracker;
 }
@@ -217,9 +215,9 @@ StatusOr<SequenceTracker::FrameData> SequenceTracker::PrepareFrameData(
       kept.edges = std::move(subsample);
       kept.num_edges = static_cast<int>(kept.edges.size());
     }
-    SFSAT_ASSIGN_OR_RETURN(data.sfs.csps, ExtractColoredSurfacePoints(data.sfs.observation,
-                                                                      data.sfs.hull, kept,
-                                                                      options_.sfs.csps));
+    SFSAT_ASSIGN_OR_RETURN(
+        data.sfs.csps,
+        ExtractColoredSurfacePoints(data.sfs.observation, data.sfs.hull, kept, options_.sfs.csps));
   }
   const double sfs_end_ms = MillisecondsSince(start);
   const auto pack_start = std::chrono::steady_clock::now();
@@ -287,9 +285,12 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
     // A hierarchical limb stage: the group does not hold the torso's block 0.
     const bool is_limb = options_.hierarchical && !group.empty() &&
                          std::find(group.begin(), group.end(), 0) == group.end();
-    StatusOr<ArticulatedAlignmentSummary> stage = AlignArticulated(
-        chain_, model_, frame.sfs.observation, reference, csps, group,
-        is_refinement ? refinement : is_limb ? limb : alignment, state, &frame.packed);
+    StatusOr<ArticulatedAlignmentSummary> stage =
+        AlignArticulated(chain_, model_, frame.sfs.observation, reference, csps, group,
+                         is_refinement ? refinement
+                         : is_limb     ? limb
+                                       : alignment,
+                         state, &frame.packed);
     if (!stage.ok()) return stage.status();
     if (first) total.initial_cost = stage->initial_cost;
     first = false;
@@ -376,8 +377,8 @@ std::vector<double> SequenceTracker::SearchTorso(const FrameData& frame) const {
 }
 
 StatusOr<ArticulatedAlignmentSummary> SequenceTracker::AlignFrame(
-    const CameraRig& rig, const std::vector<cv::Mat>& images_bgr,
-    const std::vector<cv::Mat>& masks, std::vector<double>* state) const {
+    const CameraRig& rig, const std::vector<cv::Mat>& images_bgr, const std::vector<cv::Mat>& masks,
+    std::vector<double>* state) const {
   if (static_cast<int>(state->size()) != chain_.num_dof()) {
     return Status::Error("AlignFrame: state has " + std::to_string(state->size()) +
                          " values, the model " + std::to_string(chain_.num_dof()));
@@ -426,7 +427,7 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
     // Prediction.
     std::vector<double> state;
     if (history.empty()) {
-      state = options_.initial_state ? *options_.initial_state
+      state = options_.initial_state  ? *options_.initial_state
               : options_.torso_search ? SearchTorso(frame)
                                       : std::vector<double>(chain_.num_dof(), 0.0);
     } else if (options_.prediction == PosePrediction::kConstantVelocity && history.size() >= 2) {
@@ -453,7 +454,8 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
     if (collisions_) {
       std::vector<PartCollision> found =
           collisions_->FindCollisions(PartTransformsRigid3d(chain_, state));
-      for (const PartCollision& c : found) record.collisions.push_back(CollisionName(model_, chain_, c));
+      for (const PartCollision& c : found)
+        record.collisions.push_back(CollisionName(model_, chain_, c));
       if (!found.empty()) {
         std::set<int> parts;
         for (const PartCollision& c : found) {

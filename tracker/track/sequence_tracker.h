@@ -102,8 +102,8 @@ struct TrackerOptions {
   // Local minima remedy (§3.3.3).
   bool collision_remedy = true;
   PartCollisionOptions collisions;
-  int remedy_attempts = 3;                 // perturbed re-initialisations per frame
-  double remedy_perturbation_rad = 0.15;   // std. dev. of the perturbation per DOF
+  int remedy_attempts = 3;                // perturbed re-initialisations per frame
+  double remedy_perturbation_rad = 0.15;  // std. dev. of the perturbation per DOF
   // When every re-initialisation still collides: keep the previous frame's angles
   // for the limbs involved (kPrevious, the paper's rule) or keep this frame's
   // aligned state (kAligned, the default); either way the frame is flagged failed.
@@ -120,7 +120,7 @@ struct TrackerOptions {
 
   // First frame.
   bool torso_search = true;
-  int torso_search_yaw_steps = 12;  // candidate yaws over 360 degrees
+  int torso_search_yaw_steps = 12;                   // candidate yaws over 360 degrees
   std::optional<std::vector<double>> initial_state;  // replaces the search
 
   Status Check() const;
