@@ -5,6 +5,8 @@
 // key), merged over it, and read back; value ranges are then checked by
 // TrackerOptions::Check().
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tracker/track/sequence_tracker.h"
 
@@ -66,8 +68,36 @@ Status CheckAgainstDefaults(const json& given, const json& defaults, const std::
   return Status::Ok();
 }
 
-const char* PredictionName(PosePrediction p) {
-  return p == PosePrediction::kPrevious ? "previous" : "constant_velocity";
+// The string values of the enum-valued keys, in the order of their enumerators.
+template <typename Enum>
+using EnumNames = std::vector<std::pair<Enum, const char*>>;
+const EnumNames<PosePrediction> kPredictionNames = {
+    {PosePrediction::kPrevious, "previous"},
+    {PosePrediction::kConstantVelocity, "constant_velocity"}};
+const EnumNames<RemedyFailure> kRemedyFailureNames = {{RemedyFailure::kPrevious, "previous"},
+                                                      {RemedyFailure::kAligned, "aligned"}};
+
+template <typename Enum>
+const char* EnumName(const EnumNames<Enum>& names, Enum value) {
+  for (const auto& [v, name] : names) {
+    if (v == value) return name;
+  }
+  return "";
+}
+
+// Reads a string key into an enum; the error names the key and the accepted values.
+template <typename Enum>
+Status ReadEnum(const json& j, const std::string& key, const EnumNames<Enum>& names, Enum* out) {
+  const std::string text = j[key];
+  std::string accepted;
+  for (const auto& [value, name] : names) {
+    if (text == name) {
+      *out = value;
+      return Status::Ok();
+    }
+    accepted += (accepted.empty() ? "\"" : " or \"") + std::string(name) + "\"";
+  }
+  return Status::Error(key + ": expected " + accepted + ", got \"" + text + "\"");
 }
 
 }  // namespace
@@ -86,7 +116,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
       {"refine_max_outer_iterations", o.refine_max_outer_iterations},
       {"refine_max_lm_iterations", o.refine_max_lm_iterations},
       {"limb_outer_visibility_change", o.limb_outer_visibility_change},
-      {"prediction", PredictionName(o.prediction)},
+      {"prediction", EnumName(kPredictionNames, o.prediction)},
       {"alignment",
        {{"use_forward", a.use_forward},
         {"use_backward", a.use_backward},
@@ -126,7 +156,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
         {"min_fraction", o.collisions.min_fraction}}},
       {"remedy_attempts", o.remedy_attempts},
       {"remedy_perturbation_rad", o.remedy_perturbation_rad},
-      {"remedy_failure", o.remedy_failure == RemedyFailure::kAligned ? "aligned" : "previous"},
+      {"remedy_failure", EnumName(kRemedyFailureNames, o.remedy_failure)},
       {"seed", o.seed},
       {"priors",
        {{"joint_limits", o.priors.joint_limits},
@@ -163,15 +193,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.refine_max_outer_iterations = j["refine_max_outer_iterations"];
   o.refine_max_lm_iterations = j["refine_max_lm_iterations"];
   o.limb_outer_visibility_change = j["limb_outer_visibility_change"];
-  const std::string prediction = j["prediction"];
-  if (prediction == "previous") {
-    o.prediction = PosePrediction::kPrevious;
-  } else if (prediction == "constant_velocity") {
-    o.prediction = PosePrediction::kConstantVelocity;
-  } else {
-    return Status::Error("prediction: expected \"previous\" or \"constant_velocity\", got \"" +
-                         prediction + "\"");
-  }
+  SFSAT_RETURN_IF_ERROR(ReadEnum(j, "prediction", kPredictionNames, &o.prediction));
   const json& ja = j["alignment"];
   a.use_forward = ja["use_forward"];
   a.use_backward = ja["use_backward"];
@@ -211,15 +233,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.collisions.min_fraction = jc["min_fraction"];
   o.remedy_attempts = j["remedy_attempts"];
   o.remedy_perturbation_rad = j["remedy_perturbation_rad"];
-  const std::string remedy_failure = j["remedy_failure"];
-  if (remedy_failure == "previous") {
-    o.remedy_failure = RemedyFailure::kPrevious;
-  } else if (remedy_failure == "aligned") {
-    o.remedy_failure = RemedyFailure::kAligned;
-  } else {
-    return Status::Error("remedy_failure: expected \"previous\" or \"aligned\", got \"" +
-                         remedy_failure + "\"");
-  }
+  SFSAT_RETURN_IF_ERROR(ReadEnum(j, "remedy_failure", kRemedyFailureNames, &o.remedy_failure));
   o.seed = j["seed"];
   const json& jp = j["priors"];
   o.priors.joint_limits = jp["joint_limits"];
