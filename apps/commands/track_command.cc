@@ -77,6 +77,7 @@ Status RunTrackCommand(TrackCommandOptions o) {
   if (o.threads > 0) {
     j["alignment"]["num_threads"] = o.threads;
     j["sfs"]["num_threads"] = o.threads;
+    j["num_threads"] = o.threads;
   }
   if (o.all_at_once) j["hierarchical"] = false;
   if (o.no_remedy) j["collision_remedy"] = false;
@@ -124,7 +125,7 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   cmd.add_flag("--joint-limits", o->joint_limits, "Penalise joint angles beyond limits");
   cmd.add_flag("--velocity-limits", o->velocity_limits, "Penalise large per-frame rotations");
   cmd.add_flag("--ground-contact", o->ground_contact, "Keep the shins above the ground plane");
-  cmd.add_option("--threads", o->threads, "Worker threads (Ceres and SFS)");
+  cmd.add_option("--threads", o->threads, "Worker threads (limb stages, Ceres and SFS)");
   cmd.add_flag("-q,--quiet", o->run.quiet, "No progress on stderr");
   *action = [o]() { return RunTrackCommand(*o); };
 }

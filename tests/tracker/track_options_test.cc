@@ -80,6 +80,10 @@ TEST(TrackerOptionsJsonTest, ErrorsNameTheKey) {
   EXPECT_NE(error({{"limb_outer_visibility_change", 2.0}})
                 .find("limb_outer_visibility_change: expected a fraction <= 1"),
             std::string::npos);
+  EXPECT_NE(error({{"limb_stages", "parallel"}})
+                .find("limb_stages: expected \"sequential\" or \"independent\", got \"parallel\""),
+            std::string::npos);
+  EXPECT_NE(error({{"num_threads", 0}}).find("num_threads: expected >= 1"), std::string::npos);
 }
 
 TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
@@ -105,6 +109,15 @@ TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
   EXPECT_EQ(p_back["refine_max_lm_iterations"], 4);
   EXPECT_DOUBLE_EQ(p_back["limb_outer_visibility_change"].get<double>(), 0.03);
   EXPECT_DOUBLE_EQ(p_back["alignment"]["function_tolerance"].get<double>(), 1e-7);
+
+  TrackerOptions q;
+  ASSERT_TRUE(TrackerOptionsFromJson({{"limb_stages", "sequential"}, {"num_threads", 3}}, &q).ok());
+  EXPECT_EQ(q.limb_stages, LimbStageOrder::kSequential);
+  EXPECT_EQ(q.num_threads, 3);
+  const json q_back = TrackerOptionsToJson(q);
+  EXPECT_EQ(q_back["limb_stages"], "sequential");
+  EXPECT_EQ(q_back["num_threads"], 3);
+  EXPECT_EQ(TrackerOptionsToJson(TrackerOptions())["limb_stages"], "independent");
 }
 
 TEST(ThinModelPointsTest, OnePointPerCellAndPartKeepingEveryPart) {

@@ -8,6 +8,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "tracker/track/alignment_stages.h"
 #include "tracker/track/point_visibility.h"
 
 namespace sfsat {
@@ -60,6 +61,7 @@ Status TrackerOptions::Check() const {
   SFSAT_RETURN_IF_ERROR(segmentation.Check().WithContext("segmentation"));
   SFSAT_RETURN_IF_ERROR(collisions.Check().WithContext("collisions"));
   SFSAT_RETURN_IF_ERROR(priors.Check().WithContext("priors"));
+  if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
   if (remedy_attempts < 1) return Status::Error("remedy_attempts: expected >= 1");
   if (backward_max_csps < 0) return Status::Error("backward_max_csps: expected >= 0");
   if (backward_max_edges < 0) return Status::Error("backward_max_edges: expected >= 0");
@@ -266,8 +268,6 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
     };
   }
   const ReferenceViews* reference = reference_ ? &*reference_ : nullptr;
-  ArticulatedAlignmentSummary total;
-  bool first = true;
   ArticulatedAlignmentOptions refinement = alignment;
   if (options_.refine_max_outer_iterations > 0) {
     refinement.max_outer_iterations = options_.refine_max_outer_iterations;
@@ -279,30 +279,20 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
   if (options_.limb_outer_visibility_change >= 0) {
     limb.outer_visibility_change = options_.limb_outer_visibility_change;
   }
+  std::vector<AlignmentStage> stages;
   for (const std::vector<int>& group : groups) {
     // The all-at-once refinement after the hierarchical stages (an empty group).
     const bool is_refinement = options_.hierarchical && group.empty();
     // A hierarchical limb stage: the group does not hold the torso's block 0.
     const bool is_limb = options_.hierarchical && !group.empty() &&
                          std::find(group.begin(), group.end(), 0) == group.end();
-    StatusOr<ArticulatedAlignmentSummary> stage =
-        AlignArticulated(chain_, model_, frame.sfs.observation, reference, csps, group,
-                         is_refinement ? refinement
-                         : is_limb     ? limb
-                                       : alignment,
-                         state, &frame.packed);
-    if (!stage.ok()) return stage.status();
-    if (first) total.initial_cost = stage->initial_cost;
-    first = false;
-    total.final_cost = stage->final_cost;
-    total.num_outer_iterations += stage->num_outer_iterations;
-    total.num_lm_iterations += stage->num_lm_iterations;
-    total.num_forward_residual_blocks += stage->num_forward_residual_blocks;
-    total.num_backward_residual_blocks += stage->num_backward_residual_blocks;
-    total.lm_converged = stage->lm_converged;
-    total.solve_time_s += stage->solve_time_s;
+    const ArticulatedAlignmentOptions& stage_options = is_refinement ? refinement
+                                                       : is_limb     ? limb
+                                                                     : alignment;
+    stages.push_back({group, stage_options, is_limb});
   }
-  return total;
+  return RunAlignmentStages(chain_, model_, frame.sfs.observation, reference, csps, stages,
+                            options_.limb_stages, options_.num_threads, &frame.packed, state);
 }
 
 std::vector<double> SequenceTracker::SearchTorso(const FrameData& frame) const {

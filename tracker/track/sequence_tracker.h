@@ -25,6 +25,7 @@
 #include "core/track/track_result.h"
 #include "core/util/status.h"
 #include "tracker/sfs/frame_hull.h"
+#include "tracker/track/alignment_stages.h"
 #include "tracker/track/articulated_alignment.h"
 #include "tracker/track/csp_segmentation.h"
 #include "tracker/track/kinematic_chain.h"
@@ -72,6 +73,14 @@ struct TrackerOptions {
   double limb_outer_visibility_change = -1.0;
   // Hierarchical (torso, then each limb) as in the paper, or all DOFs at once.
   bool hierarchical = true;
+  // The hierarchical limb stages one after another (kSequential, the paper) or each
+  // from the post-torso state (kIndependent), which lets them run in parallel
+  // (tracker/track/alignment_stages.h; docs/tracking.md, Speed).
+  LimbStageOrder limb_stages = LimbStageOrder::kIndependent;
+  // Threads of the tracker's own parallelism (independent limb stages). Results
+  // do not depend on it. Ceres (alignment.num_threads) and SFS (sfs.num_threads)
+  // have their own.
+  int num_threads = 2;
   // The tracker's default tau is 0.02 (ArticulatedAlignmentOptions' own default is
   // 0.05): measured on the rendered-recovery test at 640x480, trusting the color
   // term more brings every joint within 1 degree (0.05: up to 1.05 degrees).

@@ -76,6 +76,8 @@ const EnumNames<PosePrediction> kPredictionNames = {
     {PosePrediction::kConstantVelocity, "constant_velocity"}};
 const EnumNames<RemedyFailure> kRemedyFailureNames = {{RemedyFailure::kPrevious, "previous"},
                                                       {RemedyFailure::kAligned, "aligned"}};
+const EnumNames<LimbStageOrder> kLimbStageNames = {{LimbStageOrder::kSequential, "sequential"},
+                                                   {LimbStageOrder::kIndependent, "independent"}};
 
 template <typename Enum>
 const char* EnumName(const EnumNames<Enum>& names, Enum value) {
@@ -116,6 +118,8 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
       {"refine_max_outer_iterations", o.refine_max_outer_iterations},
       {"refine_max_lm_iterations", o.refine_max_lm_iterations},
       {"limb_outer_visibility_change", o.limb_outer_visibility_change},
+      {"limb_stages", EnumName(kLimbStageNames, o.limb_stages)},
+      {"num_threads", o.num_threads},
       {"prediction", EnumName(kPredictionNames, o.prediction)},
       {"alignment",
        {{"use_forward", a.use_forward},
@@ -193,6 +197,8 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.refine_max_outer_iterations = j["refine_max_outer_iterations"];
   o.refine_max_lm_iterations = j["refine_max_lm_iterations"];
   o.limb_outer_visibility_change = j["limb_outer_visibility_change"];
+  SFSAT_RETURN_IF_ERROR(ReadEnum(j, "limb_stages", kLimbStageNames, &o.limb_stages));
+  o.num_threads = j["num_threads"];
   SFSAT_RETURN_IF_ERROR(ReadEnum(j, "prediction", kPredictionNames, &o.prediction));
   const json& ja = j["alignment"];
   a.use_forward = ja["use_forward"];
