@@ -9,6 +9,7 @@
 // CPU time (MeasureProcessCPUTime), so CPU ~ 2x wall means both cores worked.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <opencv2/core.hpp>
@@ -90,8 +91,12 @@ void BM_CarveHull(benchmark::State& state) {
   options.coarse_to_fine = state.range(1) != 0;
   if (state.range(2) != 0) options.carving = CarvingMode::kConservative;
   int64_t occupied = 0, surface = 0, voxels = 0, block_tests = 0, voxel_tests = 0;
+  double box_s = 0, carve_s = 0, surface_s = 0;
   for (auto _ : state) {
     auto hull = CarveVisualHull(f.observation, options);
+    box_s += hull->bounding_box_time_s;
+    carve_s += hull->carve_time_s;
+    surface_s += hull->surface_time_s;
     occupied = hull->num_occupied_voxels;
     surface = hull->num_surface_voxels;
     voxels = hull->grid.num_voxels();
@@ -103,6 +108,12 @@ void BM_CarveHull(benchmark::State& state) {
   state.counters["occupied_voxels"] = occupied;
   state.counters["surface_voxels"] = surface;
   state.counters["grid_voxels"] = voxels;
+  // Mean stage times (ms) per iteration; the rest of the wall time is the
+  // grid allocation.
+  const double n = std::max<double>(1, state.iterations());
+  state.counters["box_ms"] = 1e3 * box_s / n;
+  state.counters["carve_ms"] = 1e3 * carve_s / n;
+  state.counters["surface_ms"] = 1e3 * surface_s / n;
 }
 BENCHMARK(BM_CarveHull)
     ->ArgNames({"voxel_mm", "coarse_to_fine", "conservative"})

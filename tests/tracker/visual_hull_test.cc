@@ -71,6 +71,22 @@ TEST_P(HullSceneTest, ContainsTheObjectAndHasBoundedVolume) {
         !g.Occupied(v.x(), v.y(), v.z() - 1) || !g.Occupied(v.x(), v.y(), v.z() + 1);
     ASSERT_TRUE(boundary);
   }
+  // And the list is complete: brute-force counts of the occupied and surface voxels.
+  const auto& g = hull->grid;
+  int64_t occupied = 0, surface = 0;
+  for (int z = 0; z < g.dims.z(); ++z) {
+    for (int y = 0; y < g.dims.y(); ++y) {
+      for (int x = 0; x < g.dims.x(); ++x) {
+        if (!g.Occupied(x, y, z)) continue;
+        ++occupied;
+        surface += !g.Occupied(x - 1, y, z) || !g.Occupied(x + 1, y, z) ||
+                   !g.Occupied(x, y - 1, z) || !g.Occupied(x, y + 1, z) ||
+                   !g.Occupied(x, y, z - 1) || !g.Occupied(x, y, z + 1);
+      }
+    }
+  }
+  EXPECT_EQ(hull->num_occupied_voxels, occupied);
+  EXPECT_EQ(hull->num_surface_voxels, surface);
   // The search box holds the whole object.
   for (const auto& p : samples) ASSERT_TRUE(hull->bounding_box.contains(p));
 }

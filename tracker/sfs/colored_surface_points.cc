@@ -8,6 +8,7 @@
 
 #include "tracker/sfs/hull_depth_map.h"
 #include "tracker/sfs/hull_visibility.h"
+#include "tracker/sfs/occupancy_bricks.h"
 #include "tracker/sfs/parallel_for.h"
 
 namespace sfsat {
@@ -27,22 +28,25 @@ struct alignas(64) EdgeScratch {
   int samples = 0;
 };
 
-// Distance of every silhouette pixel to the nearest background pixel, over the
-// silhouette's bounding box (offset: the box's top-left pixel); background
-// elsewhere.
+// Silhouette pixels at least CspOptions.min_boundary_distance_px from the
+// nearest background pixel, over the silhouette's bounding box (offset: the
+// box's top-left pixel); background elsewhere. One byte per pixel rather than
+// the float distances: the lookups are random, and the bytes of all views stay
+// in cache.
 struct InnerDistance {
   bool enabled = false;
-  cv::Mat distance_px;  // CV_32FC1 over the box
+  cv::Mat far_from_boundary;  // CV_8UC1 over the box: 1 = far enough inside, 0 = not
   cv::Point offset;
 };
 
 // Whether pixel (u, v) lies at least the minimum distance inside the silhouette
 // (always true when the test is off).
-inline bool FarFromBoundary(const InnerDistance& inner, double min_px, const Eigen::Vector2d& uv) {
+inline bool FarFromBoundary(const InnerDistance& inner, const Eigen::Vector2d& uv) {
   if (!inner.enabled) return true;
   const int c = PixelIndex(uv.x()) - inner.offset.x, r = PixelIndex(uv.y()) - inner.offset.y;
-  if (c < 0 || r < 0 || c >= inner.distance_px.cols || r >= inner.distance_px.rows) return false;
-  return inner.distance_px.at<float>(r, c) >= min_px;
+  const cv::Mat& far = inner.far_from_boundary;
+  if (c < 0 || r < 0 || c >= far.cols || r >= far.rows) return false;
+  return far.at<uint8_t>(r, c) != 0;
 }
 
 // Per-extraction visibility state: one depth map per view (empty for the
@@ -54,6 +58,7 @@ struct Visibility {
   const std::vector<Eigen::Vector3d>* centres;
   std::vector<HullDepthMap> depth_maps;
   double start_offset_voxels;
+  OccupancyBricks bricks;  // packed with the depth maps (their marches read it)
 
   bool Visible(int view, const Eigen::Vector3d& p_in_world) const {
     if (depth_maps.empty()) {
@@ -61,6 +66,16 @@ struct Visibility {
     }
     return VisibleThroughHullWithDepthMap(*grid, depth_maps[view], (*projectors)[view],
                                           (*centres)[view], p_in_world, start_offset_voxels);
+  }
+  // The same decision with the point's camera coordinates and pixel at hand
+  // (distortion-free views).
+  bool Visible(int view, const Eigen::Vector3d& p_in_world, const Eigen::Vector3d& p_in_camera,
+               double u, double v) const {
+    if (depth_maps.empty()) {
+      return VisibleThroughHull(*grid, p_in_world, (*centres)[view], start_offset_voxels);
+    }
+    return VisibleThroughHullWithDepthMap(*grid, depth_maps[view], (*centres)[view], p_in_world,
+                                          p_in_camera, u, v, start_offset_voxels, &bricks);
   }
 };
 
@@ -97,36 +112,48 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
     const double t = edge.start_m + (i + 0.5) * length / n;
     const Eigen::Vector3d p = edge.PointAt(t);
     const int j = std::min(n_vis - 1, static_cast<int>((i + 0.5) * n_vis / n));
-    const Eigen::Vector3d p_vis =
-        n_vis == n ? p : edge.PointAt(edge.start_m + (j + 0.5) * length / n_vis);
+    const double t_vis = n_vis == n ? t : edge.start_m + (j + 0.5) * length / n_vis;
+    const Eigen::Vector3d p_vis = n_vis == n ? p : edge.PointAt(t_vis);
     Eigen::Vector3f colors[64];
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
     int count = 0;
     bool near_boundary = false;
     for (int l = 0; l < num_views && count < 64; ++l) {
       if (l == edge.camera) continue;
+      const PreparedCamera& cam = frame.cameras[l];
+      uint8_t& vis = scratch->visible[static_cast<size_t>(j) * num_views + l];
       Eigen::Vector2d uv;
       if (projectors[l].distorted()) {
         if (!projectors[l].Project(p, &uv)) continue;
+        if (!cam.camera.InImage(uv)) continue;
+        if (vis == 2) {
+          ++scratch->visibility_tests;
+          vis = visibility.Visible(l, p_vis);
+        }
       } else {
         const Eigen::Vector3d q = ray_a[l] + t * ray_b[l];
         if (!(q.z() > kMinDepthM)) continue;
         const CameraIntrinsics& k = projectors[l].intrinsics();
         const double inv_z = 1.0 / q.z();
         uv = Eigen::Vector2d(k.fx * q.x() * inv_z + k.cx, k.fy * q.y() * inv_z + k.cy);
-      }
-      const PreparedCamera& cam = frame.cameras[l];
-      if (!cam.camera.InImage(uv)) continue;
-      uint8_t& vis = scratch->visible[static_cast<size_t>(j) * num_views + l];
-      if (vis == 2) {
-        ++scratch->visibility_tests;
-        vis = visibility.Visible(l, p_vis);
+        if (!cam.camera.InImage(uv)) continue;
+        if (vis == 2) {
+          ++scratch->visibility_tests;
+          if (n_vis == n) {
+            vis = visibility.Visible(l, p, q, uv.x(), uv.y());
+          } else {
+            const Eigen::Vector3d q_vis = ray_a[l] + t_vis * ray_b[l];
+            const double inv = 1.0 / q_vis.z();  // q_vis.z() <= 0 falls back to the march
+            vis = visibility.Visible(l, p_vis, q_vis, k.fx * q_vis.x() * inv + k.cx,
+                                     k.fy * q_vis.y() * inv + k.cy);
+          }
+        }
       }
       if (!vis) continue;
       // A seeing view that reads the sample's color near its silhouette
       // boundary makes the whole sample unscored: dropping only that view
       // would compare variances over different view sets along the edge.
-      if (!FarFromBoundary(inner_distances[l], options.min_boundary_distance_px, uv)) {
+      if (!FarFromBoundary(inner_distances[l], uv)) {
         near_boundary = true;
         break;
       }
@@ -231,7 +258,7 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
   // background).
   std::vector<InnerDistance> inner_distances(num_views);
   Visibility visibility{
-      &hull.grid, &projectors, &centres, {}, options.visibility_start_offset_voxels};
+      &hull.grid, &projectors, &centres, {}, options.visibility_start_offset_voxels, {}};
   if (options.min_boundary_distance_px > 0) {
     ParallelFor(num_views, NumWorkers(options.num_threads, num_views), [&](int64_t l, int) {
       const cv::Mat& mask = frame.cameras[l].mask;
@@ -244,7 +271,15 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
       cv::copyMakeBorder(mask(box), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
       cv::Mat distance;
       cv::distanceTransform(padded, distance, cv::DIST_L2, cv::DIST_MASK_3);
-      inner.distance_px = distance(cv::Rect(1, 1, box.width, box.height));
+      // The comparison in double, as the distances would be compared.
+      inner.far_from_boundary.create(box.height, box.width, CV_8UC1);
+      for (int r = 0; r < box.height; ++r) {
+        const float* d = distance.ptr<float>(r + 1) + 1;
+        uint8_t* far = inner.far_from_boundary.ptr<uint8_t>(r);
+        for (int c = 0; c < box.width; ++c) {
+          far[c] = double(d[c]) >= options.min_boundary_distance_px ? 1 : 0;
+        }
+      }
       inner.offset = box.tl();
     });
   }
@@ -253,6 +288,7 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
     std::vector<Camera> cameras;
     for (const PreparedCamera& cam : frame.cameras) cameras.push_back(cam.camera);
     visibility.depth_maps = BuildHullDepthMaps(hull, cameras, options.num_threads);
+    visibility.bricks = PackOccupancy(hull.grid, options.num_threads);
   }
   CspResult result;
   result.num_edges = static_cast<int>(edges.edges.size());
@@ -310,6 +346,7 @@ std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
   }
   // The march's decisions, mostly by a lookup (hull_depth_map.h).
   const std::vector<HullDepthMap> maps = BuildHullDepthMaps(hull, cameras, num_threads);
+  const OccupancyBricks bricks = PackOccupancy(hull.grid, num_threads);
   ParallelFor(static_cast<int64_t>(n), NumWorkers(num_threads, n), [&](int64_t i, int) {
     const Eigen::Vector3d p = hull.grid.Center(hull.surface_voxels[i]);
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -319,10 +356,13 @@ std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
       if (cam.color_rgb.empty()) continue;
       Eigen::Vector2d uv;
       if (!projectors[l].Project(p, &uv) || !cam.camera.InImage(uv)) continue;
-      if (!VisibleThroughHullWithDepthMap(hull.grid, maps[l], projectors[l], centres[l], p,
-                                          start_offset_voxels)) {
-        continue;
-      }
+      const bool visible = projectors[l].distorted()
+                               ? VisibleThroughHullWithDepthMap(hull.grid, maps[l], projectors[l],
+                                                                centres[l], p, start_offset_voxels)
+                               : VisibleThroughHullWithDepthMap(
+                                     hull.grid, maps[l], centres[l], p, projectors[l].ToCamera(p),
+                                     uv.x(), uv.y(), start_offset_voxels, &bricks);
+      if (!visible) continue;
       sum += BilinearColor(cam.color_rgb, uv.x(), uv.y());
       ++count;
     }

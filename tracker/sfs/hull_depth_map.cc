@@ -1,6 +1,7 @@
 #include "tracker/sfs/hull_depth_map.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -25,12 +26,6 @@ uint8_t EmptyNeighbourBits(const VoxelGrid& g, const Eigen::Vector3i& v) {
   return bits;
 }
 
-// A footprint to splat: pixel cells [c0, c1] x [r0, r1] get near_depth.
-struct Splat {
-  int c0, c1, r0, r1;
-  float near_depth;
-};
-
 // No bound anywhere (every test marches).
 void Unbounded(HullDepthMap* map) {
   map->bounded = false;
@@ -38,8 +33,41 @@ void Unbounded(HullDepthMap* map) {
   map->box_width = map->box_height = 0;
 }
 
+// The largest float not above x (x > 0 finite): the stored depths stay lower
+// bounds.
+float FloatAtOrBelow(double x) {
+  float f = static_cast<float>(x);
+  if (f > x) f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) - 1u);
+  return f;
+}
+
+// The map's box: the pixel cells that overlap the rectangle spanned by the
+// projections of the grid's corners (grown by one pixel), clipped to the
+// image. A cell outside it lies wholly outside the projection of the grid's
+// box, so no ray through it meets a voxel (+inf is exact there). When a
+// corner is not in front of the camera the box is the whole image.
+void GridFootprintBox(const VoxelGrid& g, const ViewProjector& projector, int w, int h, int* c0,
+                      int* c1, int* r0, int* r1) {
+  *c0 = 0, *c1 = w - 1, *r0 = 0, *r1 = h - 1;
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * g.voxel_size_m);
+  const Eigen::Vector3d lo = g.origin_in_world - half;
+  const Eigen::Vector3d hi = g.Center(g.dims.x() - 1, g.dims.y() - 1, g.dims.z() - 1) + half;
+  double u_min = 1e300, u_max = -1e300, v_min = 1e300, v_max = -1e300;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
+                            corner & 4 ? hi.z() : lo.z());
+    Eigen::Vector2d uv;
+    if (!projector.Project(p, &uv)) return;
+    u_min = std::min(u_min, uv.x()), u_max = std::max(u_max, uv.x());
+    v_min = std::min(v_min, uv.y()), v_max = std::max(v_max, uv.y());
+  }
+  auto cell = [](double x) { return static_cast<int>(std::floor(std::clamp(x, -1e8, 1e8) + 0.5)); };
+  *c0 = std::max(0, cell(u_min) - 1), *c1 = std::min(w - 1, cell(u_max) + 1);
+  *r0 = std::max(0, cell(v_min) - 1), *r1 = std::min(h - 1, cell(v_max) + 1);
+}
+
 void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
-                 const Camera& camera, std::vector<Splat>* splats, HullDepthMap* map) {
+                 const Camera& camera, HullDepthMap* map) {
   const VoxelGrid& g = hull.grid;
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
   map->width = w;
@@ -50,29 +78,58 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
     return;
   }
   const ViewProjector projector(camera);
+  int box_c0, box_c1, box_r0, box_r1;
+  GridFootprintBox(g, projector, w, h, &box_c0, &box_c1, &box_r0, &box_r1);
+  if (box_c0 > box_c1 || box_r0 > box_r1) {
+    map->box_x = map->box_y = map->box_width = map->box_height = 0;
+    map->depth_m.clear();
+    return;  // the grid projects outside the image
+  }
+  map->box_x = box_c0;
+  map->box_y = box_r0;
+  map->box_width = box_c1 - box_c0 + 1;
+  map->box_height = box_r1 - box_r0 + 1;
+  map->depth_m.assign(static_cast<size_t>(map->box_width) * map->box_height,
+                      std::numeric_limits<float>::infinity());
   const Eigen::Matrix3d& rot = projector.rotation();
   const Eigen::Vector3d centre = camera.CenterInWorld();
   const double s = g.voxel_size_m, half = 0.5 * s;
   const double fx = camera.intrinsics.fx, fy = camera.intrinsics.fy;
   const double cx = camera.intrinsics.cx, cy = camera.intrinsics.cy;
   const double depth_half = half * rot.row(2).lpNorm<1>();
+  const Eigen::Vector3d r0 = rot.row(0).transpose(), r1 = rot.row(1).transpose(),
+                        r2 = rot.row(2).transpose();
   // Camera coordinates of voxel (i, j, k): q0 + i step_x + j step_y + k step_z.
   const Eigen::Vector3d q0 = projector.ToCamera(g.origin_in_world);
   const Eigen::Matrix3d steps = s * rot;  // columns: one voxel along x, y, z
   // Facing bits per axis (see the header comment): with the camera beyond a
   // voxel's slab on the low side the ray enters through the low face, and so
   // on; a camera within the slab may see both faces. Voxel slabs along axis a
-  // are [c_a - s/2, c_a + s/2] with c_a = origin_a + s index_a.
-  splats->clear();
-  int box_c0 = w, box_c1 = -1, box_r0 = h, box_r1 = -1;
+  // are [c_a - s/2, c_a + s/2] with c_a = origin_a + s index_a, so the low face
+  // faces the camera iff index_a > (centre_a - origin_a - s/2) / s, the high
+  // face iff index_a < (centre_a - origin_a + s/2) / s: integer thresholds,
+  // rounded to include the ties (more splats keep the bound a lower bound).
+  int low_from[3], high_to[3];
+  for (int a = 0; a < 3; ++a) {
+    const double t = (centre[a] - g.origin_in_world[a]) / s;
+    low_from[a] = static_cast<int>(std::clamp(std::floor(t - 0.5 - 1e-9) + 1, -1e9, 1e9));
+    high_to[a] = static_cast<int>(std::clamp(std::ceil(t + 0.5 + 1e-9) - 1, -1e9, 1e9));
+  }
+  // Pixel ranges of footprints: truncation is the floor for coordinates >= 0,
+  // and the ranges are clipped to the box (box_c0, box_r0 >= 0).
+  auto first_cell = [](double x, int box_lo) {  // max(box_lo, ceil(x))
+    if (x <= box_lo) return box_lo;
+    const int t = static_cast<int>(x);
+    return t + (x > t);
+  };
+  auto last_cell = [](double x, int box_hi) {  // min(box_hi, floor(x)), x >= 0
+    return x >= box_hi ? box_hi : static_cast<int>(x);
+  };
   for (size_t i = 0; i < hull.surface_voxels.size(); ++i) {
     const Eigen::Vector3i& v = hull.surface_voxels[i];
-    uint8_t facing = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double c_a = g.origin_in_world[a] + s * v[a];
-      if (centre[a] < c_a + half) facing |= uint8_t(1u << (2 * a));
-      if (centre[a] > c_a - half) facing |= uint8_t(1u << (2 * a + 1));
-    }
+    const uint8_t facing = uint8_t((v.x() >= low_from[0]) | (v.x() <= high_to[0]) << 1 |
+                                   (v.y() >= low_from[1]) << 2 | (v.y() <= high_to[1]) << 3 |
+                                   (v.z() >= low_from[2]) << 4 | (v.z() <= high_to[2]) << 5);
     if (!(empty_bits[i] & facing)) continue;
     const Eigen::Vector3d q = q0 + steps * v.cast<double>();
     if (!(q.z() - depth_half > kMinDepthM)) {
@@ -82,40 +139,22 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
     const double inv_z = 1.0 / q.z();
     const double xn = q.x() * inv_z, yn = q.y() * inv_z;
     const double u = fx * xn + cx, vv = fy * yn + cy;
-    const double hu = half * fx * inv_z * (rot.row(0) - xn * rot.row(2)).lpNorm<1>();
-    const double hv = half * fy * inv_z * (rot.row(1) - yn * rot.row(2)).lpNorm<1>();
-    // Pixel cells [c - 1/2, c + 1/2) overlapping [u - hu, u + hu] (same in v).
+    const double hu = half * fx * inv_z * (r0 - xn * r2).lpNorm<1>();
+    const double hv = half * fy * inv_z * (r1 - yn * r2).lpNorm<1>();
+    // Pixel cells [c - 1/2, c + 1/2) overlapping [u - hu, u + hu] (same in v),
+    // within the map's box.
     const double mu = hu + 0.5 + kDepthMapFootprintMarginPx;
     const double mv = hv + 0.5 + kDepthMapFootprintMarginPx;
-    if (!(u + mu >= 0 && u - mu <= w - 1 && vv + mv >= 0 && vv - mv <= h - 1)) continue;
-    Splat sp;
-    sp.c0 = std::max(0, static_cast<int>(std::ceil(u - mu)));
-    sp.c1 = std::min(w - 1, static_cast<int>(std::floor(u + mu)));
-    sp.r0 = std::max(0, static_cast<int>(std::ceil(vv - mv)));
-    sp.r1 = std::min(h - 1, static_cast<int>(std::floor(vv + mv)));
-    if (sp.c0 > sp.c1 || sp.r0 > sp.r1) continue;
-    // Rounded down so the stored value stays a lower bound.
-    const double near = q.z() - depth_half;
-    sp.near_depth = static_cast<float>(near);
-    if (sp.near_depth > near) sp.near_depth = std::nextafter(sp.near_depth, 0.0f);
-    box_c0 = std::min(box_c0, sp.c0);
-    box_c1 = std::max(box_c1, sp.c1);
-    box_r0 = std::min(box_r0, sp.r0);
-    box_r1 = std::max(box_r1, sp.r1);
-    splats->push_back(sp);
-  }
-  // The map covers the box of the footprints; beyond it no voxel projects.
-  map->box_x = std::min(box_c0, w);
-  map->box_y = std::min(box_r0, h);
-  map->box_width = std::max(0, box_c1 - box_c0 + 1);
-  map->box_height = std::max(0, box_r1 - box_r0 + 1);
-  map->depth_m.assign(static_cast<size_t>(map->box_width) * map->box_height,
-                      std::numeric_limits<float>::infinity());
-  for (const Splat& sp : *splats) {
-    for (int r = sp.r0; r <= sp.r1; ++r) {
+    if (!(u + mu >= box_c0 && u - mu <= box_c1 && vv + mv >= box_r0 && vv - mv <= box_r1)) {
+      continue;
+    }
+    const int c0 = first_cell(u - mu, box_c0), c1 = last_cell(u + mu, box_c1);
+    const int row0 = first_cell(vv - mv, box_r0), row1 = last_cell(vv + mv, box_r1);
+    const float near_depth = FloatAtOrBelow(q.z() - depth_half);
+    for (int r = row0; r <= row1; ++r) {
       float* row =
           map->depth_m.data() + static_cast<size_t>(r - map->box_y) * map->box_width - map->box_x;
-      for (int c = sp.c0; c <= sp.c1; ++c) row[c] = std::min(row[c], sp.near_depth);
+      for (int c = c0; c <= c1; ++c) row[c] = std::min(row[c], near_depth);
     }
   }
 }
@@ -137,14 +176,8 @@ std::vector<HullDepthMap> BuildHullDepthMaps(const VisualHull& hull,
   std::vector<HullDepthMap> maps(cameras.size());
   const int64_t num_cameras = static_cast<int64_t>(cameras.size());
   const int workers = NumWorkers(num_threads, num_cameras);
-  // Per-worker splat lists, each on its own cache line (pushed on every splat).
-  struct alignas(64) Splats {
-    std::vector<Splat> list;
-  };
-  std::vector<Splats> splats(workers);
-  ParallelFor(num_cameras, workers, [&](int64_t c, int worker) {
-    SplatCamera(hull, empty_bits, cameras[c], &splats[worker].list, &maps[c]);
-  });
+  ParallelFor(num_cameras, workers,
+              [&](int64_t c, int) { SplatCamera(hull, empty_bits, cameras[c], &maps[c]); });
   return maps;
 }
 
@@ -158,8 +191,26 @@ bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& m
     return VisibleThroughHull(grid, p_in_world, camera_centre_in_world, start_offset_voxels);
   }
   const CameraIntrinsics& k = projector.intrinsics();
-  const int c = PixelIndex(std::clamp(k.fx * q.x() / q.z() + k.cx, -1e8, 1e8));
-  const int r = PixelIndex(std::clamp(k.fy * q.y() / q.z() + k.cy, -1e8, 1e8));
+  return VisibleThroughHullWithDepthMap(grid, map, camera_centre_in_world, p_in_world, q,
+                                        k.fx * q.x() / q.z() + k.cx, k.fy * q.y() / q.z() + k.cy,
+                                        start_offset_voxels);
+}
+
+bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& map,
+                                    const Eigen::Vector3d& camera_centre_in_world,
+                                    const Eigen::Vector3d& p_in_world,
+                                    const Eigen::Vector3d& p_in_camera, double u, double v,
+                                    double start_offset_voxels, const OccupancyBricks* bricks) {
+  auto hits = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+    return bricks ? SegmentHitsOccupiedVoxel(grid, *bricks, from, to)
+                  : SegmentHitsOccupiedVoxel(grid, from, to);
+  };
+  const double z = p_in_camera.z();
+  if (!map.bounded || map.width == 0 || !(z > kMinDepthM)) {
+    return VisibleThroughHull(grid, p_in_world, camera_centre_in_world, start_offset_voxels);
+  }
+  const int c = PixelIndex(std::clamp(u, -1e8, 1e8));
+  const int r = PixelIndex(std::clamp(v, -1e8, 1e8));
   if (c < 0 || r < 0 || c >= map.width || r >= map.height) {
     return VisibleThroughHull(grid, p_in_world, camera_centre_in_world, start_offset_voxels);
   }
@@ -168,18 +219,17 @@ bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& m
   const double distance = to_camera.norm();
   const double offset = start_offset_voxels * grid.voxel_size_m;
   if (distance <= offset) return true;
-  const double z = q.z();
   const double start_depth = z * (1.0 - offset / distance);
   const double bound = map.At(c, r);
   if (start_depth * (1.0 + 1e-9) < bound) return true;
   const Eigen::Vector3d start = p_in_world + to_camera * (offset / distance);
   const double end_depth = bound - 0.5 * grid.voxel_size_m;
   if (!(end_depth > 0) || !(end_depth < start_depth)) {
-    return !SegmentHitsOccupiedVoxel(grid, start, camera_centre_in_world);
+    return !hits(start, camera_centre_in_world);
   }
   // The point of the ray at camera depth end_depth (depth is linear along it).
   const Eigen::Vector3d end = camera_centre_in_world - to_camera * (end_depth / z);
-  return !SegmentHitsOccupiedVoxel(grid, start, end);
+  return !hits(start, end);
 }
 
 }  // namespace sfsat

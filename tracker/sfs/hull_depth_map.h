@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/camera/camera.h"
+#include "tracker/sfs/occupancy_bricks.h"
 #include "tracker/sfs/silhouette_view.h"
 #include "tracker/sfs/visual_hull.h"
 
@@ -45,7 +46,8 @@ struct HullDepthMap {
   int width = 0, height = 0;  // the camera's image (pixels)
   // false: no bound (lens distortion, or a voxel reaching the camera): At() is 0.
   bool bounded = true;
-  // The stored box of pixels (the box of all footprints); +inf outside it.
+  // The stored box of pixels: the cells that the grid's box can project into
+  // (clipped to the image); +inf outside it, where no ray meets the grid.
   int box_x = 0, box_y = 0, box_width = 0, box_height = 0;
   std::vector<float> depth_m;  // row-major over the box; +inf where no voxel projects
 
@@ -103,5 +105,18 @@ bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& m
                                     const ViewProjector& projector,
                                     const Eigen::Vector3d& camera_centre_in_world,
                                     const Eigen::Vector3d& p_in_world, double start_offset_voxels);
+
+// The same decision with p's camera coordinates (cam_from_world * p) and pixel
+// (u, v) already at hand, for callers that project the point anyway. They may
+// differ from the projector's by rounding: a point on the border of two pixel
+// cells has a valid bound in either (the footprints are closed and grown by
+// kDepthMapFootprintMarginPx).
+// With bricks (PackOccupancy(grid)) the marches read those.
+bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& map,
+                                    const Eigen::Vector3d& camera_centre_in_world,
+                                    const Eigen::Vector3d& p_in_world,
+                                    const Eigen::Vector3d& p_in_camera, double u, double v,
+                                    double start_offset_voxels,
+                                    const OccupancyBricks* bricks = nullptr);
 
 }  // namespace sfsat

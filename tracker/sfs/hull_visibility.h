@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "tracker/sfs/occupancy_bricks.h"
 #include "tracker/sfs/visual_hull.h"
 
 namespace sfsat {
@@ -13,6 +14,11 @@ namespace sfsat {
 // True when the segment [from, to] (world metres) passes through an occupied
 // voxel of the grid (3D DDA, Amanatides-Woo).
 bool SegmentHitsOccupiedVoxel(const VoxelGrid& grid, const Eigen::Vector3d& from_in_world,
+                              const Eigen::Vector3d& to_in_world);
+// The same march reading the occupancy from bricks = PackOccupancy(grid): the
+// same decisions, fewer cache misses.
+bool SegmentHitsOccupiedVoxel(const VoxelGrid& grid, const OccupancyBricks& bricks,
+                              const Eigen::Vector3d& from_in_world,
                               const Eigen::Vector3d& to_in_world);
 
 // True when the point is visible from camera_centre: the segment from

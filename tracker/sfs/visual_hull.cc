@@ -161,16 +161,25 @@ struct CarveContext {
   bool conservative;
 };
 
-struct SubBlock {
-  int x0, y0, z0, x1, y1, z1;
-  bool full;  // true: filled without per-voxel tests (only its faces can be surface)
+// Voxel index box [x0, x1) x [y0, y1) x [z0, z1) that may hold occupied
+// voxels (empty while x0 >= x1).
+struct TouchedBox {
+  int x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0, z1 = 0;
+  bool empty() const { return x0 >= x1; }
+  void Extend(int ax0, int ay0, int az0, int ax1, int ay1, int az1) {
+    if (empty()) {
+      *this = {ax0, ay0, az0, ax1, ay1, az1};
+      return;
+    }
+    x0 = std::min(x0, ax0), y0 = std::min(y0, ay0), z0 = std::min(z0, az0);
+    x1 = std::max(x1, ax1), y1 = std::max(y1, ay1), z1 = std::max(z1, az1);
+  }
 };
 
 // One per worker thread, on its own cache line: the counters are written on
 // every test, and two workers sharing a line would stall each other.
 struct alignas(64) WorkerScratch {
   std::vector<std::vector<int>> level_views;  // undecided views per recursion depth
-  std::vector<SubBlock> records;              // sub-blocks of the current top-level block
   int64_t block_tests = 0;
   int64_t voxel_tests = 0;
 };
@@ -296,8 +305,7 @@ void FillBlock(const CarveContext& ctx, int x0, int y0, int z0, int x1, int y1, 
 }
 
 void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int depth, int misses,
-                const std::vector<int>& undecided, WorkerScratch* scratch,
-                std::vector<SubBlock>* record) {
+                const std::vector<int>& undecided, WorkerScratch* scratch, TouchedBox* touched) {
   const VoxelGrid& g = *ctx.grid;
   const int x1 = std::min(x0 + size, g.dims.x()), y1 = std::min(y0 + size, g.dims.y()),
             z1 = std::min(z0 + size, g.dims.z());
@@ -341,25 +349,28 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
         const CameraIntrinsics& k = vd.projector.intrinsics();
         const uint8_t* mask = vd.view->mask.data;
         const size_t mask_step = vd.view->mask.step;
+        const bool unconstrained = ctx.outside == OutsideImagePolicy::kUnconstrained;
+        // Every voxel is tested, also those already out: unpredictable
+        // branches on the mask bytes would cost more than the arithmetic.
         for (int i = 0; i < count; ++i) {
-          if (voxel_misses[i] > ctx.max_missed) continue;
           const Eigen::Vector3d q = q0 + step.col(0) * offset_x[i] + step.col(1) * offset_y[i] +
                                     step.col(2) * offset_z[i];
-          bool inside = false;
-          if (q.z() > kMinDepthM) {
-            const double inv = 1.0 / q.z();
-            // Clamp before converting (as InsideView): far off-axis points.
-            const int c = PixelIndex(std::clamp(k.fx * q.x() * inv + k.cx, -1e8, 1e8));
-            const int r = PixelIndex(std::clamp(k.fy * q.y() * inv + k.cy, -1e8, 1e8));
-            if (c < 0 || r < 0 || c >= vd.width || r >= vd.height) {
-              inside = ctx.outside == OutsideImagePolicy::kUnconstrained &&
-                       OutsidePixelIsFree(c, r, vd.width, vd.height, vd.border_sides);
-            } else {
-              inside = mask[r * mask_step + c] != 0;
-            }
+          const bool in_front = q.z() > kMinDepthM;
+          const double inv = 1.0 / (in_front ? q.z() : 1.0);
+          // Clamp before converting (as InsideView): far off-axis points.
+          const int c = PixelIndex(std::clamp(k.fx * q.x() * inv + k.cx, -1e8, 1e8));
+          const int r = PixelIndex(std::clamp(k.fy * q.y() * inv + k.cy, -1e8, 1e8));
+          const bool in_image =
+              in_front & (unsigned(c) < unsigned(vd.width)) & (unsigned(r) < unsigned(vd.height));
+          const size_t pixel = in_image ? size_t(r) * mask_step + size_t(c) : 0;
+          bool inside = in_image & (mask[pixel] != 0);
+          if (unconstrained && in_front && !in_image) {
+            inside = OutsidePixelIsFree(c, r, vd.width, vd.height, vd.border_sides);
           }
-          if (!inside && ++voxel_misses[i] > ctx.max_missed) --alive;
+          voxel_misses[i] += !inside;
         }
+        alive = 0;
+        for (int i = 0; i < count; ++i) alive += voxel_misses[i] <= ctx.max_missed;
       }
       if (alive == 0) break;
     }
@@ -368,7 +379,7 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
         ctx.occupancy[g.Index(x0 + offset_x[i], y0 + offset_y[i], z0 + offset_z[i])] = 1;
       }
     }
-    record->push_back({x0, y0, z0, x1, y1, z1, false});
+    touched->Extend(x0, y0, z0, x1, y1, z1);
     return;
   }
   std::vector<int>& partial = scratch->level_views[depth];
@@ -389,7 +400,7 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
   }
   if (misses + static_cast<int>(partial.size()) <= ctx.max_missed) {
     FillBlock(ctx, x0, y0, z0, x1, y1, z1);
-    record->push_back({x0, y0, z0, x1, y1, z1, true});
+    touched->Extend(x0, y0, z0, x1, y1, z1);
     return;
   }
   if (size <= 2) {
@@ -407,7 +418,7 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
         }
       }
     }
-    record->push_back({x0, y0, z0, x1, y1, z1, false});
+    touched->Extend(x0, y0, z0, x1, y1, z1);
     return;
   }
   const int half = size / 2;
@@ -415,46 +426,55 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
     for (int dy = 0; dy < 2; ++dy) {
       for (int dx = 0; dx < 2; ++dx) {
         CarveBlock(ctx, x0 + dx * half, y0 + dy * half, z0 + dz * half, half, depth + 1, misses,
-                   partial, scratch, record);
+                   partial, scratch, touched);
       }
     }
   }
 }
 
-bool IsSurface(const VoxelGrid& g, int x, int y, int z) {
+// Eight voxels of a row, x in [x, x + 8), as the bytes of a word (0 or 1
+// each); voxels outside [0, nx) read as empty.
+inline uint64_t LoadEight(const uint8_t* row, int x, int nx) {
+  uint64_t word = 0;
+  if (x >= 0 && x + 8 <= nx) {
+    std::memcpy(&word, row + x, 8);
+    return word;
+  }
+  for (int i = 0; i < 8; ++i) {
+    if (x + i >= 0 && x + i < nx) word |= uint64_t(row[x + i]) << (8 * i);
+  }
+  return word;
+}
+
+// Occupied count and surface voxels (occupied with an empty or out-of-grid
+// 6-neighbour) of the box, eight voxels of a row at a time, appended to *out
+// in z, y, x order.
+int64_t SurfaceOfBox(const VoxelGrid& g, const TouchedBox& b, bool want_surface,
+                     std::vector<Eigen::Vector3i>* out) {
   const int nx = g.dims.x(), ny = g.dims.y(), nz = g.dims.z();
-  if (x == 0 || y == 0 || z == 0 || x == nx - 1 || y == ny - 1 || z == nz - 1) return true;
-  const int64_t i = g.Index(x, y, z), sy = nx, sz = int64_t(nx) * ny;
-  const uint8_t* o = g.occupancy.data();
-  return !(o[i - 1] && o[i + 1] && o[i - sy] && o[i + sy] && o[i - sz] && o[i + sz]);
-}
-
-// Surface voxels of a sub-block, appended to *out; returns its occupied count.
-int64_t SurfaceOfSubBlock(const VoxelGrid& g, const SubBlock& b, bool want_surface,
-                          std::vector<Eigen::Vector3i>* out) {
-  if (b.full) {
-    const int64_t occupied = int64_t(b.x1 - b.x0) * (b.y1 - b.y0) * (b.z1 - b.z0);
-    if (!want_surface) return occupied;
-    // Only the faces of a filled block can be surface.
-    for (int z = b.z0; z < b.z1; ++z) {
-      for (int y = b.y0; y < b.y1; ++y) {
-        const bool face = z == b.z0 || z == b.z1 - 1 || y == b.y0 || y == b.y1 - 1;
-        const int step = face ? 1 : std::max(1, b.x1 - 1 - b.x0);
-        for (int x = b.x0; x < b.x1; x += step) {
-          if (IsSurface(g, x, y, z)) out->emplace_back(x, y, z);
-        }
-      }
-    }
-    return occupied;
-  }
+  const uint8_t* occupancy = g.occupancy.data();
+  const uint8_t* kNone = nullptr;
+  auto row_of = [&](int y, int z) {
+    return y < 0 || z < 0 || y >= ny || z >= nz ? kNone : occupancy + g.Index(0, y, z);
+  };
+  auto load = [nx](const uint8_t* row, int x) { return row ? LoadEight(row, x, nx) : 0; };
   int64_t occupied = 0;
   for (int z = b.z0; z < b.z1; ++z) {
     for (int y = b.y0; y < b.y1; ++y) {
-      const uint8_t* row = g.occupancy.data() + g.Index(0, y, z);
-      for (int x = b.x0; x < b.x1; ++x) {
-        if (!row[x]) continue;
-        ++occupied;
-        if (want_surface && IsSurface(g, x, y, z)) out->emplace_back(x, y, z);
+      const uint8_t* row = row_of(y, z);
+      const uint8_t *down = row_of(y - 1, z), *up = row_of(y + 1, z);
+      const uint8_t *back = row_of(y, z - 1), *front = row_of(y, z + 1);
+      for (int x = b.x0; x < b.x1; x += 8) {
+        uint64_t centre = LoadEight(row, x, nx);
+        if (b.x1 - x < 8) centre &= (uint64_t(1) << (8 * (b.x1 - x))) - 1;  // the box's bytes only
+        if (centre == 0) continue;
+        occupied += __builtin_popcountll(centre);
+        if (!want_surface) continue;
+        const uint64_t interior = LoadEight(row, x - 1, nx) & LoadEight(row, x + 1, nx) &
+                                  load(down, x) & load(up, x) & load(back, x) & load(front, x);
+        for (uint64_t bits = centre & ~interior; bits != 0; bits &= bits - 1) {
+          out->emplace_back(x + __builtin_ctzll(bits) / 8, y, z);
+        }
       }
     }
   }
@@ -662,13 +682,14 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
                    options.outside_image,
                    conservative};
 
-  std::vector<std::vector<SubBlock>> records;
+  // Per task (top-level block or z slice), the box of voxels it may have set.
+  std::vector<TouchedBox> touched;
   if (options.coarse_to_fine) {
     const int b = options.coarse_block_voxels;
     const Eigen::Vector3i blocks((dims.x() + b - 1) / b, (dims.y() + b - 1) / b,
                                  (dims.z() + b - 1) / b);
     const int64_t num_blocks = int64_t(blocks.x()) * blocks.y() * blocks.z();
-    records.resize(num_blocks);
+    touched.resize(num_blocks);
     const int workers = NumWorkers(options.num_threads, num_blocks);
     std::vector<WorkerScratch> scratch(workers);
     int depth_levels = 1;
@@ -683,12 +704,11 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
       const int bx = static_cast<int>(index % blocks.x());
       const int by = static_cast<int>((index / blocks.x()) % blocks.y());
       const int bz = static_cast<int>(index / (int64_t(blocks.x()) * blocks.y()));
-      // Recorded locally, stored once: neighbouring blocks run on the other
-      // worker, and their vector headers share cache lines.
-      WorkerScratch& ws = scratch[worker];
-      ws.records.clear();
-      CarveBlock(ctx, bx * b, by * b, bz * b, b, 0, 0, all_views, &ws, &ws.records);
-      records[index] = ws.records;
+      // Accumulated locally, stored once: neighbouring blocks run on the
+      // other worker and share cache lines.
+      TouchedBox box;
+      CarveBlock(ctx, bx * b, by * b, bz * b, b, 0, 0, all_views, &scratch[worker], &box);
+      touched[index] = box;
     });
     for (const WorkerScratch& s : scratch) {
       hull.num_block_tests += s.block_tests;
@@ -696,7 +716,7 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
     }
   } else {
     // Brute force: every voxel in every view, one z slice per task.
-    records.resize(dims.z());
+    touched.resize(dims.z());
     const int workers = NumWorkers(options.num_threads, dims.z());
     std::vector<int64_t> tests(workers, 0);
     ParallelFor(dims.z(), workers, [&](int64_t zi, int worker) {
@@ -714,30 +734,27 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
         }
       }
       tests[worker] += slice_tests;
-      records[z].push_back({0, 0, z, dims.x(), dims.y(), z + 1, false});
+      touched[z] = {0, 0, z, dims.x(), dims.y(), z + 1};
     });
     for (int64_t t : tests) hull.num_voxel_tests += t;
   }
   hull.carve_time_s = SecondsSince(carve_start);
 
   const auto surface_start = Clock::now();
-  // Occupied counts and surface voxels over the recorded sub-blocks (cheaper
-  // than a full scan), in parallel, concatenated in record order.
-  std::vector<std::vector<Eigen::Vector3i>> surface(records.size());
-  std::vector<int64_t> occupied_per_record(records.size(), 0);
-  ParallelFor(static_cast<int64_t>(records.size()), NumWorkers(options.num_threads, records.size()),
-              [&](int64_t i, int) {
-                // Local results, stored once per record (no shared cache lines).
-                std::vector<Eigen::Vector3i> local;
-                int64_t count = 0;
-                for (const SubBlock& s : records[i]) {
-                  count += SurfaceOfSubBlock(grid, s, options.compute_surface, &local);
-                }
-                occupied_per_record[i] = count;
-                surface[i] = std::move(local);
-              });
+  // Occupied counts and surface voxels over the touched boxes (cheaper than a
+  // full scan), in parallel, concatenated in task order.
+  const int64_t num_tasks = static_cast<int64_t>(touched.size());
+  std::vector<std::vector<Eigen::Vector3i>> surface(num_tasks);
+  std::vector<int64_t> occupied_per_task(num_tasks, 0);
+  ParallelFor(num_tasks, NumWorkers(options.num_threads, num_tasks), [&](int64_t i, int) {
+    if (touched[i].empty()) return;
+    // Local results, stored once per task (no shared cache lines).
+    std::vector<Eigen::Vector3i> local;
+    occupied_per_task[i] = SurfaceOfBox(grid, touched[i], options.compute_surface, &local);
+    surface[i] = std::move(local);
+  });
   int64_t occupied = 0;
-  for (int64_t n : occupied_per_record) occupied += n;
+  for (int64_t n : occupied_per_task) occupied += n;
   hull.num_occupied_voxels = occupied;
   hull.volume_m3 = occupied * v * v * v;
   if (options.compute_surface) {

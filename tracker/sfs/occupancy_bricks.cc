@@ -1,0 +1,51 @@
+#include "tracker/sfs/occupancy_bricks.h"
+
+#include <cstring>
+
+#include "tracker/sfs/parallel_for.h"
+
+namespace sfsat {
+namespace {
+
+// Bits 0-3 of the result are the four 0/1 bytes of row[x, x + 4) (bytes at or
+// beyond nx read as 0).
+inline uint64_t PackFour(const uint8_t* row, int x, int nx) {
+  uint32_t word = 0;
+  if (x + 4 <= nx) {
+    std::memcpy(&word, row + x, 4);
+  } else {
+    for (int i = 0; x + i < nx; ++i) word |= uint32_t(row[x + i]) << (8 * i);
+  }
+  // Byte k (bit 8k) moves to bit 24 + k; the sixteen partial products land on
+  // distinct bits, so nothing carries.
+  return (uint64_t(word) * 0x01020408u >> 24) & 0xF;
+}
+
+}  // namespace
+
+OccupancyBricks PackOccupancy(const VoxelGrid& grid, int num_threads) {
+  OccupancyBricks b;
+  b.dims = grid.dims;
+  b.brick_dims = (grid.dims.array() + 3) / 4;
+  const int64_t num_bricks = int64_t(b.brick_dims.x()) * b.brick_dims.y() * b.brick_dims.z();
+  b.bits.assign(num_bricks, 0);
+  const int nx = grid.dims.x(), ny = grid.dims.y(), nz = grid.dims.z();
+  const int bnx = b.brick_dims.x();
+  // One task per z layer of bricks; a worker packs whole rows of bricks.
+  const int64_t layers = b.brick_dims.z();
+  ParallelFor(layers, NumWorkers(num_threads, layers), [&](int64_t bz, int) {
+    for (int dz = 0; dz < 4; ++dz) {
+      const int z = static_cast<int>(bz) * 4 + dz;
+      if (z >= nz) break;
+      for (int y = 0; y < ny; ++y) {
+        const uint8_t* row = grid.occupancy.data() + grid.Index(0, y, z);
+        uint64_t* bricks = b.bits.data() + bnx * (int64_t(y >> 2) + int64_t(b.brick_dims.y()) * bz);
+        const int shift = ((y & 3) << 2) | (dz << 4);
+        for (int bx = 0; bx < bnx; ++bx) bricks[bx] |= PackFour(row, bx * 4, nx) << shift;
+      }
+    }
+  });
+  return b;
+}
+
+}  // namespace sfsat
