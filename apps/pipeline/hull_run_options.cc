@@ -14,6 +14,7 @@ HullPipelineOptions ToHullPipelineOptions(const HullRunOptions& o) {
   options.edges.boundary_step_px = o.boundary_step_px;
   options.edges.num_threads = o.threads;
   options.csps.num_threads = o.threads;
+  options.csps.visibility_spacing_m = o.csp_visibility_spacing_mm * 1e-3;
   options.compute_csps = !o.no_csps;
   return options;
 }
@@ -31,6 +32,11 @@ void AddHullRunOptions(CLI::App& cmd, HullRunOptions* o) {
                "silhouette (contains the shape; default: test voxel centres)");
   cmd.add_option("--boundary-step-px", o->boundary_step_px,
                  "Use every n-th silhouette boundary pixel for bounding edges")
+      ->capture_default_str();
+  cmd.add_option("--csp-visibility-spacing-mm", o->csp_visibility_spacing_mm,
+                 "Test CSP visibility at points this far apart along an edge, shared by the "
+                 "samples nearest to each (0: at every sample)")
+      ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   cmd.add_option("--threads", o->threads, "Worker threads")->capture_default_str();
   cmd.add_flag("--no-csps", o->no_csps, "Skip colored surface points");

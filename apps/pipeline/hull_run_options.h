@@ -17,6 +17,8 @@ struct HullRunOptions {
   bool outside_unconstrained = false;
   bool conservative = false;  // CarvingMode::kConservative (contains the shape)
   int boundary_step_px = 2;
+  // CspOptions.visibility_spacing_m in mm (0: visibility at every sample).
+  double csp_visibility_spacing_mm = 0.0;
   int threads = 2;
   bool no_csps = false;
 };
@@ -24,7 +26,8 @@ struct HullRunOptions {
 HullPipelineOptions ToHullPipelineOptions(const HullRunOptions& o);
 
 // Adds --voxel-size-mm, --max-missed-views, --outside-unconstrained,
-// --conservative, --boundary-step-px, --threads and --no-csps to a command.
+// --conservative, --boundary-step-px, --csp-visibility-spacing-mm, --threads
+// and --no-csps to a command.
 void AddHullRunOptions(CLI::App& cmd, HullRunOptions* o);
 
 }  // namespace sfsat
