@@ -42,16 +42,20 @@ float FloatAtOrBelow(double x) {
 }
 
 // The map's box: the pixel cells that overlap the rectangle spanned by the
-// projections of the grid's corners (grown by one pixel), clipped to the
-// image. A cell outside it lies wholly outside the projection of the grid's
-// box, so no ray through it meets a voxel (+inf is exact there). When a
-// corner is not in front of the camera the box is the whole image.
-void GridFootprintBox(const VoxelGrid& g, const ViewProjector& projector, int w, int h, int* c0,
-                      int* c1, int* r0, int* r1) {
+// projections of the corners of the box of voxels [first, last] (grown by one
+// pixel), clipped to the image. BuildHullDepthMaps passes the index box of the
+// surface voxels, which holds every occupied voxel (the lowest occupied voxel
+// along an axis has an empty neighbour below it): a cell outside the map's box
+// lies wholly outside the projection of every occupied voxel, so +inf is exact
+// there. When a corner is not in front of the camera the box is the whole
+// image.
+void OccupiedFootprintBox(const VoxelGrid& g, const Eigen::Vector3i& first,
+                          const Eigen::Vector3i& last, const ViewProjector& projector, int w, int h,
+                          int* c0, int* c1, int* r0, int* r1) {
   *c0 = 0, *c1 = w - 1, *r0 = 0, *r1 = h - 1;
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * g.voxel_size_m);
-  const Eigen::Vector3d lo = g.origin_in_world - half;
-  const Eigen::Vector3d hi = g.Center(g.dims.x() - 1, g.dims.y() - 1, g.dims.z() - 1) + half;
+  const Eigen::Vector3d lo = g.Center(first) - half;
+  const Eigen::Vector3d hi = g.Center(last) + half;
   double u_min = 1e300, u_max = -1e300, v_min = 1e300, v_max = -1e300;
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3d p(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
@@ -67,7 +71,8 @@ void GridFootprintBox(const VoxelGrid& g, const ViewProjector& projector, int w,
 }
 
 void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
-                 const Camera& camera, HullDepthMap* map) {
+                 const Eigen::Vector3i& first, const Eigen::Vector3i& last, const Camera& camera,
+                 HullDepthMap* map) {
   const VoxelGrid& g = hull.grid;
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
   map->width = w;
@@ -79,11 +84,15 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
   }
   const ViewProjector projector(camera);
   int box_c0, box_c1, box_r0, box_r1;
-  GridFootprintBox(g, projector, w, h, &box_c0, &box_c1, &box_r0, &box_r1);
+  if ((first.array() > last.array()).any()) {
+    box_c0 = box_r0 = 0, box_c1 = box_r1 = -1;  // no surface voxel
+  } else {
+    OccupiedFootprintBox(g, first, last, projector, w, h, &box_c0, &box_c1, &box_r0, &box_r1);
+  }
   if (box_c0 > box_c1 || box_r0 > box_r1) {
     map->box_x = map->box_y = map->box_width = map->box_height = 0;
     map->depth_m.clear();
-    return;  // the grid projects outside the image
+    return;  // no occupied voxel projects into the image: +inf everywhere
   }
   map->box_x = box_c0;
   map->box_y = box_r0;
@@ -173,11 +182,18 @@ std::vector<HullDepthMap> BuildHullDepthMaps(const VisualHull& hull,
       empty_bits[i] = EmptyNeighbourBits(hull.grid, hull.surface_voxels[i]);
     }
   });
+  // The index box of the surface voxels (empty hull: first > last, no splat).
+  Eigen::Vector3i first = hull.grid.dims, last = Eigen::Vector3i::Constant(-1);
+  for (const Eigen::Vector3i& v : hull.surface_voxels) {
+    first = first.cwiseMin(v);
+    last = last.cwiseMax(v);
+  }
   std::vector<HullDepthMap> maps(cameras.size());
   const int64_t num_cameras = static_cast<int64_t>(cameras.size());
   const int workers = NumWorkers(num_threads, num_cameras);
-  ParallelFor(num_cameras, workers,
-              [&](int64_t c, int) { SplatCamera(hull, empty_bits, cameras[c], &maps[c]); });
+  ParallelFor(num_cameras, workers, [&](int64_t c, int) {
+    SplatCamera(hull, empty_bits, first, last, cameras[c], &maps[c]);
+  });
   return maps;
 }
 

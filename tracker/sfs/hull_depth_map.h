@@ -46,8 +46,9 @@ struct HullDepthMap {
   int width = 0, height = 0;  // the camera's image (pixels)
   // false: no bound (lens distortion, or a voxel reaching the camera): At() is 0.
   bool bounded = true;
-  // The stored box of pixels: the cells that the grid's box can project into
-  // (clipped to the image); +inf outside it, where no ray meets the grid.
+  // The stored box of pixels: the cells that the box of the occupied voxels can
+  // project into (clipped to the image); +inf outside it, where no ray meets an
+  // occupied voxel.
   int box_x = 0, box_y = 0, box_width = 0, box_height = 0;
   std::vector<float> depth_m;  // row-major over the box; +inf where no voxel projects
 

@@ -49,7 +49,7 @@ bool MarchSegment(const VoxelGrid& grid, const Eigen::Vector3d& from_in_world,
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
     const double q = qa[a] + s0 * d[a];
-    v[a] = std::clamp(static_cast<int>(std::floor(q)), 0, dims[a] - 1);
+    v[a] = std::clamp(FloorToInt(q), 0, dims[a] - 1);  // |q| <= the grid size (clipped)
     if (d[a] > 0 && inv_d[a] != 0) {
       step[a] = 1;
       t_delta[a] = inv_d[a];

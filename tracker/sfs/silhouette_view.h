@@ -97,8 +97,17 @@ class ViewProjector {
   bool distorted_;
 };
 
-// Pixel index containing a projection (pixel centres at integers).
-inline int PixelIndex(double coordinate) { return static_cast<int>(std::floor(coordinate + 0.5)); }
+// floor(x) as an int for |x| < 2^31: truncation, one down for negative
+// non-integers. The same value as static_cast<int>(std::floor(x)), without the
+// long std::floor sequence of the baseline x86-64 target (no SSE4.1 round).
+inline int FloorToInt(double x) {
+  const int t = static_cast<int>(x);
+  return t - (x < t);
+}
+
+// Pixel index containing a projection (pixel centres at integers); callers
+// clamp far-off coordinates into int range first.
+inline int PixelIndex(double coordinate) { return FloorToInt(coordinate + 0.5); }
 
 // Inside test of one view for a world point (see the header comment).
 // border_sides = SilhouetteBorderSides(view.mask) (only read under

@@ -147,6 +147,10 @@ struct ViewData {
   int width = 0, height = 0;
   int border_sides = 0;  // SilhouetteBorderSides (kUnconstrained)
   double margin_px = 0;
+  // Camera-frame offsets of the eight voxel centres of a 2x2x2 leaf block from
+  // its first one, voxel dx + 2 dy + 4 dz: camera coordinates are affine in
+  // the voxel index (distortion-free views).
+  Eigen::Vector3d leaf_offsets[8];
   explicit ViewData(const SilhouetteView& v) : view(&v), projector(v.camera) {}
 };
 
@@ -318,6 +322,7 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
     const int nx = x1 - x0, ny = y1 - y0, nz = z1 - z0;
     int voxel_misses[8];
     int offset_x[8], offset_y[8], offset_z[8];  // voxel i of the block, from (x0, y0, z0)
+    int leaf_index[8];                          // its index in ViewData::leaf_offsets
     int count = 0;
     for (int dz = 0; dz < nz; ++dz) {
       for (int dy = 0; dy < ny; ++dy) {
@@ -325,6 +330,7 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
           offset_x[count] = dx;
           offset_y[count] = dy;
           offset_z[count] = dz;
+          leaf_index[count] = dx + 2 * dy + 4 * dz;
           voxel_misses[count] = misses;
         }
       }
@@ -345,7 +351,6 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
       } else {
         // Camera coordinates are affine in the voxel index.
         const Eigen::Vector3d q0 = vd.projector.ToCamera(g.Center(x0, y0, z0));
-        const Eigen::Matrix3d step = g.voxel_size_m * vd.projector.rotation();
         const CameraIntrinsics& k = vd.projector.intrinsics();
         const uint8_t* mask = vd.view->mask.data;
         const size_t mask_step = vd.view->mask.step;
@@ -353,8 +358,7 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
         // Every voxel is tested, also those already out: unpredictable
         // branches on the mask bytes would cost more than the arithmetic.
         for (int i = 0; i < count; ++i) {
-          const Eigen::Vector3d q = q0 + step.col(0) * offset_x[i] + step.col(1) * offset_y[i] +
-                                    step.col(2) * offset_z[i];
+          const Eigen::Vector3d q = q0 + vd.leaf_offsets[leaf_index[i]];
           const bool in_front = q.z() > kMinDepthM;
           const double inv = 1.0 / (in_front ? q.z() : 1.0);
           // Clamp before converting (as InsideView): far off-axis points.
@@ -666,6 +670,11 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
     vd.width = vd.view->mask.cols;
     vd.height = vd.view->mask.rows;
     vd.margin_px = vd.projector.distorted() ? options.distorted_footprint_margin_px : 0.0;
+    const Eigen::Matrix3d steps = options.voxel_size_m * vd.projector.rotation();
+    for (int leaf = 0; leaf < 8; ++leaf) {
+      vd.leaf_offsets[leaf] = steps.col(0) * (leaf & 1) + steps.col(1) * ((leaf >> 1) & 1) +
+                              steps.col(2) * ((leaf >> 2) & 1);
+    }
     if (conservative) vd.margin_px += options.conservative_margin_px;
     if (options.outside_image == OutsideImagePolicy::kUnconstrained) {
       vd.border_sides = SilhouetteBorderSides(vd.view->mask);
