@@ -60,7 +60,7 @@ struct TrackFrameRecord {
   double prepare_ms = 0;  // image preparation
   double sfs_ms = 0;      // hull + bounding edges + CSPs
   double align_ms = 0;    // all alignment stages, any remedy included
-  double total_ms = 0;    // the whole frame
+  double total_ms = 0;    // end of the previous frame to the end of this one (docs/track_format.md)
 };
 
 struct TrackResult {

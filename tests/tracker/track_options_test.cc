@@ -84,6 +84,8 @@ TEST(TrackerOptionsJsonTest, ErrorsNameTheKey) {
                 .find("limb_stages: expected \"sequential\" or \"independent\", got \"parallel\""),
             std::string::npos);
   EXPECT_NE(error({{"num_threads", 0}}).find("num_threads: expected >= 1"), std::string::npos);
+  EXPECT_NE(error({{"pipeline_frames", 1}}).find("pipeline_frames: expected a boolean"),
+            std::string::npos);
 }
 
 TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
@@ -111,7 +113,12 @@ TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
   EXPECT_DOUBLE_EQ(p_back["alignment"]["function_tolerance"].get<double>(), 1e-7);
 
   TrackerOptions q;
-  ASSERT_TRUE(TrackerOptionsFromJson({{"limb_stages", "sequential"}, {"num_threads", 3}}, &q).ok());
+  ASSERT_TRUE(
+      TrackerOptionsFromJson(
+          {{"limb_stages", "sequential"}, {"num_threads", 3}, {"pipeline_frames", false}}, &q)
+          .ok());
+  EXPECT_FALSE(q.pipeline_frames);
+  EXPECT_EQ(TrackerOptionsToJson(q)["pipeline_frames"], false);
   EXPECT_EQ(q.limb_stages, LimbStageOrder::kSequential);
   EXPECT_EQ(q.num_threads, 3);
   const json q_back = TrackerOptionsToJson(q);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <map>
 #include <random>
 #include <set>
@@ -395,16 +396,34 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
   const CameraRig& rig = sequence.calibration();
   const int num_cameras = rig.size();
 
-  std::vector<PackedCameraImage> packed_buffers;  // reused from frame to frame
-  for (int f = first_frame; f <= last_frame; ++f) {
+  // Reading and preparing a frame (images, masks, SFS, CSPs, packing) does not
+  // depend on the pose. With pipeline_frames the next frame's runs on a second
+  // thread while this one is aligned; otherwise (deferred) in turn, at get().
+  const auto read_and_prepare = [this, &sequence, &rig, num_cameras](
+                                    int f,
+                                    std::vector<PackedCameraImage> reuse) -> StatusOr<FrameData> {
     std::vector<cv::Mat> images(num_cameras), masks(num_cameras);
     for (int k = 0; k < num_cameras; ++k) {
       SFSAT_ASSIGN_OR_RETURN(images[k], sequence.ReadImage(k, f));
       SFSAT_ASSIGN_OR_RETURN(masks[k], sequence.ReadMask(k, f));
     }
-    const auto frame_start = std::chrono::steady_clock::now();
-    StatusOr<FrameData> frame_or = PrepareFrameData(rig, images, masks, &packed_buffers);
-    if (!frame_or.ok()) return frame_or.status().WithContext("frame " + std::to_string(f));
+    StatusOr<FrameData> data = PrepareFrameData(rig, images, masks, &reuse);
+    if (!data.ok()) return data.status().WithContext("frame " + std::to_string(f));
+    return data;
+  };
+  const auto launch_prepare = [&](int f, std::vector<PackedCameraImage> reuse) {
+    return std::async(options_.pipeline_frames ? std::launch::async : std::launch::deferred,
+                      read_and_prepare, f, std::move(reuse));
+  };
+  std::vector<PackedCameraImage> packed_buffers;  // reused from frame to frame
+  std::future<StatusOr<FrameData>> next_frame = launch_prepare(first_frame, {});
+  // A frame's total_ms runs from the end of the previous frame (the start here for
+  // the first), so it includes reading and whatever preparation did not overlap.
+  auto frame_start = std::chrono::steady_clock::now();
+  for (int f = first_frame; f <= last_frame; ++f) {
+    StatusOr<FrameData> frame_or = next_frame.get();
+    if (!frame_or.ok()) return frame_or.status();
+    if (f < last_frame) next_frame = launch_prepare(f + 1, std::move(packed_buffers));
     const FrameData& frame = *frame_or;
 
     TrackFrameRecord record;
@@ -504,6 +523,7 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
     }
     record.align_ms = MillisecondsSince(align_start);
     record.total_ms = MillisecondsSince(frame_start);
+    frame_start = std::chrono::steady_clock::now();
     record.state = state;
     FillFrameKinematics(model_, chain_, &record);
     history.push_back(state);

@@ -81,6 +81,10 @@ struct TrackerOptions {
   // do not depend on it. Ceres (alignment.num_threads) and SFS (sfs.num_threads)
   // have their own.
   int num_threads = 2;
+  // Read and prepare frame t+1 (images, masks, SFS, CSPs, packing: nothing that
+  // depends on the pose) on a second thread while frame t is aligned. Results do not
+  // depend on it; see docs/tracking.md, Speed.
+  bool pipeline_frames = true;
   // The tracker's default tau is 0.02 (ArticulatedAlignmentOptions' own default is
   // 0.05): measured on the rendered-recovery test at 640x480, trusting the color
   // term more brings every joint within 1 degree (0.05: up to 1.05 degrees).

@@ -120,6 +120,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
       {"limb_outer_visibility_change", o.limb_outer_visibility_change},
       {"limb_stages", EnumName(kLimbStageNames, o.limb_stages)},
       {"num_threads", o.num_threads},
+      {"pipeline_frames", o.pipeline_frames},
       {"prediction", EnumName(kPredictionNames, o.prediction)},
       {"alignment",
        {{"use_forward", a.use_forward},
@@ -199,6 +200,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.limb_outer_visibility_change = j["limb_outer_visibility_change"];
   SFSAT_RETURN_IF_ERROR(ReadEnum(j, "limb_stages", kLimbStageNames, &o.limb_stages));
   o.num_threads = j["num_threads"];
+  o.pipeline_frames = j["pipeline_frames"];
   SFSAT_RETURN_IF_ERROR(ReadEnum(j, "prediction", kPredictionNames, &o.prediction));
   const json& ja = j["alignment"];
   a.use_forward = ja["use_forward"];
