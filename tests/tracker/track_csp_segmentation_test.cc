@@ -51,6 +51,45 @@ TEST(CspSegmentationTest, MatchesBruteForce) {
   EXPECT_GT(left_out, 50);
 }
 
+TEST(CspSegmentationTest, MatchesBruteForceWithAStrayPointAndCspsOutsideTheGrid) {
+  // A body-sized cloud of surface-like points of 5 parts, one point 1 km away,
+  // CSPs inside, near and far outside the cloud; ratio 1 (every CSP takes its
+  // nearest part, as the collision solids use it) and the default 1.5.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<int> parts;
+  for (int i = 0; i < 5000; ++i) {
+    const int part = 1 + i % 5;
+    const Eigen::Vector3d centre(0.2 * part, 0.1 * (part % 2), 1.0);
+    const Eigen::Vector3d d =
+        Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+    points.push_back(centre + 0.12 * d);
+    parts.push_back(part);
+  }
+  points.emplace_back(1000.0, -3.0, 2.0);
+  parts.push_back(7);
+  std::vector<Eigen::Vector3d> csps;
+  for (int i = 0; i < 1500; ++i) {
+    csps.emplace_back(-0.2 + 1.6 * u(rng), -0.3 + 0.7 * u(rng), 0.75 + 0.5 * u(rng));
+  }
+  csps.emplace_back(1000.01, -3.0, 2.0);
+  csps.emplace_back(-50.0, 0.0, 0.0);
+  for (const double ratio : {1.5, 1.0}) {
+    CspSegmentationOptions options;
+    options.ambiguity_ratio = ratio;
+    const std::vector<int> result = SegmentCspsByNearestModelPoint(points, parts, csps, options);
+    int assigned = 0, left_out = 0;
+    for (size_t c = 0; c < csps.size(); ++c) {
+      EXPECT_EQ(result[c], BruteForce(points, parts, csps[c], options)) << c << " ratio " << ratio;
+      (result[c] > 0 ? assigned : left_out)++;
+    }
+    EXPECT_EQ(result[csps.size() - 2], 7);
+    EXPECT_GT(assigned, 200);
+    EXPECT_GT(left_out, 200);
+  }
+}
+
 TEST(CspSegmentationTest, BoundaryPointsAreLeftOut) {
   const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {0.1, 0, 0}};
   const std::vector<int> parts = {1, 2};
