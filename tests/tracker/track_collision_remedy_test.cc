@@ -60,6 +60,7 @@ class CollisionRemedyTest : public ::testing::Test {
     initial[chain->layout()[shoulder + 1].offset + 1] = -0.8;  // block j + 1 = joint j
     TrackerOptions options;
     options.collision_remedy = remedy;
+    options.twist_search.enabled = false;  // the collision remedy alone
     options.initial_state = initial;
     auto tracker = SequenceTracker::Create(*model, options);
     EXPECT_TRUE(tracker.ok()) << tracker.message();

@@ -127,6 +127,35 @@ TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
   EXPECT_EQ(TrackerOptionsToJson(TrackerOptions())["limb_stages"], "independent");
 }
 
+TEST(TrackerOptionsJsonTest, TwistSearchKeysAreReadAndChecked) {
+  TrackerOptions o;
+  EXPECT_TRUE(o.twist_search.enabled);  // beyond the paper, on by default (measured)
+  ASSERT_TRUE(
+      TrackerOptionsFromJson({{"twist_search", {{"enabled", false}, {"steps", 12}}}}, &o).ok());
+  EXPECT_FALSE(o.twist_search.enabled);
+  EXPECT_EQ(o.twist_search.steps, 12);
+  EXPECT_DOUBLE_EQ(o.twist_search.max_bend_deg, LimbTwistSearchOptions().max_bend_deg);
+  const json back = TrackerOptionsToJson(o);
+  EXPECT_EQ(back["twist_search"]["enabled"], false);
+  EXPECT_EQ(back["twist_search"]["steps"], 12);
+
+  const auto error = [](const json& j) {
+    TrackerOptions t;
+    return TrackerOptionsFromJson(j, &t).message();
+  };
+  EXPECT_NE(error({{"twist_search", {{"step", 4}}}}).find("twist_search.step: unknown option"),
+            std::string::npos);
+  EXPECT_NE(
+      error({{"twist_search", {{"enabled", 1}}}}).find("twist_search.enabled: expected a boolean"),
+      std::string::npos);
+  EXPECT_NE(error({{"twist_search", {{"steps", 1}}}})
+                .find("twist_search: steps: expected an integer in [2, 72]"),
+            std::string::npos);
+  EXPECT_NE(error({{"twist_search", {{"max_bend_deg", 200.0}}}})
+                .find("twist_search: max_bend_deg: expected an angle in [0, 180]"),
+            std::string::npos);
+}
+
 TEST(ThinModelPointsTest, OnePointPerCellAndPartKeepingEveryPart) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0.0, 0.3);

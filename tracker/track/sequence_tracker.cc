@@ -63,6 +63,7 @@ Status TrackerOptions::Check() const {
   SFSAT_RETURN_IF_ERROR(collisions.Check().WithContext("collisions"));
   SFSAT_RETURN_IF_ERROR(priors.Check().WithContext("priors"));
   if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
+  SFSAT_RETURN_IF_ERROR(twist_search.Check().WithContext("twist_search"));
   if (remedy_attempts < 1) return Status::Error("remedy_attempts: expected >= 1");
   if (backward_max_csps < 0) return Status::Error("backward_max_csps: expected >= 0");
   if (backward_max_edges < 0) return Status::Error("backward_max_edges: expected >= 0");
@@ -176,6 +177,9 @@ StatusOr<SequenceTracker> SequenceTracker::Create(const ArticulatedModel& model,
     SFSAT_ASSIGN_OR_RETURN(tracker.collisions_,
                            PartCollisionChecker::Build(model, tracker.chain_, options.collisions));
   }
+  if (options.twist_search.enabled) {
+    tracker.twist_limbs_ = FindTwistLimbs(tracker.model_, tracker.chain_);
+  }
   return tracker;
 }
 
@@ -232,10 +236,8 @@ StatusOr<SequenceTracker::FrameData> SequenceTracker::PrepareFrameData(
   return data;
 }
 
-StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
-    const FrameData& frame, const std::vector<double>& previous_state,
-    const std::vector<std::vector<int>>& groups, std::vector<double>* state) const {
-  // Backward term: the frame's CSPs segmented into parts by the predicted pose.
+std::vector<BackwardPoint> SequenceTracker::SegmentCsps(const FrameData& frame,
+                                                        const std::vector<double>& state) const {
   std::vector<BackwardPoint> csps;
   if (options_.alignment.use_backward) {
     std::vector<Eigen::Vector3d> csp_positions;
@@ -245,7 +247,7 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
     std::vector<int> part_ids;
     for (const ModelPoint& p : model_.points) part_ids.push_back(p.part_id);
     const std::vector<int> labels = SegmentCspsByNearestModelPoint(
-        MovedPoints(model_, chain_, *state), part_ids, csp_positions, options_.segmentation);
+        MovedPoints(model_, chain_, state), part_ids, csp_positions, options_.segmentation);
     const size_t max_csps = options_.backward_max_csps;
     const double step = max_csps > 0 && labels.size() > max_csps
                             ? static_cast<double>(labels.size()) / max_csps
@@ -260,6 +262,14 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
       csps.push_back(point);
     }
   }
+  return csps;
+}
+
+StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
+    const FrameData& frame, const std::vector<double>& previous_state,
+    const std::vector<std::vector<int>>& groups, std::vector<double>* state) const {
+  // Backward term: the frame's CSPs segmented into parts by the predicted pose.
+  const std::vector<BackwardPoint> csps = SegmentCsps(frame, *state);
   ArticulatedAlignmentOptions alignment = options_.alignment;
   const PosePriorOptions& priors = options_.priors;
   if (priors.joint_limits || priors.angular_velocity_limits || priors.foot_ground_contact) {
@@ -294,6 +304,35 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
   }
   return RunAlignmentStages(chain_, model_, frame.sfs.observation, reference, csps, stages,
                             options_.limb_stages, options_.num_threads, &frame.packed, state);
+}
+
+StatusOr<bool> SequenceTracker::SearchTwists(const FrameData& frame,
+                                             const std::vector<double>& previous_state,
+                                             std::vector<double>* state,
+                                             TrackFrameRecord* record) const {
+  LimbCostFrame cost_frame;
+  cost_frame.chain = &chain_;
+  cost_frame.model = &model_;
+  cost_frame.frame = &frame.sfs.observation;
+  cost_frame.frame_packed = &frame.packed;
+  cost_frame.reference = reference_ ? &*reference_ : nullptr;
+  cost_frame.segment = [&](const std::vector<double>& at) { return SegmentCsps(frame, at); };
+  cost_frame.alignment = &options_.alignment;
+  const LimbRealign realign = [&](const std::vector<int>& blocks, std::vector<double>* trial) {
+    const StatusOr<ArticulatedAlignmentSummary> stage =
+        Align(frame, previous_state, {blocks}, trial);
+    if (!stage.ok()) return stage.status();
+    record->lm_iterations += stage->num_lm_iterations;
+    record->outer_iterations += stage->num_outer_iterations;
+    return Status::Ok();
+  };
+  SFSAT_ASSIGN_OR_RETURN(
+      const std::vector<TwistSearchOutcome> outcomes,
+      SearchLimbTwists(cost_frame, twist_limbs_, options_.twist_search, realign, state));
+  for (const TwistSearchOutcome& outcome : outcomes) {
+    if (outcome.accepted) return true;
+  }
+  return false;
 }
 
 std::vector<double> SequenceTracker::SearchTorso(const FrameData& frame) const {
@@ -457,6 +496,12 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
     record.outer_iterations = summary->num_outer_iterations;
     record.num_forward_residuals = summary->num_forward_residual_blocks;
     record.num_backward_residuals = summary->num_backward_residual_blocks;
+
+    if (options_.twist_search.enabled) {
+      StatusOr<bool> twisted = SearchTwists(frame, previous, &state, &record);
+      if (!twisted.ok()) return twisted.status().WithContext("frame " + std::to_string(f));
+      if (*twisted) record.status = TrackFrameStatus::kReinitialised;
+    }
 
     // Local minima remedy: re-initialise colliding limbs from a prediction of the
     // last three frames plus a seeded perturbation, re-align them, re-test.

@@ -29,6 +29,7 @@
 #include "tracker/track/articulated_alignment.h"
 #include "tracker/track/csp_segmentation.h"
 #include "tracker/track/kinematic_chain.h"
+#include "tracker/track/limb_twist_search.h"
 #include "tracker/track/part_collisions.h"
 #include "tracker/track/pose_priors.h"
 
@@ -128,6 +129,13 @@ struct TrackerOptions {
   RemedyFailure remedy_failure = RemedyFailure::kAligned;
   unsigned seed = 1;
 
+  // Beyond the paper (on by default, measured): after the alignment, before the
+  // collision test, nearly straight limbs are rotated about their root-to-end
+  // line and re-aligned from the best candidate when it scores lower
+  // (tracker/track/limb_twist_search.h). A frame where that happens is flagged
+  // re-initialised.
+  LimbTwistSearchOptions twist_search;
+
   // Beyond the paper, each off by default.
   PosePriorOptions priors;
 
@@ -174,6 +182,14 @@ class SequenceTracker {
   StatusOr<FrameData> PrepareFrameData(const CameraRig& rig, const std::vector<cv::Mat>& images,
                                        const std::vector<cv::Mat>& masks,
                                        std::vector<PackedCameraImage>* reuse = nullptr) const;
+  // The frame's CSPs segmented into parts at the state (the backward term's input;
+  // empty when it is off).
+  std::vector<BackwardPoint> SegmentCsps(const FrameData& frame,
+                                         const std::vector<double>& state) const;
+  // The twist search on the aligned *state (TrackerOptions::twist_search); returns
+  // whether it changed a limb. Its re-alignments' iterations go to *record.
+  StatusOr<bool> SearchTwists(const FrameData& frame, const std::vector<double>& previous_state,
+                              std::vector<double>* state, TrackFrameRecord* record) const;
   StatusOr<ArticulatedAlignmentSummary> Align(const FrameData& frame,
                                               const std::vector<double>& prior_state,
                                               const std::vector<std::vector<int>>& groups,
@@ -187,6 +203,7 @@ class SequenceTracker {
   TrackerOptions options_;
   std::optional<ReferenceViews> reference_;
   std::optional<PartCollisionChecker> collisions_;
+  std::vector<TwistLimb> twist_limbs_;
 };
 
 // Thins model points to about one per spacing (see TrackerOptions).

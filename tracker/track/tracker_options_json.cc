@@ -163,6 +163,10 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
       {"remedy_perturbation_rad", o.remedy_perturbation_rad},
       {"remedy_failure", EnumName(kRemedyFailureNames, o.remedy_failure)},
       {"seed", o.seed},
+      {"twist_search",
+       {{"enabled", o.twist_search.enabled},
+        {"max_bend_deg", o.twist_search.max_bend_deg},
+        {"steps", o.twist_search.steps}}},
       {"priors",
        {{"joint_limits", o.priors.joint_limits},
         {"hinge_limits_deg", hinge_limits},
@@ -243,6 +247,10 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.remedy_perturbation_rad = j["remedy_perturbation_rad"];
   SFSAT_RETURN_IF_ERROR(ReadEnum(j, "remedy_failure", kRemedyFailureNames, &o.remedy_failure));
   o.seed = j["seed"];
+  const json& jt = j["twist_search"];
+  o.twist_search.enabled = jt["enabled"];
+  o.twist_search.max_bend_deg = jt["max_bend_deg"];
+  o.twist_search.steps = jt["steps"];
   const json& jp = j["priors"];
   o.priors.joint_limits = jp["joint_limits"];
   o.priors.hinge_limits_deg.clear();

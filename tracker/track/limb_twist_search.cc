@@ -1,0 +1,262 @@
+#include "tracker/track/limb_twist_search.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "tracker/track/alignment_costs.h"
+#include "tracker/track/part_points_cost.h"
+#include "tracker/track/point_visibility.h"
+
+namespace sfsat {
+namespace {
+
+Eigen::Vector3d AngleAxisVector(const double* values) {
+  return Eigen::Vector3d(values[0], values[1], values[2]);
+}
+
+Eigen::Matrix3d RotationOf(const Eigen::Vector3d& aa) {
+  const double angle = aa.norm();
+  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, aa / angle).toRotationMatrix();
+}
+
+// Sum of squared residuals of one PartPointsCost at the state; adds its residual
+// count (points times terms) to *count.
+bool AddPartCost(const PartPointsCost& cost, const KinematicChain& chain, int part, int num_terms,
+                 std::vector<double>* state, double* sum, int64_t* count) {
+  const std::vector<double*> blocks = PathParameterBlocks(chain, part, state->data());
+  std::vector<const double*> parameters(blocks.begin(), blocks.end());
+  std::vector<double> residuals(static_cast<size_t>(cost.num_residuals()));
+  if (!cost.Evaluate(parameters.data(), residuals.data(), nullptr)) return false;
+  for (double r : residuals) *sum += r * r;
+  *count += static_cast<int64_t>(cost.num_points()) * num_terms;
+  return true;
+}
+
+}  // namespace
+
+Status LimbTwistSearchOptions::Check() const {
+  if (!(max_bend_deg >= 0 && max_bend_deg <= 180)) {
+    return Status::Error("max_bend_deg: expected an angle in [0, 180] degrees");
+  }
+  if (steps < 2 || steps > 72) return Status::Error("steps: expected an integer in [2, 72]");
+  return Status::Ok();
+}
+
+std::vector<TwistLimb> FindTwistLimbs(const ArticulatedModel& model, const KinematicChain& chain) {
+  std::vector<TwistLimb> limbs;
+  for (size_t j = 0; j < model.joints.size(); ++j) {
+    const ModelJoint& ball = model.joints[j];
+    if (ball.type != JointType::kBall) continue;
+    for (size_t h = 0; h < model.joints.size(); ++h) {
+      const ModelJoint& hinge = model.joints[h];
+      if (hinge.type != JointType::kHinge) continue;
+      // The hinge's parent part is the ball's child part.
+      const int lower = chain.PartIndex(hinge.child_part_id);
+      const int upper = chain.PartIndex(ball.child_part_id);
+      if (lower < 0 || upper < 0 || chain.parent(lower) != upper) continue;
+      const ModelEndSite* end = nullptr;
+      for (const ModelEndSite& site : model.end_sites) {
+        if (site.part_id == hinge.child_part_id) end = &site;
+      }
+      if (end == nullptr) continue;
+      TwistLimb limb;
+      limb.role = ball.role;
+      limb.ball_block = static_cast<int>(j) + 1;
+      limb.hinge_block = static_cast<int>(h) + 1;
+      limb.blocks = {limb.ball_block, limb.hinge_block};
+      limb.ball_offset = chain.layout()[limb.ball_block].offset;
+      limb.hinge_offset = chain.layout()[limb.hinge_block].offset;
+      limb.parts = {upper, lower};
+      limb.root_in_reference_m = ball.position_in_reference_m;
+      limb.hinge_in_reference_m = hinge.position_in_reference_m;
+      limb.hinge_axis = hinge.hinge_axis_in_reference.normalized();
+      limb.end_in_reference_m = end->position_in_reference_m;
+      // The hinge angle that turns the lower limb's projection (perpendicular to
+      // the axis) onto the upper limb's: the straightest the limb gets.
+      const Eigen::Vector3d& n = limb.hinge_axis;
+      const Eigen::Vector3d upper_segment = limb.hinge_in_reference_m - limb.root_in_reference_m;
+      const Eigen::Vector3d lower_segment = limb.end_in_reference_m - limb.hinge_in_reference_m;
+      const Eigen::Vector3d upper_perp = upper_segment - upper_segment.dot(n) * n;
+      const Eigen::Vector3d lower_perp = lower_segment - lower_segment.dot(n) * n;
+      limb.straight_hinge_rad =
+          std::atan2(n.dot(lower_perp.cross(upper_perp)), lower_perp.dot(upper_perp));
+      limbs.push_back(limb);
+    }
+  }
+  return limbs;
+}
+
+double LimbBendAngleRad(const TwistLimb& limb, const std::vector<double>& state) {
+  const Eigen::Vector3d upper = limb.hinge_in_reference_m - limb.root_in_reference_m;
+  const Eigen::Vector3d lower = RotationOf(limb.hinge_axis * state[limb.hinge_offset]) *
+                                (limb.end_in_reference_m - limb.hinge_in_reference_m);
+  return std::atan2(upper.cross(lower).norm(), upper.dot(lower));
+}
+
+std::vector<double> TwistLimbState(const TwistLimb& limb, const std::vector<double>& state,
+                                   double angle_rad, bool straighten) {
+  // In the parent part's reference axes (kinematic_chain.h): the end site sits at
+  //   Y + R_b ((E - Y) + R_h (W - E)),
+  // so the limb's line is u = R_b ((E - Y) + R_h (W - E)); rotating the upper limb
+  // by R(u, angle) about Y carries the lower limb along and keeps W in place.
+  const Eigen::Vector3d aa = AngleAxisVector(state.data() + limb.ball_offset);
+  Eigen::Matrix3d r_b = RotationOf(aa);
+  const Eigen::Matrix3d r_h = RotationOf(limb.hinge_axis * state[limb.hinge_offset]);
+  const Eigen::Vector3d u = r_b * ((limb.hinge_in_reference_m - limb.root_in_reference_m) +
+                                   r_h * (limb.end_in_reference_m - limb.hinge_in_reference_m));
+  std::vector<double> twisted = state;
+  if (u.norm() < 1e-9) return twisted;
+  if (straighten) {
+    // Straighten the hinge and turn the straightened limb's line onto u (the
+    // smallest rotation), so that the end stays on the line.
+    twisted[limb.hinge_offset] = limb.straight_hinge_rad;
+    const Eigen::Vector3d straight =
+        r_b * ((limb.hinge_in_reference_m - limb.root_in_reference_m) +
+               RotationOf(limb.hinge_axis * limb.straight_hinge_rad) *
+                   (limb.end_in_reference_m - limb.hinge_in_reference_m));
+    r_b = Eigen::Quaterniond::FromTwoVectors(straight, u).toRotationMatrix() * r_b;
+  }
+  const Eigen::Matrix3d r_new =
+      Eigen::AngleAxisd(angle_rad, u.normalized()).toRotationMatrix() * r_b;
+  const Eigen::AngleAxisd new_aa(r_new);
+  // Of the representations angle * axis and (angle - 2 pi) * axis, the nearer one.
+  Eigen::Vector3d best = new_aa.angle() * new_aa.axis();
+  const Eigen::Vector3d other = (new_aa.angle() - 2.0 * M_PI) * new_aa.axis();
+  if ((other - aa).norm() < (best - aa).norm()) best = other;
+  for (int c = 0; c < 3; ++c) twisted[limb.ball_offset + c] = best[c];
+  return twisted;
+}
+
+StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int>& parts,
+                                   const std::vector<double>& input_state) {
+  const KinematicChain& chain = *f.chain;
+  const ArticulatedModel& model = *f.model;
+  const ArticulatedAlignmentOptions& options = *f.alignment;
+  std::vector<double> state = input_state;  // PartPointsCost wants mutable block pointers
+  PartPointsCostTerms terms;
+  terms.use_silhouette = options.use_silhouette;
+  terms.use_color = options.use_color;
+  terms.sqrt_tau = std::sqrt(options.tau);
+  terms.boundary_offset_px = options.boundary_offset_px;
+  const int num_terms = (options.use_silhouette ? 1 : 0) + (options.use_color ? 1 : 0);
+  const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, state);
+  double sum = 0;
+  int64_t count = 0;
+
+  if (options.use_forward) {
+    std::vector<Eigen::Vector3d> moved(model.points.size());
+    std::vector<int> point_part(model.points.size());
+    for (size_t i = 0; i < model.points.size(); ++i) {
+      point_part[i] = chain.PartIndex(model.points[i].part_id);
+      moved[i] = transforms[point_part[i]] * model.points[i].position_in_reference_m;
+    }
+    for (size_t k = 0; k < f.frame->cameras.size(); ++k) {
+      const PreparedCamera& camera = f.frame->cameras[k];
+      const std::vector<uint8_t> visible =
+          ComputePointVisibility(camera.camera, moved, options.visibility);
+      for (int part : parts) {
+        std::vector<Eigen::Vector3d> points, colors;
+        for (size_t i = 0; i < model.points.size(); ++i) {
+          if (point_part[i] != part || !visible[i]) continue;
+          points.push_back(model.points[i].position_in_reference_m);
+          colors.push_back(model.points[i].color_rgb);
+        }
+        if (points.empty()) continue;
+        const PackedCameraImage* packed =
+            f.frame_packed != nullptr && f.frame_packed->size() == f.frame->cameras.size()
+                ? &(*f.frame_packed)[k]
+                : nullptr;
+        const PartPointsCost cost(chain, part, camera, /*inverse=*/false, std::move(points),
+                                  std::move(colors), terms, packed);
+        if (!AddPartCost(cost, chain, part, num_terms, &state, &sum, &count)) {
+          return Status::Error("LimbAlignmentCost: a model point is behind a run-time camera");
+        }
+      }
+    }
+  }
+  if (options.use_backward && f.reference != nullptr && f.segment) {
+    const std::vector<BackwardPoint> csps = f.segment(state);
+    const ReferenceViews& reference = *f.reference;
+    const size_t num_reference = reference.observation.cameras.size();
+    const bool packed = reference.packed.size() == num_reference;
+    for (int part : parts) {
+      for (size_t k = 0; k < num_reference; ++k) {
+        std::vector<Eigen::Vector3d> points, colors;
+        for (const BackwardPoint& csp : csps) {
+          if (chain.PartIndex(csp.part_id) != part) continue;
+          const Eigen::Vector3d in_reference = transforms[part].Inverse() * csp.position_in_world_m;
+          if (!reference.depth[k].IsVisible(in_reference, options.visibility.depth_tolerance_m)) {
+            continue;
+          }
+          points.push_back(csp.position_in_world_m);
+          colors.push_back(csp.color_rgb);
+        }
+        if (points.empty()) continue;
+        const PartPointsCost cost(chain, part, reference.observation.cameras[k], /*inverse=*/true,
+                                  std::move(points), std::move(colors), terms,
+                                  packed ? &reference.packed[k] : nullptr);
+        if (!AddPartCost(cost, chain, part, num_terms, &state, &sum, &count)) {
+          return Status::Error("LimbAlignmentCost: a CSP is behind a reference camera");
+        }
+      }
+    }
+  }
+  if (count == 0) return Status::Error("LimbAlignmentCost: no visible point of the limb");
+  return sum / static_cast<double>(count);
+}
+
+StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& frame,
+                                                           const std::vector<TwistLimb>& limbs,
+                                                           const LimbTwistSearchOptions& options,
+                                                           const LimbRealign& realign,
+                                                           std::vector<double>* state) {
+  SFSAT_RETURN_IF_ERROR(options.Check().WithContext("twist_search"));
+  std::vector<TwistSearchOutcome> outcomes;
+  const double max_bend_rad = options.max_bend_deg * M_PI / 180.0;
+  for (const TwistLimb& limb : limbs) {
+    const double bend = LimbBendAngleRad(limb, *state);
+    if (bend > max_bend_rad) continue;
+    TwistSearchOutcome outcome;
+    outcome.role = limb.role;
+    outcome.bend_deg = bend * 180.0 / M_PI;
+    const StatusOr<double> aligned_cost = LimbAlignmentCost(frame, limb.parts, *state);
+    if (!aligned_cost.ok()) continue;  // the limb out of view: nothing to compare
+    outcome.aligned_cost = *aligned_cost;
+    // The candidates are straightened (the end kept on the limb's line), so that
+    // they differ only in the rotation about that line and compare among
+    // themselves; the 0 degree one is the baseline a rotation must beat.
+    std::vector<double> best;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int step = 0; step < options.steps; ++step) {
+      // The angle wrapped to (-180, 180] degrees.
+      double angle = 2.0 * M_PI * step / options.steps;
+      if (angle > M_PI) angle -= 2.0 * M_PI;
+      std::vector<double> candidate = TwistLimbState(limb, *state, angle, /*straighten=*/true);
+      const StatusOr<double> cost = LimbAlignmentCost(frame, limb.parts, candidate);
+      if (!cost.ok()) continue;  // the limb out of view in that candidate
+      if (*cost < best_cost) {
+        best_cost = *cost;
+        outcome.candidate_cost = *cost;
+        outcome.best_angle_deg = angle * 180.0 / M_PI;
+        best = step == 0 ? std::vector<double>() : std::move(candidate);
+      }
+    }
+    if (!best.empty()) {
+      const Status realigned = realign(limb.blocks, &best);
+      const StatusOr<double> realigned_cost =
+          realigned.ok() ? LimbAlignmentCost(frame, limb.parts, best) : StatusOr<double>(realigned);
+      outcome.realigned_cost = realigned_cost.ok() ? *realigned_cost : 0.0;
+      if (realigned_cost.ok() && *realigned_cost < outcome.aligned_cost) {
+        *state = std::move(best);
+        outcome.accepted = true;
+      }
+    }
+    outcomes.push_back(outcome);
+  }
+  return outcomes;
+}
+
+}  // namespace sfsat

@@ -1,0 +1,140 @@
+// Twist search for nearly straight limbs: a re-initialisation that is not
+// triggered by a collision (beyond the paper's §3.3.3 remedy; on by default in
+// the tracker, TrackerOptions::twist_search).
+//
+// Why: when a limb's hinge (elbow, knee) is nearly straight, rotating the whole
+// limb about the line from its root joint (shoulder, hip) to its end (wrist,
+// ankle) barely changes its outline, so the silhouette terms have almost no
+// gradient in that direction and only the color terms see it. LM then follows the
+// nearest color minimum and can settle tens of degrees off (measured on KUNGFU's
+// straight-arm punch, frames 51-52: the upper arm 51 and 73 degrees off about its
+// own axis, the wrist 19-24 mm off; started from the true arm the same LM ends
+// lower, so the cost prefers the truth and the prediction is what misleads it).
+//
+// What: after a frame's alignment, for each limb bent by at most max_bend_deg
+// (the angle between the root-to-hinge and hinge-to-end segments), `steps`
+// candidates are made: the limb straightened (the hinge set to its straightest
+// angle, the end kept on the limb's root-to-end line) and rotated rigidly about
+// that line by 0, 360 / steps, ... degrees. Straight and sharing the line, they
+// differ only in which side faces which camera, which is what the color terms
+// decide, so they compare among themselves by the limb's mean alignment cost
+// (below). When a rotated one beats the unrotated one, it is re-aligned (the
+// limb's hierarchical stage) and kept if it then scores lower than the aligned
+// limb did.
+//
+// The score (LimbAlignmentCost): the forward and backward residuals of the
+// limb's parts exactly as the alignment builds them (tracker/track/part_points_cost.h;
+// forward visibility by a z-buffer of all the moved model points, backward by the
+// reference depth maps), with visibility and the CSP segmentation computed at the
+// scored state; the sum of
+// squared residuals divided by the number of (point, camera, term) triples, so
+// that states showing a few more or fewer points compare fairly. Pose priors are
+// not part of it. Units: the residuals' (pixels times sqrt(tau), RGB [0, 1]).
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/model/articulated_model.h"
+#include "core/util/status.h"
+#include "tracker/track/articulated_alignment.h"
+#include "tracker/track/kinematic_chain.h"
+
+namespace sfsat {
+
+struct LimbTwistSearchOptions {
+  // On by default: measured (README, Results) on KUNGFU it removes the left arm's
+  // 51 and 75 degree shoulder errors of the straight-arm punch (all joints RMS /
+  // max 6.37 / 75.5 -> 5.99 / 20.9 deg; with sequential limb stages they were 3
+  // lost frames), and THROW, KICK rigid and PUNCH rigid score the same within
+  // 0.1 deg RMS, for 11-17 % more CPU time.
+  bool enabled = true;
+  // Limbs bent by at most this many degrees are searched.
+  double max_bend_deg = 30.0;
+  // Candidate rotations about the limb's line, 360 / steps degrees apart (the
+  // first is 0 degrees).
+  int steps = 8;
+
+  Status Check() const;
+};
+
+// A limb the search can act on: a ball joint (block ball_block) whose child part
+// carries a hinge joint (block hinge_block) whose child part has an end site.
+struct TwistLimb {
+  std::string role;         // the ball joint's role, e.g. "left_shoulder"
+  std::vector<int> blocks;  // {ball_block, hinge_block}: the limb's stage
+  int ball_block = 0;
+  int hinge_block = 0;
+  int ball_offset = 0;  // of the blocks' values in the state vector
+  int hinge_offset = 0;
+  std::vector<int> parts;  // part indices of the upper and lower limb
+  Eigen::Vector3d root_in_reference_m = Eigen::Vector3d::Zero();   // the ball joint
+  Eigen::Vector3d hinge_in_reference_m = Eigen::Vector3d::Zero();  // the hinge joint
+  Eigen::Vector3d hinge_axis = Eigen::Vector3d::UnitX();           // unit, reference axes
+  Eigen::Vector3d end_in_reference_m = Eigen::Vector3d::Zero();    // the end site
+  // The hinge angle at which the limb is straightest (0 for the oracle model,
+  // whose reference pose has straight limbs), radians.
+  double straight_hinge_rad = 0;
+};
+
+// The model's limbs of that shape, in joint order.
+std::vector<TwistLimb> FindTwistLimbs(const ArticulatedModel& model, const KinematicChain& chain);
+
+// The state with the limb rotated by angle_rad (right-handed) about the line from
+// its root joint to its end site at that state; the ball block changes (its
+// angle-axis is the representation nearest the old one, so predictions from a
+// history of states stay continuous). With straighten the hinge is first set to
+// straight_hinge_rad and the limb turned so that its end stays on the same line.
+std::vector<double> TwistLimbState(const TwistLimb& limb, const std::vector<double>& state,
+                                   double angle_rad, bool straighten = false);
+
+// The angle between the limb's root-to-hinge and hinge-to-end segments at a
+// state, in [0, pi] radians (0: straight).
+double LimbBendAngleRad(const TwistLimb& limb, const std::vector<double>& state);
+
+// What LimbAlignmentCost needs of a frame (all must outlive the call).
+struct LimbCostFrame {
+  const KinematicChain* chain = nullptr;
+  const ArticulatedModel* model = nullptr;
+  const FrameObservation* frame = nullptr;
+  const std::vector<PackedCameraImage>* frame_packed = nullptr;  // may be null
+  const ReferenceViews* reference = nullptr;                     // null when use_backward is false
+  // The frame's CSPs segmented into parts at a state (may be null: no backward
+  // term). Each scored state is segmented anew: which CSPs belong to the limb
+  // depends on where the limb is, and a fixed segmentation favours the state it
+  // was made at (measured on KUNGFU frame 51).
+  std::function<std::vector<BackwardPoint>(const std::vector<double>& state)> segment;
+  const ArticulatedAlignmentOptions* alignment = nullptr;
+};
+
+// The mean squared residual of the given parts at a state (see the top); fails
+// when none of their points is visible.
+StatusOr<double> LimbAlignmentCost(const LimbCostFrame& frame, const std::vector<int>& parts,
+                                   const std::vector<double>& state);
+
+struct TwistSearchOutcome {
+  std::string role;           // the limb's
+  double bend_deg = 0;        // at the aligned state (LimbBendAngleRad)
+  double best_angle_deg = 0;  // the best candidate's rotation (0: none scored lower)
+  double aligned_cost = 0;    // LimbAlignmentCost of the aligned limb
+  double candidate_cost = 0;  // of the best candidate before / after re-alignment
+  double realigned_cost = 0;  // (0 when it was not re-aligned or that failed)
+  bool accepted = false;      // the state now holds the re-aligned candidate
+};
+
+// Re-aligns the limb's blocks from *state (the tracker's limb stage).
+using LimbRealign =
+    std::function<Status(const std::vector<int>& blocks, std::vector<double>* state)>;
+
+// Runs the search on every eligible limb of *state (see the top); returns one
+// outcome per searched limb. A limb out of view, or whose re-alignment fails, is
+// left as it was.
+StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& frame,
+                                                           const std::vector<TwistLimb>& limbs,
+                                                           const LimbTwistSearchOptions& options,
+                                                           const LimbRealign& realign,
+                                                           std::vector<double>* state);
+
+}  // namespace sfsat
