@@ -42,14 +42,14 @@ bool ViewHalfSpaces(const SilhouetteView& view, OutsideImagePolicy outside,
   *empty = false;
   const Camera& cam = view.camera;
   const int w = view.mask.cols, h = view.mask.rows;
-  if (cv::countNonZero(view.mask) == 0) {
+  const cv::Rect box = cv::boundingRect(view.mask);  // empty: no foreground pixel
+  if (box.empty()) {
     if (outside == OutsideImagePolicy::kEmpty) {
       *empty = true;
       return true;
     }
     return false;
   }
-  const cv::Rect box = cv::boundingRect(view.mask);
   double x_min, x_max, y_min, y_max;  // normalized image coordinates
   if (!cam.intrinsics.HasDistortion()) {
     const auto& k = cam.intrinsics;
@@ -468,6 +468,13 @@ int64_t SurfaceOfBox(const VoxelGrid& g, const TouchedBox& b, bool want_surface,
       const uint8_t* row = row_of(y, z);
       const uint8_t *down = row_of(y - 1, z), *up = row_of(y + 1, z);
       const uint8_t *back = row_of(y, z - 1), *front = row_of(y, z + 1);
+      // The pass is bound by the latency of the rows' first loads (the grid is
+      // far larger than the cache): ask for the rows a few steps ahead.
+      constexpr int kPrefetchRows = 4;
+      if (const uint8_t* ahead = row_of(y + kPrefetchRows, z + 1)) {
+        __builtin_prefetch(ahead + b.x0);
+      }
+      if (const uint8_t* ahead = row_of(y + kPrefetchRows, z)) __builtin_prefetch(ahead + b.x0);
       for (int x = b.x0; x < b.x1; x += 8) {
         uint64_t centre = LoadEight(row, x, nx);
         if (b.x1 - x < 8) centre &= (uint64_t(1) << (8 * (b.x1 - x))) - 1;  // the box's bytes only
@@ -561,10 +568,17 @@ StatusOr<std::optional<Eigen::AlignedBox3d>> SilhouetteConeBoundingBox(
   const int m = std::min(max_missed_views, s);
   std::vector<std::vector<HalfSpace>> per_view(s);
   std::vector<bool> view_empty(s, false), view_used(s, false);
-  for (int i = 0; i < s; ++i) {
+  // One mask scan per view, the views in parallel (vector<bool> is not
+  // thread-safe to write, so the flags go through bytes).
+  std::vector<uint8_t> used(s, 0), empty_cone(s, 0);
+  ParallelFor(s, NumWorkers(0, s), [&](int64_t i, int) {
     bool empty = false;
-    view_used[i] = ViewHalfSpaces(views[subset[i]], outside_image, &per_view[i], &empty);
-    view_empty[i] = empty;
+    used[i] = ViewHalfSpaces(views[subset[i]], outside_image, &per_view[i], &empty);
+    empty_cone[i] = empty;
+  });
+  for (int i = 0; i < s; ++i) {
+    view_used[i] = used[i] != 0;
+    view_empty[i] = empty_cone[i] != 0;
   }
   std::vector<std::vector<int>> left_out;
   std::vector<int> current;
