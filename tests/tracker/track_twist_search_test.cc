@@ -9,12 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
-#include "core/skeleton/pose_builder.h"
 #include "metrics/oracle/oracle_model.h"
-#include "renderer/avatar/procedural_avatar.h"
-#include "tests/tracker/track_rendered_scene.h"
+#include "tests/tracker/track_first_frame.h"
 #include "tracker/track/kinematic_chain.h"
 #include "tracker/track/limb_twist_search.h"
 #include "tracker/track/sequence_tracker.h"
@@ -22,24 +19,14 @@
 namespace sfsat {
 namespace {
 
-namespace fs = std::filesystem;
-
 // The start's rotation of the left arm about its line (degrees).
 constexpr double kTwistDeg = 90.0;
 
 class TwistSearchTest : public ::testing::Test {
  protected:
-  // One directory per test case: ctest -j runs the cases as parallel processes.
   void SetUp() override {
-    dir_ = (fs::path(SFSAT_TEST_TMP_DIR) / "track_twist_search" /
-            ::testing::UnitTest::GetInstance()->current_test_info()->name())
-               .string();
-    auto avatar = MakeProceduralAvatar(ProceduralAvatarParams());
-    ASSERT_TRUE(avatar.ok()) << avatar.message();
-    auto pose = PoseFromRoleNameRotations(avatar->skeleton, {}, Eigen::Vector3d::Zero());
-    ASSERT_TRUE(pose.ok()) << pose.message();
-    const Status rendered = testing_fixtures::RenderRingSequence(*avatar, {*pose}, 320, 240,
-                                                                 "track_twist_search", dir_);
+    dir_ = testing_fixtures::PerTestDirectory("track_twist_search");
+    const Status rendered = testing_fixtures::RenderReferencePoseFrame("track_twist_search", dir_);
     ASSERT_TRUE(rendered.ok()) << rendered.message();
   }
   // Tracks frame 0 from the reference state with the left arm turned by twist_deg
@@ -63,20 +50,7 @@ class TwistSearchTest : public ::testing::Test {
     options.twist_search.enabled = search;
     options.initial_state =
         TwistLimbState(*left, std::vector<double>(chain->num_dof(), 0.0), twist_deg * M_PI / 180.0);
-    auto tracker = SequenceTracker::Create(*model, options);
-    EXPECT_TRUE(tracker.ok()) << tracker.message();
-    auto reader = SequenceReader::Open(dir_);
-    EXPECT_TRUE(reader.ok()) << reader.message();
-    if (!tracker.ok() || !reader.ok()) return {};
-    auto result = tracker->Track(*reader, 0, 0);
-    EXPECT_TRUE(result.ok()) << result.message();
-    if (!result.ok() || result->frames.size() != 1) return {};
-    *max_part_error_deg = 0;
-    for (const Rigid3d& part : PartTransformsRigid3d(tracker->chain(), result->frames[0].state)) {
-      *max_part_error_deg = std::max(
-          *max_part_error_deg, Eigen::AngleAxisd(part.rotation.normalized()).angle() * 180 / M_PI);
-    }
-    return result->frames[0];
+    return testing_fixtures::TrackFirstFrame(*model, options, dir_, max_part_error_deg);
   }
   std::string dir_;
 };
