@@ -80,7 +80,6 @@ TEST_F(TrackPipelineTest, StatesDoNotDependOnPipelineOrThreads) {
   ASSERT_TRUE(fast.pipeline_frames);
   ASSERT_EQ(fast.limb_stages, LimbStageOrder::kIndependent);
   EXPECT_EQ(Track(fast), reference);
-
 }
 
 TEST_F(TrackPipelineTest, AReadErrorInThePrefetchedFrameIsReported) {
