@@ -43,7 +43,8 @@ Status RunHull(const HullCommandOptions& o) {
             << result.hull.num_surface_voxels << " on the surface) in "
             << result.hull.total_time_s * 1e3 << " ms; " << result.edges.num_edges
             << " bounding edges in " << result.edges.total_time_s * 1e3 << " ms; "
-            << result.csps.num_csps << " CSPs in " << result.csps.time_s * 1e3 << " ms\n";
+            << result.csps.num_csps << " CSPs in " << result.csps.time_s * 1e3
+            << " ms (visibility maps " << result.visibility_index_time_s * 1e3 << " ms)\n";
 
   std::error_code ec;
   std::filesystem::create_directories(o.output, ec);

@@ -8,7 +8,6 @@
 
 #include "tracker/sfs/hull_depth_map.h"
 #include "tracker/sfs/hull_visibility.h"
-#include "tracker/sfs/occupancy_bricks.h"
 #include "tracker/sfs/parallel_for.h"
 
 namespace sfsat {
@@ -49,33 +48,33 @@ inline bool FarFromBoundary(const InnerDistance& inner, const Eigen::Vector2d& u
   return far.at<uint8_t>(r, c) != 0;
 }
 
-// Per-extraction visibility state: one depth map per view (empty for the
-// march alone). With maps the decisions are still the march's
+// Per-extraction visibility state: the hull's visibility index (null for the
+// march alone). With it the decisions are still the march's
 // (hull_depth_map.h), found by a lookup or a shortened march.
 struct Visibility {
   const VoxelGrid* grid;
   const std::vector<ViewProjector>* projectors;
   const std::vector<Eigen::Vector3d>* centres;
-  std::vector<HullDepthMap> depth_maps;
+  const HullVisibilityIndex* index;
   double start_offset_voxels;
-  OccupancyBricks bricks;  // packed with the depth maps (their marches read it)
 
   bool Visible(int view, const Eigen::Vector3d& p_in_world) const {
-    if (depth_maps.empty()) {
+    if (!index) {
       return VisibleThroughHull(*grid, p_in_world, (*centres)[view], start_offset_voxels);
     }
-    return VisibleThroughHullWithDepthMap(*grid, depth_maps[view], (*projectors)[view],
+    return VisibleThroughHullWithDepthMap(*grid, index->depth_maps[view], (*projectors)[view],
                                           (*centres)[view], p_in_world, start_offset_voxels);
   }
   // The same decision with the point's camera coordinates and pixel at hand
   // (distortion-free views).
   bool Visible(int view, const Eigen::Vector3d& p_in_world, const Eigen::Vector3d& p_in_camera,
                double u, double v) const {
-    if (depth_maps.empty()) {
+    if (!index) {
       return VisibleThroughHull(*grid, p_in_world, (*centres)[view], start_offset_voxels);
     }
-    return VisibleThroughHullWithDepthMap(*grid, depth_maps[view], (*centres)[view], p_in_world,
-                                          p_in_camera, u, v, start_offset_voxels, &bricks);
+    return VisibleThroughHullWithDepthMap(*grid, index->depth_maps[view], (*centres)[view],
+                                          p_in_world, p_in_camera, u, v, start_offset_voxels,
+                                          &index->bricks);
   }
 };
 
@@ -229,7 +228,8 @@ Status CspOptions::Check() const {
 StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
                                                 const VisualHull& hull,
                                                 const BoundingEdgeResult& edges,
-                                                const CspOptions& options) {
+                                                const CspOptions& options,
+                                                const HullVisibilityIndex* index) {
   const auto start = Clock::now();
   SFSAT_RETURN_IF_ERROR(options.Check());
   const int num_views = static_cast<int>(frame.cameras.size());
@@ -257,8 +257,8 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
   // equal those of the whole image (pixels outside the image count as
   // background).
   std::vector<InnerDistance> inner_distances(num_views);
-  Visibility visibility{
-      &hull.grid, &projectors, &centres, {}, options.visibility_start_offset_voxels, {}};
+  Visibility visibility{&hull.grid, &projectors, &centres, nullptr,
+                        options.visibility_start_offset_voxels};
   if (options.min_boundary_distance_px > 0) {
     ParallelFor(num_views, NumWorkers(options.num_threads, num_views), [&](int64_t l, int) {
       const cv::Mat& mask = frame.cameras[l].mask;
@@ -283,12 +283,14 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
       inner.offset = box.tl();
     });
   }
+  HullVisibilityIndex own_index;
   if (options.visibility == CspVisibility::kHullDepthMap &&
       (hull.num_occupied_voxels == 0 || !hull.surface_voxels.empty())) {
-    std::vector<Camera> cameras;
-    for (const PreparedCamera& cam : frame.cameras) cameras.push_back(cam.camera);
-    visibility.depth_maps = BuildHullDepthMaps(hull, cameras, options.num_threads);
-    visibility.bricks = PackOccupancy(hull.grid, options.num_threads);
+    if (!index) {
+      own_index = BuildHullVisibilityIndex(hull, FrameCameras(frame), options.num_threads);
+      index = &own_index;
+    }
+    visibility.index = index;
   }
   CspResult result;
   result.num_edges = static_cast<int>(edges.edges.size());
@@ -331,22 +333,25 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
 
 std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
                                                 const VisualHull& hull, double start_offset_voxels,
-                                                int num_threads,
-                                                std::vector<int>* views_per_voxel) {
+                                                int num_threads, std::vector<int>* views_per_voxel,
+                                                const HullVisibilityIndex* index) {
   const size_t n = hull.surface_voxels.size();
   std::vector<Eigen::Vector3f> colors(n, Eigen::Vector3f::Constant(0.5f));
   std::vector<int> counts(n, 0);
   std::vector<ViewProjector> projectors;
   std::vector<Eigen::Vector3d> centres;
-  std::vector<Camera> cameras;
   for (const PreparedCamera& cam : frame.cameras) {
     projectors.emplace_back(cam.camera);
     centres.push_back(cam.camera.CenterInWorld());
-    cameras.push_back(cam.camera);
   }
   // The march's decisions, mostly by a lookup (hull_depth_map.h).
-  const std::vector<HullDepthMap> maps = BuildHullDepthMaps(hull, cameras, num_threads);
-  const OccupancyBricks bricks = PackOccupancy(hull.grid, num_threads);
+  HullVisibilityIndex own_index;
+  if (!index) {
+    own_index = BuildHullVisibilityIndex(hull, FrameCameras(frame), num_threads);
+    index = &own_index;
+  }
+  const std::vector<HullDepthMap>& maps = index->depth_maps;
+  const OccupancyBricks& bricks = index->bricks;
   ParallelFor(static_cast<int64_t>(n), NumWorkers(num_threads, n), [&](int64_t i, int) {
     const Eigen::Vector3d p = hull.grid.Center(hull.surface_voxels[i]);
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -371,6 +376,13 @@ std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
   });
   if (views_per_voxel) *views_per_voxel = std::move(counts);
   return colors;
+}
+
+std::vector<Camera> FrameCameras(const FrameObservation& frame) {
+  std::vector<Camera> cameras;
+  cameras.reserve(frame.cameras.size());
+  for (const PreparedCamera& cam : frame.cameras) cameras.push_back(cam.camera);
+  return cameras;
 }
 
 }  // namespace sfsat

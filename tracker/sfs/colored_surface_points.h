@@ -33,6 +33,7 @@
 #include "core/util/status.h"
 #include "tracker/sfs/bounding_edges.h"
 #include "tracker/sfs/camera_frame.h"
+#include "tracker/sfs/hull_depth_map.h"
 #include "tracker/sfs/visual_hull.h"
 
 namespace sfsat {
@@ -114,10 +115,13 @@ struct CspResult {
 
 // Needs frame colors (PrepareOptions.prepare_color). The hull must come from
 // the same frame (its voxels decide visibility).
+// `index` (optional) is BuildHullVisibilityIndex of this hull and the frame's
+// cameras; without it the extraction builds its own (CspVisibility::kHullDepthMap).
 StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
                                                 const VisualHull& hull,
                                                 const BoundingEdgeResult& edges,
-                                                const CspOptions& options);
+                                                const CspOptions& options,
+                                                const HullVisibilityIndex* index = nullptr);
 
 // Colors of the hull's surface voxels: the mean color of the views that see the
 // voxel centre (visibility as above); views_per_voxel gets the count (0: no
@@ -125,6 +129,10 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
 std::vector<Eigen::Vector3f> ColorSurfaceVoxels(const FrameObservation& frame,
                                                 const VisualHull& hull, double start_offset_voxels,
                                                 int num_threads,
-                                                std::vector<int>* views_per_voxel = nullptr);
+                                                std::vector<int>* views_per_voxel = nullptr,
+                                                const HullVisibilityIndex* index = nullptr);
+
+// The frame's cameras, in order (for BuildHullVisibilityIndex).
+std::vector<Camera> FrameCameras(const FrameObservation& frame);
 
 }  // namespace sfsat

@@ -1,6 +1,7 @@
 #include "tracker/sfs/frame_hull.h"
 
 #include <chrono>
+#include <optional>
 #include <string>
 
 namespace sfsat {
@@ -41,21 +42,33 @@ StatusOr<HullResult> ComputeFrameHull(const CameraRig& rig, const std::vector<cv
   SFSAT_ASSIGN_OR_RETURN(result.observation, PrepareFrame(rig, images_bgr, masks, options.prepare));
   const std::vector<SilhouetteView> views = SilhouetteViews(result.observation);
   SFSAT_ASSIGN_OR_RETURN(result.hull, CarveVisualHull(views, options.hull));
+  // Depth maps and packed occupancy, built once for both users below.
+  const bool csps = options.compute_edges && options.compute_csps &&
+                    result.hull.num_occupied_voxels > 0 &&
+                    options.csps.visibility == CspVisibility::kHullDepthMap;
+  std::optional<HullVisibilityIndex> visibility;
+  if ((csps || options.color_surface_voxels) && !result.hull.surface_voxels.empty()) {
+    const auto index_start = Clock::now();
+    visibility = BuildHullVisibilityIndex(result.hull, FrameCameras(result.observation),
+                                          options.hull.num_threads);
+    result.visibility_index_time_s = SecondsSince(index_start);
+  }
+  const HullVisibilityIndex* index = visibility ? &*visibility : nullptr;
   if (options.compute_edges && result.hull.num_occupied_voxels > 0) {
     BoundingEdgeOptions edge_options = options.edges;
     if (!edge_options.bounding_box) edge_options.bounding_box = result.hull.bounding_box;
     SFSAT_ASSIGN_OR_RETURN(result.edges, ComputeBoundingEdges(views, edge_options));
     if (options.compute_csps) {
       SFSAT_ASSIGN_OR_RETURN(
-          result.csps,
-          ExtractColoredSurfacePoints(result.observation, result.hull, result.edges, options.csps));
+          result.csps, ExtractColoredSurfacePoints(result.observation, result.hull, result.edges,
+                                                   options.csps, index));
     }
   }
   if (options.color_surface_voxels) {
     const auto color_start = Clock::now();
-    result.surface_voxel_colors =
-        ColorSurfaceVoxels(result.observation, result.hull,
-                           options.csps.visibility_start_offset_voxels, options.hull.num_threads);
+    result.surface_voxel_colors = ColorSurfaceVoxels(result.observation, result.hull,
+                                                     options.csps.visibility_start_offset_voxels,
+                                                     options.hull.num_threads, nullptr, index);
     result.color_time_s = SecondsSince(color_start);
   }
   result.total_time_s = SecondsSince(start);
@@ -171,6 +184,7 @@ nlohmann::json HullSummaryJson(const HullResult& r, const HullPipelineOptions& o
               {"prepare_time_s", r.observation.prepare_time_s},
               {"read_time_s", r.read_time_s},
               {"surface_color_time_s", r.color_time_s},
+              {"visibility_index_time_s", r.visibility_index_time_s},
               {"total_time_s", r.total_time_s},
               {"hull", hull},
               {"edges", edges},

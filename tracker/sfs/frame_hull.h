@@ -37,6 +37,9 @@ struct HullResult {
   std::vector<Eigen::Vector3f> surface_voxel_colors;  // RGB [0, 1], one per surface voxel
   double read_time_s = 0;
   double color_time_s = 0;
+  // The depth maps + packed occupancy that CSP extraction and the surface-voxel
+  // colors share (hull_depth_map.h), built once; not part of either's time.
+  double visibility_index_time_s = 0;
   double total_time_s = 0;
 };
 

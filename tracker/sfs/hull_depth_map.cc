@@ -197,6 +197,11 @@ std::vector<HullDepthMap> BuildHullDepthMaps(const VisualHull& hull,
   return maps;
 }
 
+HullVisibilityIndex BuildHullVisibilityIndex(const VisualHull& hull,
+                                             const std::vector<Camera>& cameras, int num_threads) {
+  return {BuildHullDepthMaps(hull, cameras, num_threads), PackOccupancy(hull.grid, num_threads)};
+}
+
 bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& map,
                                     const ViewProjector& projector,
                                     const Eigen::Vector3d& camera_centre_in_world,

@@ -70,6 +70,19 @@ struct HullDepthMap {
 std::vector<HullDepthMap> BuildHullDepthMaps(const VisualHull& hull,
                                              const std::vector<Camera>& cameras, int num_threads);
 
+// Everything the depth-map visibility test needs for one frame's hull: the
+// maps of every camera and the brick copy of the occupancy that the shortened
+// marches read. Built once per frame and shared by its users (CSP extraction,
+// surface-voxel colors).
+struct HullVisibilityIndex {
+  std::vector<HullDepthMap> depth_maps;  // one per camera, in camera order
+  OccupancyBricks bricks;
+};
+
+// BuildHullDepthMaps + PackOccupancy.
+HullVisibilityIndex BuildHullVisibilityIndex(const VisualHull& hull,
+                                             const std::vector<Camera>& cameras, int num_threads);
+
 // Pixels added to every side of a splatted footprint rectangle (see above).
 inline constexpr double kDepthMapFootprintMarginPx = 0.02;
 
