@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "metrics/oracle/oracle_model.h"
 #include "tests/tracker/track_first_frame.h"
 #include "tracker/track/kinematic_chain.h"
 #include "tracker/track/sequence_tracker.h"
@@ -34,12 +33,10 @@ class CollisionRemedyTest : public ::testing::Test {
   // torso; the largest part rotation error (deg; the truth is the reference
   // state, the frame being the model's own) goes to *max_part_error_deg.
   TrackFrameRecord TrackFromArmInTorso(bool remedy, double* max_part_error_deg) {
-    auto model = BuildOracleModel(dir_, 0, 0.005);
-    EXPECT_TRUE(model.ok()) << model.message();
-    if (!model.ok()) return {};
-    auto chain = KinematicChain::FromModel(*model);
-    EXPECT_TRUE(chain.ok()) << chain.message();
-    if (!chain.ok()) return {};
+    const auto loaded = testing_fixtures::LoadOracleModelAndChain(dir_);
+    if (!loaded) return {};
+    const ArticulatedModel* model = &loaded->model;
+    const KinematicChain* chain = &loaded->chain;
     const int shoulder = model->FindJoint("left_shoulder");
     EXPECT_GE(shoulder, 0) << "no left_shoulder joint in the oracle model";
     if (shoulder < 0) return {};

@@ -10,9 +10,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "core/skeleton/pose_builder.h"
+#include "metrics/oracle/oracle_model.h"
 #include "renderer/avatar/procedural_avatar.h"
 #include "tests/tracker/track_rendered_scene.h"
 #include "tracker/track/kinematic_chain.h"
@@ -36,6 +38,22 @@ inline Status RenderReferencePoseFrame(const std::string& scenario, const std::s
   auto pose = PoseFromRoleNameRotations(avatar->skeleton, {}, Eigen::Vector3d::Zero());
   if (!pose.ok()) return pose.status();
   return RenderRingSequence(*avatar, {*pose}, 320, 240, scenario, dir);
+}
+
+// The oracle model of frame 0 of the sequence in dir (points every 5 mm) and its
+// kinematic chain; nullopt, with test failures, when either cannot be built.
+struct OracleModelAndChain {
+  ArticulatedModel model;
+  KinematicChain chain;
+};
+inline std::optional<OracleModelAndChain> LoadOracleModelAndChain(const std::string& dir) {
+  auto model = BuildOracleModel(dir, 0, 0.005);
+  EXPECT_TRUE(model.ok()) << model.message();
+  if (!model.ok()) return std::nullopt;
+  auto chain = KinematicChain::FromModel(*model);
+  EXPECT_TRUE(chain.ok()) << chain.message();
+  if (!chain.ok()) return std::nullopt;
+  return OracleModelAndChain{std::move(*model), std::move(*chain)};
 }
 
 // Tracks frame 0 of the sequence in dir with the model and options; the largest

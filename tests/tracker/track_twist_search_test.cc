@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "metrics/oracle/oracle_model.h"
 #include "tests/tracker/track_first_frame.h"
 #include "tracker/track/kinematic_chain.h"
 #include "tracker/track/limb_twist_search.h"
@@ -33,12 +32,10 @@ class TwistSearchTest : public ::testing::Test {
   // about its line; the largest part rotation error (deg; the truth is the
   // reference state, the frame being the model's own) goes to *max_part_error_deg.
   TrackFrameRecord TrackFromTwistedArm(bool search, double twist_deg, double* max_part_error_deg) {
-    auto model = BuildOracleModel(dir_, 0, 0.005);
-    EXPECT_TRUE(model.ok()) << model.message();
-    if (!model.ok()) return {};
-    auto chain = KinematicChain::FromModel(*model);
-    EXPECT_TRUE(chain.ok()) << chain.message();
-    if (!chain.ok()) return {};
+    const auto loaded = testing_fixtures::LoadOracleModelAndChain(dir_);
+    if (!loaded) return {};
+    const ArticulatedModel* model = &loaded->model;
+    const KinematicChain* chain = &loaded->chain;
     const std::vector<TwistLimb> limbs = FindTwistLimbs(*model, *chain);
     const auto left = std::find_if(limbs.begin(), limbs.end(),
                                    [](const TwistLimb& l) { return l.role == "left_shoulder"; });
