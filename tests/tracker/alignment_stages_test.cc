@@ -52,25 +52,17 @@ FrameObservation RenderFrame(const ArticulatedModel& model, const KinematicChain
     cv::Mat mask = cv::Mat::zeros(h, w, CV_8UC1);
     cv::Mat image(h, w, CV_8UC3, cv::Scalar(30, 30, 30));
     // Painter's order (far to near), so nearer splats hide the ones behind.
-    std::vector<std::pair<double, size_t>> order;
+    std::vector<Eigen::Vector3d> positions;
+    std::vector<std::pair<double, size_t>> by_depth;
     for (size_t i = 0; i < model.points.size(); ++i) {
       const ModelPoint& p = model.points[i];
-      const Eigen::Vector3d x = m[chain.PartIndex(p.part_id)] * p.position_in_reference_m;
-      order.push_back({-(camera.cam_from_world * x).z(), i});
+      positions.push_back(m[chain.PartIndex(p.part_id)] * p.position_in_reference_m);
+      by_depth.push_back({-(camera.cam_from_world * positions.back()).z(), i});
     }
-    std::sort(order.begin(), order.end());
-    for (const auto& [depth, i] : order) {
-      const ModelPoint& p = model.points[i];
-      const auto uv = camera.Project(m[chain.PartIndex(p.part_id)] * p.position_in_reference_m);
-      if (!uv) continue;
-      const cv::Point px(cvRound((*uv)[0]), cvRound((*uv)[1]));
-      cv::circle(mask, px, 1, cv::Scalar(255), cv::FILLED);
-      cv::circle(image, px, 1,
-                 cv::Scalar(255 * p.color_rgb[2], 255 * p.color_rgb[1], 255 * p.color_rgb[0]),
-                 cv::FILLED);
-    }
-    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    std::sort(by_depth.begin(), by_depth.end());
+    std::vector<size_t> order;
+    for (const auto& [depth, i] : by_depth) order.push_back(i);
+    testing_fixtures::SplatModelPoints(model, camera, positions, order, &image, &mask);
     images.push_back(image);
     masks.push_back(mask);
   }

@@ -4,15 +4,36 @@
 // views whose silhouettes are splats of those points (closed morphologically).
 #pragma once
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "core/camera/rig.h"
 #include "core/model/articulated_model.h"
 
 namespace sfsat {
 namespace testing_fixtures {
+
+// Draws the model's points order[0], order[1], ... (point i at world position
+// positions_in_world[i]; points behind the camera skipped) as 1-pixel-radius
+// splats: colors into `image` (BGR), 255 into `mask`, which is then closed by a
+// 5x5 ellipse.
+inline void SplatModelPoints(const ArticulatedModel& model, const Camera& camera,
+                             const std::vector<Eigen::Vector3d>& positions_in_world,
+                             const std::vector<size_t>& order, cv::Mat* image, cv::Mat* mask) {
+  for (size_t i : order) {
+    const ModelPoint& p = model.points[i];
+    const auto uv = camera.Project(positions_in_world[i]);
+    if (!uv) continue;
+    const cv::Point px(cvRound((*uv)[0]), cvRound((*uv)[1]));
+    cv::circle(*mask, px, 1, cv::Scalar(255), cv::FILLED);
+    cv::circle(*image, px, 1,
+               cv::Scalar(255 * p.color_rgb[2], 255 * p.color_rgb[1], 255 * p.color_rgb[0]),
+               cv::FILLED);
+  }
+  cv::morphologyEx(*mask, *mask, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+}
 
 // Parts: 1 torso (box x in [-0.15, 0.15], y in [-0.1, 0.1], z in [0.9, 1.5]),
 // 2 upper arm (cylinder along +X from x = 0.17 to 0.45 at y = 0, z = 1.4, r = 0.04),
@@ -40,9 +61,9 @@ inline ArticulatedModel SyntheticArmBody(double spacing_m = 0.006, int image_wid
     ModelPoint point;
     point.position_in_reference_m = p;
     // A pattern so the color term has texture.
-    point.color_rgb = Eigen::Vector3d(0.5 + 0.4 * std::sin(40 * p.x()),
-                                      0.5 + 0.4 * std::sin(37 * p.z() + part),
-                                      0.5 + 0.4 * std::cos(31 * p.y() + 2 * part));
+    point.color_rgb =
+        Eigen::Vector3d(0.5 + 0.4 * std::sin(40 * p.x()), 0.5 + 0.4 * std::sin(37 * p.z() + part),
+                        0.5 + 0.4 * std::cos(31 * p.y() + 2 * part));
     point.part_id = part;
     model.points.push_back(point);
   };
@@ -93,20 +114,16 @@ inline ArticulatedModel SyntheticArmBody(double spacing_m = 0.006, int image_wid
   rig.height = image_height;
   rig.horizontal_fov_deg = 40;
   model.reference_cameras = MakeRingRig(rig);
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<size_t> order;  // model order
+  for (size_t i = 0; i < model.points.size(); ++i) {
+    positions.push_back(model.points[i].position_in_reference_m);
+    order.push_back(i);
+  }
   for (const Camera& camera : model.reference_cameras.cameras) {
     cv::Mat mask = cv::Mat::zeros(image_height, image_width, CV_8UC1);
     cv::Mat image(image_height, image_width, CV_8UC3, cv::Scalar(30, 30, 30));
-    for (const ModelPoint& p : model.points) {
-      const auto uv = camera.Project(p.position_in_reference_m);
-      if (!uv) continue;
-      const cv::Point px(cvRound((*uv)[0]), cvRound((*uv)[1]));
-      cv::circle(mask, px, 1, cv::Scalar(255), cv::FILLED);
-      cv::circle(image, px, 1,
-                 cv::Scalar(255 * p.color_rgb[2], 255 * p.color_rgb[1], 255 * p.color_rgb[0]),
-                 cv::FILLED);
-    }
-    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    SplatModelPoints(model, camera, positions, order, &image, &mask);
     model.reference_images.push_back(image);
     model.reference_masks.push_back(mask);
   }
