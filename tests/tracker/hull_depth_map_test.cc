@@ -60,12 +60,16 @@ TEST(HullDepthMapTest, AxisAlignedCubeGivesItsFrontFaceDepth) {
   ASSERT_EQ(map.width, 101);
   ASSERT_EQ(map.height, 101);
   // The front face is at z = depth - n s / 2; seen head on, every covered pixel
-  // gets exactly that depth (the nearest depth of its front voxel).
+  // gets that depth (the nearest depth of its front voxel), stored rounded
+  // down by one to two code steps (HullDepthMap), which are tiny.
   const double front = depth - 0.5 * n * s;
-  EXPECT_NEAR(map.At(50, 50), front, 1e-6);
+  EXPECT_LT(map.depth_step_m, 1e-5);
+  EXPECT_LE(map.At(50, 50), front);
+  EXPECT_GE(map.At(50, 50), front - 2 * map.depth_step_m);
   // The cube spans |x| <= 0.05 m: |u - 50| <= 500 * 0.05 / 1.95 = 12.8 px at
   // the front face; far outside nothing projects.
-  EXPECT_NEAR(map.At(50 + 11, 50 - 11), front, 1e-6);
+  EXPECT_LE(map.At(50 + 11, 50 - 11), front);
+  EXPECT_GE(map.At(50 + 11, 50 - 11), front - 2 * map.depth_step_m);
   EXPECT_TRUE(std::isinf(map.At(50 + 16, 50)));
   EXPECT_TRUE(std::isinf(map.At(2, 2)));
   // A point on the front face is visible; for one on the back face the map

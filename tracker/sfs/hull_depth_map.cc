@@ -1,7 +1,6 @@
 #include "tracker/sfs/hull_depth_map.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -11,6 +10,9 @@
 
 namespace sfsat {
 namespace {
+
+// Depth codes per map range (HullDepthMap): below kNoVoxel with room to spare.
+constexpr double kCodeRange = 65000;
 
 // Bits of the empty (or out-of-grid) 6-neighbours of a voxel: bit 2a for the
 // neighbour at -1 along axis a, bit 2a + 1 for +1.
@@ -29,16 +31,8 @@ uint8_t EmptyNeighbourBits(const VoxelGrid& g, const Eigen::Vector3i& v) {
 // No bound anywhere (every test marches).
 void Unbounded(HullDepthMap* map) {
   map->bounded = false;
-  map->depth_m.clear();
+  map->depth_code.clear();
   map->box_width = map->box_height = 0;
-}
-
-// The largest float not above x (x > 0 finite): the stored depths stay lower
-// bounds.
-float FloatAtOrBelow(double x) {
-  float f = static_cast<float>(x);
-  if (f > x) f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) - 1u);
-  return f;
 }
 
 // The map's box: the pixel cells that overlap the rectangle spanned by the
@@ -91,15 +85,33 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
   }
   if (box_c0 > box_c1 || box_r0 > box_r1) {
     map->box_x = map->box_y = map->box_width = map->box_height = 0;
-    map->depth_m.clear();
+    map->depth_code.clear();
     return;  // no occupied voxel projects into the image: +inf everywhere
   }
   map->box_x = box_c0;
   map->box_y = box_r0;
   map->box_width = box_c1 - box_c0 + 1;
   map->box_height = box_r1 - box_r0 + 1;
-  map->depth_m.assign(static_cast<size_t>(map->box_width) * map->box_height,
-                      std::numeric_limits<float>::infinity());
+  map->depth_code.assign(static_cast<size_t>(map->box_width) * map->box_height,
+                         HullDepthMap::kNoVoxel);
+  // The codes' range: the camera depths of the occupied box's corners, which
+  // bound the depth of every point of its voxels' cubes, padded by a voxel.
+  {
+    const Eigen::Vector3d half_voxel = Eigen::Vector3d::Constant(0.5 * g.voxel_size_m);
+    const Eigen::Vector3d lo = g.Center(first) - half_voxel, hi = g.Center(last) + half_voxel;
+    double z_min = 1e300, z_max = -1e300;
+    for (int corner = 0; corner < 8; ++corner) {
+      const double z =
+          projector
+              .ToCamera(Eigen::Vector3d(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
+                                        corner & 4 ? hi.z() : lo.z()))
+              .z();
+      z_min = std::min(z_min, z), z_max = std::max(z_max, z);
+    }
+    map->depth_origin_m = std::max(0.0, z_min - g.voxel_size_m);
+    map->depth_step_m = (z_max + g.voxel_size_m - map->depth_origin_m) / kCodeRange;
+  }
+  const double origin = map->depth_origin_m, inv_step = 1.0 / map->depth_step_m;
   const Eigen::Matrix3d& rot = projector.rotation();
   const Eigen::Vector3d centre = camera.CenterInWorld();
   const double s = g.voxel_size_m, half = 0.5 * s;
@@ -159,11 +171,19 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
     }
     const int c0 = first_cell(u - mu, box_c0), c1 = last_cell(u + mu, box_c1);
     const int row0 = first_cell(vv - mv, box_r0), row1 = last_cell(vv + mv, box_r1);
-    const float near_depth = FloatAtOrBelow(q.z() - depth_half);
+    // The code one step below the nearest depth's (rounding cannot lift the
+    // decoded depth above it: the step is ~1e11 times the rounding error).
+    const double steps_above_origin = (q.z() - depth_half - origin) * inv_step;
+    if (!(steps_above_origin >= 0) || steps_above_origin > kCodeRange + 1) {
+      Unbounded(map);  // outside the codes' range (cannot happen; never a wrong bound)
+      return;
+    }
+    const uint16_t code =
+        static_cast<uint16_t>(std::max(0, static_cast<int>(steps_above_origin) - 1));
     for (int r = row0; r <= row1; ++r) {
-      float* row =
-          map->depth_m.data() + static_cast<size_t>(r - map->box_y) * map->box_width - map->box_x;
-      for (int c = c0; c <= c1; ++c) row[c] = std::min(row[c], near_depth);
+      uint16_t* row = map->depth_code.data() +
+                      static_cast<size_t>(r - map->box_y) * map->box_width - map->box_x;
+      for (int c = c0; c <= c1; ++c) row[c] = std::min(row[c], code);
     }
   }
 }

@@ -32,6 +32,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -50,16 +51,26 @@ struct HullDepthMap {
   // project into (clipped to the image); +inf outside it, where no ray meets an
   // occupied voxel.
   int box_x = 0, box_y = 0, box_width = 0, box_height = 0;
-  std::vector<float> depth_m;  // row-major over the box; +inf where no voxel projects
+  // The bounds in 16 bits (half the cache footprint of floats: the lookups
+  // are random): code k < kNoVoxel stands for the depth
+  // depth_origin_m + k * depth_step_m, at least one step below the splatted
+  // bound (so still a lower bound; the step is the depth range of the
+  // occupied box over ~65000, tens of micrometres for a body), kNoVoxel for
+  // +inf (no voxel projects there).
+  static constexpr uint16_t kNoVoxel = 0xFFFF;
+  std::vector<uint16_t> depth_code;  // row-major over the box
+  double depth_origin_m = 0, depth_step_m = 0;
 
   // Depth bound (metres) of pixel (col, row) of the image.
-  float At(int col, int row) const {
-    if (!bounded) return 0.0f;
+  double At(int col, int row) const {
+    if (!bounded) return 0.0;
     const int c = col - box_x, r = row - box_y;
     if (c < 0 || r < 0 || c >= box_width || r >= box_height) {
-      return std::numeric_limits<float>::infinity();
+      return std::numeric_limits<double>::infinity();
     }
-    return depth_m[static_cast<size_t>(r) * box_width + c];
+    const uint16_t code = depth_code[static_cast<size_t>(r) * box_width + c];
+    if (code == kNoVoxel) return std::numeric_limits<double>::infinity();
+    return depth_origin_m + code * depth_step_m;
   }
 };
 
@@ -104,8 +115,8 @@ inline DepthMapVisibility VisibleInDepthMap(const HullDepthMap& map,
   const double distance = p_in_camera.norm();
   if (distance <= start_offset_m) return DepthMapVisibility::kVisible;
   const double start_depth = z * (1.0 - start_offset_m / distance);
-  // The map stores floats rounded down (see BuildHullDepthMaps); the margin
-  // covers the double rounding of start_depth.
+  // The map's codes are rounded down (see HullDepthMap); the margin covers
+  // the double rounding of start_depth.
   return start_depth * (1.0 + 1e-9) < map.At(c, r) ? DepthMapVisibility::kVisible
                                                    : DepthMapVisibility::kUndecided;
 }

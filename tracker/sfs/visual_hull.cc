@@ -7,6 +7,10 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "tracker/sfs/parallel_for.h"
 
 namespace sfsat {
@@ -89,26 +93,46 @@ bool ViewHalfSpaces(const SilhouetteView& view, OutsideImagePolicy outside,
   return true;
 }
 
-// Box of the convex polyhedron {n . p + d >= 0} by vertex enumeration.
+// Box of the convex polyhedron {n . p + d >= 0} by vertex enumeration: every
+// triple of planes with independent normals gives a candidate vertex, kept
+// when it satisfies every half-space. The box fixes the voxel grid, so each
+// candidate is computed by the same arithmetic as ever; only the search is
+// cheaper. The pairwise cross products are computed once. The feasibility test
+// is a conjunction, so its order is free: it starts with the plane that
+// rejected the previous candidate (successive candidates share two planes and
+// mostly fail on the same third one), which settles most candidates with one
+// dot product instead of a scan over all the planes.
 std::optional<Eigen::AlignedBox3d> PolyhedronBox(const std::vector<HalfSpace>& planes) {
   Eigen::AlignedBox3d box;  // empty
   const int n = static_cast<int>(planes.size());
+  // cross[i * n + j] = n_i x n_j.
+  std::vector<Eigen::Vector3d> cross(static_cast<size_t>(n) * n, Eigen::Vector3d::Zero());
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j) cross[i * n + j] = planes[i].n.cross(planes[j].n);
+    }
+  }
+  int last_violated = 0;
+  auto violates = [&planes](int h, const Eigen::Vector3d& p, double tol) {
+    return planes[h].n.dot(p) + planes[h].d < -tol;
+  };
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      const Eigen::Vector3d ab = planes[a].n.cross(planes[b].n);
+      const Eigen::Vector3d& ab = cross[a * n + b];
       if (ab.squaredNorm() < 1e-20) continue;
       for (int c = b + 1; c < n; ++c) {
         // Cramer's rule: p = -(d_a (n_b x n_c) + d_b (n_c x n_a) + d_c (n_a x n_b)) / det.
         const double det = ab.dot(planes[c].n);
         if (std::abs(det) < 1e-12) continue;
         const Eigen::Vector3d p =
-            -(planes[a].d * planes[b].n.cross(planes[c].n) +
-              planes[b].d * planes[c].n.cross(planes[a].n) + planes[c].d * ab) /
+            -(planes[a].d * cross[b * n + c] + planes[b].d * cross[c * n + a] + planes[c].d * ab) /
             det;
         const double tol = 1e-9 * (1.0 + p.norm());
+        if (violates(last_violated, p, tol)) continue;
         bool feasible = true;
-        for (const HalfSpace& h : planes) {
-          if (h.n.dot(p) + h.d < -tol) {
+        for (int h = 0; h < n; ++h) {
+          if (h != last_violated && violates(h, p, tol)) {
+            last_violated = h;
             feasible = false;
             break;
           }
@@ -138,11 +162,15 @@ void Combinations(int n, int k, int start, std::vector<int>* current,
 struct ViewData {
   const SilhouetteView* view = nullptr;
   ViewProjector projector;
-  // CV_32S integral image of the 0/255 mask over its silhouette box
-  // (box.height + 1) x (box.width + 1): outside the box the mask is 0, so a
-  // rectangle's sum is that of its part within the box (a smaller table that
-  // stays in cache, and less to build).
-  cv::Mat integral;
+  // Integral image of the foreground (non-zero mask pixels) over the
+  // silhouette box: counts[r * (box.width + 1) + c] is the number of
+  // foreground pixels in box rows [0, r) and columns [0, c), modulo 2^16.
+  // Outside the box the mask is 0, so a rectangle's count is that of its part
+  // within the box (a smaller table, and less to build). 16 bits halve the
+  // table that the block tests read at random; the count of a rectangle of at
+  // most 65535 pixels comes out exact from four entries (the wrap-arounds
+  // cancel), larger ones are summed in bands (ForegroundCount).
+  std::vector<uint16_t> counts;
   cv::Rect box;
   int width = 0, height = 0;
   int border_sides = 0;  // SilhouetteBorderSides (kUnconstrained)
@@ -151,6 +179,8 @@ struct ViewData {
   // its first one, voxel dx + 2 dy + 4 dz: camera coordinates are affine in
   // the voxel index (distortion-free views).
   Eigen::Vector3d leaf_offsets[8];
+  // The same offsets by coordinate, for the two-lane leaf test.
+  alignas(16) double leaf_offset_x[8], leaf_offset_y[8], leaf_offset_z[8];
   explicit ViewData(const SilhouetteView& v) : view(&v), projector(v.camera) {}
 };
 
@@ -187,6 +217,21 @@ struct alignas(64) WorkerScratch {
   int64_t block_tests = 0;
   int64_t voxel_tests = 0;
 };
+
+// Foreground pixels in box columns [c0, c1] and rows [r0, r1] (inclusive):
+// bands of at most 65535 pixels, each exact in 16-bit arithmetic.
+int64_t ForegroundCount(const ViewData& vd, int c0, int c1, int r0, int r1) {
+  const size_t stride = static_cast<size_t>(vd.box.width) + 1;
+  const int rows_per_band = std::max(1, 65535 / (c1 - c0 + 1));
+  int64_t count = 0;
+  for (int band0 = r0; band0 <= r1; band0 += rows_per_band) {
+    const int band1 = std::min(r1, band0 + rows_per_band - 1);
+    const uint16_t* top = vd.counts.data() + band0 * stride;
+    const uint16_t* bottom = vd.counts.data() + (band1 + 1) * stride;
+    count += static_cast<uint16_t>(bottom[c1 + 1] - bottom[c0] - top[c1 + 1] + top[c0]);
+  }
+  return count;
+}
 
 // Classifies the box [lo, hi] (world corners) in one view by the pixel
 // rectangle that bounds the projections of its 8 corners: kOut when no point
@@ -266,7 +311,7 @@ Footprint ClassifyBox(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen
       }
     }
   }
-  int64_t sum = 0, area = 0;
+  int64_t count = 0, area = 0;  // foreground pixels and pixels of the in-image part
   if (col_class[1] && row_class[1]) {
     const int c0 = std::max(c_lo, 0), c1 = std::min(c_hi, w - 1);
     const int r0 = std::max(r_lo, 0), r1 = std::min(r_hi, h - 1);
@@ -274,15 +319,11 @@ Footprint ClassifyBox(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen
     // The part within the silhouette box, in box coordinates.
     const int bc0 = std::max(c0 - vd.box.x, 0), bc1 = std::min(c1 - vd.box.x, vd.box.width - 1);
     const int br0 = std::max(r0 - vd.box.y, 0), br1 = std::min(r1 - vd.box.y, vd.box.height - 1);
-    if (bc0 <= bc1 && br0 <= br1) {
-      const int* top = vd.integral.ptr<int>(br0);
-      const int* bottom = vd.integral.ptr<int>(br1 + 1);
-      sum = int64_t(bottom[bc1 + 1]) - bottom[bc0] - top[bc1 + 1] + top[bc0];
-    }
+    if (bc0 <= bc1 && br0 <= br1) count = ForegroundCount(vd, bc0, bc1, br0, br1);
   }
-  if (sum == 0 && !any_free) return Footprint::kOut;
+  if (count == 0 && !any_free) return Footprint::kOut;
   if (touches) *touches = true;
-  if (sum == 255 * area && !any_blocked) return Footprint::kIn;
+  if (count == area && !any_blocked) return Footprint::kIn;
   return Footprint::kPartial;
 }
 
@@ -298,6 +339,51 @@ inline bool VoxelInside(const ViewData& vd, const Eigen::Vector3d& centre, doubl
   ClassifyBox(vd, centre - h, centre + h, ctx.outside, &touches);
   return touches;
 }
+
+#if defined(__SSE2__)
+// Pixel indices (PixelIndex of the clamped projection, as the scalar leaf
+// test computes them) and in-front flags of the eight voxel centres
+// q0 + leaf_offsets[i] of a leaf block in a distortion-free view, two voxels
+// per instruction. Lane by lane these are the scalar test's IEEE operations
+// in its order (the baseline target has no fused multiply-add to contract
+// into; max/min equal std::clamp for the finite values here), so the pixels
+// are the same; the division, the leaf test's bottleneck, is issued once per
+// pair.
+void LeafPixelsTwoLanes(const ViewData& vd, const Eigen::Vector3d& q0, int* cols, int* rows,
+                        bool* in_front) {
+  const CameraIntrinsics& k = vd.projector.intrinsics();
+  const __m128d min_depth = _mm_set1_pd(kMinDepthM), one = _mm_set1_pd(1.0);
+  const __m128d half = _mm_set1_pd(0.5), lowest = _mm_set1_pd(-1e8), highest = _mm_set1_pd(1e8);
+  const __m128d fx = _mm_set1_pd(k.fx), fy = _mm_set1_pd(k.fy);
+  const __m128d cx = _mm_set1_pd(k.cx), cy = _mm_set1_pd(k.cy);
+  const __m128d x0 = _mm_set1_pd(q0.x()), y0 = _mm_set1_pd(q0.y()), z0 = _mm_set1_pd(q0.z());
+  // PixelIndex(std::clamp(coordinate, -1e8, 1e8)): truncate x + 1/2, then one
+  // down where that rounded up (negative non-integers).
+  auto pixel_index = [&](__m128d coordinate) {
+    const __m128d x = _mm_add_pd(_mm_min_pd(_mm_max_pd(coordinate, lowest), highest), half);
+    const __m128d truncated = _mm_cvtepi32_pd(_mm_cvttpd_epi32(x));
+    return _mm_cvttpd_epi32(_mm_sub_pd(truncated, _mm_and_pd(_mm_cmplt_pd(x, truncated), one)));
+  };
+  for (int i = 0; i < 8; i += 2) {
+    const __m128d qx = _mm_add_pd(x0, _mm_load_pd(vd.leaf_offset_x + i));
+    const __m128d qy = _mm_add_pd(y0, _mm_load_pd(vd.leaf_offset_y + i));
+    const __m128d qz = _mm_add_pd(z0, _mm_load_pd(vd.leaf_offset_z + i));
+    const __m128d front = _mm_cmpgt_pd(qz, min_depth);
+    // 1 / (in front ? z : 1).
+    const __m128d inv =
+        _mm_div_pd(one, _mm_or_pd(_mm_and_pd(front, qz), _mm_andnot_pd(front, one)));
+    const __m128i c = pixel_index(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(fx, qx), inv), cx));
+    const __m128i r = pixel_index(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(fy, qy), inv), cy));
+    cols[i] = _mm_cvtsi128_si32(c);
+    cols[i + 1] = _mm_cvtsi128_si32(_mm_shuffle_epi32(c, 1));
+    rows[i] = _mm_cvtsi128_si32(r);
+    rows[i + 1] = _mm_cvtsi128_si32(_mm_shuffle_epi32(r, 1));
+    const int front_bits = _mm_movemask_pd(front);
+    in_front[i] = (front_bits & 1) != 0;
+    in_front[i + 1] = (front_bits & 2) != 0;
+  }
+}
+#endif
 
 void FillBlock(const CarveContext& ctx, int x0, int y0, int z0, int x1, int y1, int z1) {
   const VoxelGrid& g = *ctx.grid;
@@ -357,13 +443,26 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
         const bool unconstrained = ctx.outside == OutsideImagePolicy::kUnconstrained;
         // Every voxel is tested, also those already out: unpredictable
         // branches on the mask bytes would cost more than the arithmetic.
+        int cols[8], rows[8];
+        bool in_fronts[8];
+#if defined(__SSE2__)
+        if (count == 8) {  // a whole leaf block: voxel i is leaf i
+          LeafPixelsTwoLanes(vd, q0, cols, rows, in_fronts);
+        } else
+#endif
+        {
+          for (int i = 0; i < count; ++i) {
+            const Eigen::Vector3d q = q0 + vd.leaf_offsets[leaf_index[i]];
+            in_fronts[i] = q.z() > kMinDepthM;
+            const double inv = 1.0 / (in_fronts[i] ? q.z() : 1.0);
+            // Clamp before converting (as InsideView): far off-axis points.
+            cols[i] = PixelIndex(std::clamp(k.fx * q.x() * inv + k.cx, -1e8, 1e8));
+            rows[i] = PixelIndex(std::clamp(k.fy * q.y() * inv + k.cy, -1e8, 1e8));
+          }
+        }
         for (int i = 0; i < count; ++i) {
-          const Eigen::Vector3d q = q0 + vd.leaf_offsets[leaf_index[i]];
-          const bool in_front = q.z() > kMinDepthM;
-          const double inv = 1.0 / (in_front ? q.z() : 1.0);
-          // Clamp before converting (as InsideView): far off-axis points.
-          const int c = PixelIndex(std::clamp(k.fx * q.x() * inv + k.cx, -1e8, 1e8));
-          const int r = PixelIndex(std::clamp(k.fy * q.y() * inv + k.cy, -1e8, 1e8));
+          const int c = cols[i], r = rows[i];
+          const bool in_front = in_fronts[i];
           const bool in_image =
               in_front & (unsigned(c) < unsigned(vd.width)) & (unsigned(r) < unsigned(vd.height));
           const size_t pixel = in_image ? size_t(r) * mask_step + size_t(c) : 0;
@@ -479,7 +578,10 @@ int64_t SurfaceOfBox(const VoxelGrid& g, const TouchedBox& b, bool want_surface,
         uint64_t centre = LoadEight(row, x, nx);
         if (b.x1 - x < 8) centre &= (uint64_t(1) << (8 * (b.x1 - x))) - 1;  // the box's bytes only
         if (centre == 0) continue;
-        occupied += __builtin_popcountll(centre);
+        // The bytes are 0 or 1: their sum is the top byte of the product with
+        // 0x0101...01 (at most 8, no carry). __builtin_popcountll is a library
+        // call on the baseline x86-64 target (no POPCNT).
+        occupied += (centre * 0x0101010101010101ull) >> 56;
         if (!want_surface) continue;
         const uint64_t interior = LoadEight(row, x - 1, nx) & LoadEight(row, x + 1, nx) &
                                   load(down, x) & load(up, x) & load(back, x) & load(front, x);
@@ -688,6 +790,9 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
     for (int leaf = 0; leaf < 8; ++leaf) {
       vd.leaf_offsets[leaf] = steps.col(0) * (leaf & 1) + steps.col(1) * ((leaf >> 1) & 1) +
                               steps.col(2) * ((leaf >> 2) & 1);
+      vd.leaf_offset_x[leaf] = vd.leaf_offsets[leaf].x();
+      vd.leaf_offset_y[leaf] = vd.leaf_offsets[leaf].y();
+      vd.leaf_offset_z[leaf] = vd.leaf_offsets[leaf].z();
     }
     if (conservative) vd.margin_px += options.conservative_margin_px;
     if (options.outside_image == OutsideImagePolicy::kUnconstrained) {
@@ -695,7 +800,21 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
     }
     if (need_integral) {
       vd.box = cv::boundingRect(vd.view->mask);
-      if (vd.box.area() > 0) cv::integral(vd.view->mask(vd.box), vd.integral, CV_32S);
+      if (vd.box.area() > 0) {
+        const int w = vd.box.width;
+        const size_t stride = static_cast<size_t>(w) + 1;
+        vd.counts.assign(stride * (vd.box.height + 1), 0);
+        for (int r = 0; r < vd.box.height; ++r) {
+          const uint8_t* mask_row = vd.view->mask.ptr<uint8_t>(vd.box.y + r) + vd.box.x;
+          const uint16_t* above = vd.counts.data() + r * stride;
+          uint16_t* row = vd.counts.data() + (r + 1) * stride;
+          uint16_t run = 0;  // foreground pixels of this row so far (mod 2^16)
+          for (int c = 0; c < w; ++c) {
+            run = static_cast<uint16_t>(run + (mask_row[c] != 0));
+            row[c + 1] = static_cast<uint16_t>(above[c + 1] + run);
+          }
+        }
+      }
     }
   });
   CarveContext ctx{&grid,
