@@ -139,6 +139,31 @@ TEST(VisualHullTest, CoarseToFineEqualsBruteForceExactly) {
   }
 }
 
+// A block wholly inside every silhouette is decided at the top level, also
+// when its footprint exceeds the 65535 pixels one 16-bit integral lookup can
+// count: one test per view and block, no voxel test, every voxel occupied.
+TEST(VisualHullTest, FullBlocksWithLargeFootprintsAreDecidedAtTheTop) {
+  const CameraRig rig = TestRing(640, 480, 22.0);  // f ~ 1650 px
+  std::vector<SilhouetteView> views;
+  for (const Camera& cam : rig.cameras) {
+    views.push_back(
+        {cam, cv::Mat(cam.intrinsics.height, cam.intrinsics.width, CV_8UC1, cv::Scalar(255))});
+  }
+  VisualHullOptions options;
+  options.voxel_size_m = 0.012;
+  options.coarse_block_voxels = 64;  // 0.76 m: ~350 px wide at 3.5 m
+  // One block of voxels, ~350 x 350 px > 65535 px in every view.
+  const double half = 0.5 * 64 * options.voxel_size_m - 1e-4;
+  options.bounding_box = Eigen::AlignedBox3d(Eigen::Vector3d(-half, -half, 1.0 - half),
+                                             Eigen::Vector3d(half, half, 1.0 + half));
+  auto hull = CarveVisualHull(views, options);
+  ASSERT_TRUE(hull.ok()) << hull.message();
+  ASSERT_EQ(hull->grid.dims, Eigen::Vector3i::Constant(64));
+  EXPECT_EQ(hull->num_occupied_voxels, hull->grid.num_voxels());
+  EXPECT_EQ(hull->num_block_tests, rig.size());
+  EXPECT_EQ(hull->num_voxel_tests, 0);
+}
+
 // Conservative carving: a superset of the centre hull that contains every
 // surface point in its own voxel (the strict containment the centre hull
 // misses for partly filled voxels), at most about one voxel fatter.
