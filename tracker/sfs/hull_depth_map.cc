@@ -237,33 +237,15 @@ bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& m
                                         start_offset_voxels);
 }
 
-bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& map,
-                                    const Eigen::Vector3d& camera_centre_in_world,
-                                    const Eigen::Vector3d& p_in_world,
-                                    const Eigen::Vector3d& p_in_camera, double u, double v,
-                                    double start_offset_voxels, const OccupancyBricks* bricks) {
+bool MarchToDepthBound(const VoxelGrid& grid, const Eigen::Vector3d& camera_centre_in_world,
+                       const Eigen::Vector3d& p_in_world, const Eigen::Vector3d& to_camera,
+                       double distance, double start_offset_m, double z, double start_depth,
+                       double bound, const OccupancyBricks* bricks) {
   auto hits = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
     return bricks ? SegmentHitsOccupiedVoxel(grid, *bricks, from, to)
                   : SegmentHitsOccupiedVoxel(grid, from, to);
   };
-  const double z = p_in_camera.z();
-  if (!map.bounded || map.width == 0 || !(z > kMinDepthM)) {
-    return VisibleThroughHull(grid, p_in_world, camera_centre_in_world, start_offset_voxels);
-  }
-  const int c = PixelIndex(std::clamp(u, -1e8, 1e8));
-  const int r = PixelIndex(std::clamp(v, -1e8, 1e8));
-  if (c < 0 || r < 0 || c >= map.width || r >= map.height) {
-    return VisibleThroughHull(grid, p_in_world, camera_centre_in_world, start_offset_voxels);
-  }
-  // As VisibleThroughHull: the march starts offset metres towards the camera.
-  const Eigen::Vector3d to_camera = camera_centre_in_world - p_in_world;
-  const double distance = to_camera.norm();
-  const double offset = start_offset_voxels * grid.voxel_size_m;
-  if (distance <= offset) return true;
-  const double start_depth = z * (1.0 - offset / distance);
-  const double bound = map.At(c, r);
-  if (start_depth * (1.0 + 1e-9) < bound) return true;
-  const Eigen::Vector3d start = p_in_world + to_camera * (offset / distance);
+  const Eigen::Vector3d start = p_in_world + to_camera * (start_offset_m / distance);
   const double end_depth = bound - 0.5 * grid.voxel_size_m;
   if (!(end_depth > 0) || !(end_depth < start_depth)) {
     return !hits(start, camera_centre_in_world);

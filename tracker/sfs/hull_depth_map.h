@@ -31,12 +31,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
 
 #include "core/camera/camera.h"
+#include "tracker/sfs/hull_visibility.h"
 #include "tracker/sfs/occupancy_bricks.h"
 #include "tracker/sfs/silhouette_view.h"
 #include "tracker/sfs/visual_hull.h"
@@ -131,17 +133,48 @@ bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& m
                                     const Eigen::Vector3d& camera_centre_in_world,
                                     const Eigen::Vector3d& p_in_world, double start_offset_voxels);
 
+// The march of VisibleThroughHullWithDepthMap when the lookup cannot tell:
+// from the march start (start_offset_m = offset towards the camera, at depth
+// start_depth) down to the map's bound, or to the camera when the bound does
+// not shorten it. to_camera = camera centre - p, distance = its norm, z = p's
+// camera depth.
+bool MarchToDepthBound(const VoxelGrid& grid, const Eigen::Vector3d& camera_centre_in_world,
+                       const Eigen::Vector3d& p_in_world, const Eigen::Vector3d& to_camera,
+                       double distance, double start_offset_m, double z, double start_depth,
+                       double bound, const OccupancyBricks* bricks);
+
 // The same decision with p's camera coordinates (cam_from_world * p) and pixel
 // (u, v) already at hand, for callers that project the point anyway. They may
 // differ from the projector's by rounding: a point on the border of two pixel
 // cells has a valid bound in either (the footprints are closed and grown by
 // kDepthMapFootprintMarginPx).
-// With bricks (PackOccupancy(grid)) the marches read those.
-bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& map,
-                                    const Eigen::Vector3d& camera_centre_in_world,
-                                    const Eigen::Vector3d& p_in_world,
-                                    const Eigen::Vector3d& p_in_camera, double u, double v,
-                                    double start_offset_voxels,
-                                    const OccupancyBricks* bricks = nullptr);
+// With bricks (PackOccupancy(grid)) the marches read those. Inline: most
+// calls end at the lookup.
+inline bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& map,
+                                           const Eigen::Vector3d& camera_centre_in_world,
+                                           const Eigen::Vector3d& p_in_world,
+                                           const Eigen::Vector3d& p_in_camera, double u, double v,
+                                           double start_offset_voxels,
+                                           const OccupancyBricks* bricks = nullptr) {
+  const double z = p_in_camera.z();
+  if (!map.bounded || map.width == 0 || !(z > kMinDepthM)) {
+    return VisibleThroughHull(grid, p_in_world, camera_centre_in_world, start_offset_voxels);
+  }
+  const int c = PixelIndex(std::clamp(u, -1e8, 1e8));
+  const int r = PixelIndex(std::clamp(v, -1e8, 1e8));
+  if (c < 0 || r < 0 || c >= map.width || r >= map.height) {
+    return VisibleThroughHull(grid, p_in_world, camera_centre_in_world, start_offset_voxels);
+  }
+  // As VisibleThroughHull: the march starts offset metres towards the camera.
+  const Eigen::Vector3d to_camera = camera_centre_in_world - p_in_world;
+  const double distance = to_camera.norm();
+  const double offset = start_offset_voxels * grid.voxel_size_m;
+  if (distance <= offset) return true;
+  const double start_depth = z * (1.0 - offset / distance);
+  const double bound = map.At(c, r);
+  if (start_depth * (1.0 + 1e-9) < bound) return true;
+  return MarchToDepthBound(grid, camera_centre_in_world, p_in_world, to_camera, distance, offset, z,
+                           start_depth, bound, bricks);
+}
 
 }  // namespace sfsat

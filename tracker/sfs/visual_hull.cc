@@ -218,6 +218,55 @@ struct alignas(64) WorkerScratch {
   int64_t voxel_tests = 0;
 };
 
+#if defined(__SSE2__)
+// The pixel range spanned by the corners q_lo + {0, ex} + {0, ey} + {0, ez}
+// (camera coordinates, each corner's sum in that order) of a box in a
+// distortion-free view, over the corners in front of the camera (depth >
+// kMinDepthM); returns the number of corners behind it. Two corners per
+// instruction: lane by lane the scalar loop's IEEE operations in its order
+// (min and max do not depend on the order), so the same range.
+int CornerPixelRange(const CameraIntrinsics& k, const Eigen::Vector3d& q_lo,
+                     const Eigen::Vector3d& ex, const Eigen::Vector3d& ey,
+                     const Eigen::Vector3d& ez, double* u_min, double* u_max, double* v_min,
+                     double* v_max) {
+  const __m128d min_depth = _mm_set1_pd(kMinDepthM), one = _mm_set1_pd(1.0);
+  const __m128d fx = _mm_set1_pd(k.fx), fy = _mm_set1_pd(k.fy);
+  const __m128d cx = _mm_set1_pd(k.cx), cy = _mm_set1_pd(k.cy);
+  const __m128d far_low = _mm_set1_pd(1e300), far_high = _mm_set1_pd(-1e300);
+  // Corners (0, 1) = (q_lo, q_lo + ex); (2, 3) adds ey, (4, 5) ez, (6, 7) ey then ez.
+  const __m128d x01 = _mm_set_pd(q_lo.x() + ex.x(), q_lo.x());
+  const __m128d y01 = _mm_set_pd(q_lo.y() + ex.y(), q_lo.y());
+  const __m128d z01 = _mm_set_pd(q_lo.z() + ex.z(), q_lo.z());
+  const __m128d eyx = _mm_set1_pd(ey.x()), eyy = _mm_set1_pd(ey.y()), eyz = _mm_set1_pd(ey.z());
+  const __m128d ezx = _mm_set1_pd(ez.x()), ezy = _mm_set1_pd(ez.y()), ezz = _mm_set1_pd(ez.z());
+  const __m128d x23 = _mm_add_pd(x01, eyx), y23 = _mm_add_pd(y01, eyy), z23 = _mm_add_pd(z01, eyz);
+  const __m128d xs[4] = {x01, x23, _mm_add_pd(x01, ezx), _mm_add_pd(x23, ezx)};
+  const __m128d ys[4] = {y01, y23, _mm_add_pd(y01, ezy), _mm_add_pd(y23, ezy)};
+  const __m128d zs[4] = {z01, z23, _mm_add_pd(z01, ezz), _mm_add_pd(z23, ezz)};
+  __m128d lo_u = far_low, hi_u = far_high, lo_v = far_low, hi_v = far_high;
+  int behind = 0;
+  for (int pair = 0; pair < 4; ++pair) {
+    const __m128d front = _mm_cmpgt_pd(zs[pair], min_depth);
+    const int front_bits = _mm_movemask_pd(front);
+    behind += 2 - (front_bits & 1) - (front_bits >> 1);
+    const __m128d inv =
+        _mm_div_pd(one, _mm_or_pd(_mm_and_pd(front, zs[pair]), _mm_andnot_pd(front, one)));
+    const __m128d u = _mm_add_pd(_mm_mul_pd(_mm_mul_pd(fx, xs[pair]), inv), cx);
+    const __m128d v = _mm_add_pd(_mm_mul_pd(_mm_mul_pd(fy, ys[pair]), inv), cy);
+    // Corners behind the camera take no part.
+    lo_u = _mm_min_pd(lo_u, _mm_or_pd(_mm_and_pd(front, u), _mm_andnot_pd(front, far_low)));
+    hi_u = _mm_max_pd(hi_u, _mm_or_pd(_mm_and_pd(front, u), _mm_andnot_pd(front, far_high)));
+    lo_v = _mm_min_pd(lo_v, _mm_or_pd(_mm_and_pd(front, v), _mm_andnot_pd(front, far_low)));
+    hi_v = _mm_max_pd(hi_v, _mm_or_pd(_mm_and_pd(front, v), _mm_andnot_pd(front, far_high)));
+  }
+  *u_min = _mm_cvtsd_f64(_mm_min_sd(lo_u, _mm_unpackhi_pd(lo_u, lo_u)));
+  *u_max = _mm_cvtsd_f64(_mm_max_sd(hi_u, _mm_unpackhi_pd(hi_u, hi_u)));
+  *v_min = _mm_cvtsd_f64(_mm_min_sd(lo_v, _mm_unpackhi_pd(lo_v, lo_v)));
+  *v_max = _mm_cvtsd_f64(_mm_max_sd(hi_v, _mm_unpackhi_pd(hi_v, hi_v)));
+  return behind;
+}
+#endif
+
 // Foreground pixels in box columns [c0, c1] and rows [r0, r1] (inclusive):
 // bands of at most 65535 pixels, each exact in 16-bit arithmetic.
 int64_t ForegroundCount(const ViewData& vd, int c0, int c1, int r0, int r1) {
@@ -268,6 +317,9 @@ Footprint ClassifyBox(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen
     const Eigen::Vector3d ey = rot.col(1) * (hi.y() - lo.y());
     const Eigen::Vector3d ez = rot.col(2) * (hi.z() - lo.z());
     const CameraIntrinsics& k = vd.projector.intrinsics();
+#if defined(__SSE2__)
+    behind = CornerPixelRange(k, q_lo, ex, ey, ez, &u_min, &u_max, &v_min, &v_max);
+#else
     for (int corner = 0; corner < 8; ++corner) {
       Eigen::Vector3d q = q_lo;
       if (corner & 1) q += ex;
@@ -284,6 +336,7 @@ Footprint ClassifyBox(const ViewData& vd, const Eigen::Vector3d& lo, const Eigen
       v_min = std::min(v_min, v);
       v_max = std::max(v_max, v);
     }
+#endif
   }
   if (behind == 8) return Footprint::kOut;
   if (behind > 0) return Footprint::kPartial;
@@ -477,10 +530,12 @@ void CarveBlock(const CarveContext& ctx, int x0, int y0, int z0, int size, int d
       }
       if (alive == 0) break;
     }
+    // Every voxel of the leaf is stored, 0 or 1 (the grid starts empty and no
+    // other block owns these bytes): a branch on the outcome would be
+    // mispredicted all over the surface.
     for (int i = 0; i < count; ++i) {
-      if (voxel_misses[i] <= ctx.max_missed) {
-        ctx.occupancy[g.Index(x0 + offset_x[i], y0 + offset_y[i], z0 + offset_z[i])] = 1;
-      }
+      ctx.occupancy[g.Index(x0 + offset_x[i], y0 + offset_y[i], z0 + offset_z[i])] =
+          voxel_misses[i] <= ctx.max_missed;
     }
     touched->Extend(x0, y0, z0, x1, y1, z1);
     return;
