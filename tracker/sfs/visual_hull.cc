@@ -41,12 +41,12 @@ HalfSpace CameraHalfSpace(const Camera& camera, const Eigen::Vector3d& a_in_cam,
 // in-front half-space. Returns false when the view constrains nothing we can
 // express (empty mask under kUnconstrained), true otherwise; *empty is set
 // when the cone is empty (empty mask under kEmpty).
-bool ViewHalfSpaces(const SilhouetteView& view, OutsideImagePolicy outside,
+// `box` is cv::boundingRect(view.mask) (empty: no foreground pixel).
+bool ViewHalfSpaces(const SilhouetteView& view, const cv::Rect& box, OutsideImagePolicy outside,
                     std::vector<HalfSpace>* out, bool* empty) {
   *empty = false;
   const Camera& cam = view.camera;
   const int w = view.mask.cols, h = view.mask.rows;
-  const cv::Rect box = cv::boundingRect(view.mask);  // empty: no foreground pixel
   if (box.empty()) {
     if (outside == OutsideImagePolicy::kEmpty) {
       *empty = true;
@@ -706,10 +706,13 @@ Status ValidateSilhouetteViews(const std::vector<SilhouetteView>& views) {
   return Status::Ok();
 }
 
-StatusOr<std::optional<Eigen::AlignedBox3d>> SilhouetteConeBoundingBox(
-    const std::vector<SilhouetteView>& views, int max_missed_views,
-    OutsideImagePolicy outside_image, double world_limit_m) {
-  SFSAT_RETURN_IF_ERROR(ValidateSilhouetteViews(views));
+namespace {
+
+// SilhouetteConeBoundingBox; mask_boxes (optional) holds every view's
+// cv::boundingRect(mask), which carving computes anyway.
+StatusOr<std::optional<Eigen::AlignedBox3d>> ConeBoundingBox(
+    const std::vector<SilhouetteView>& views, const std::vector<cv::Rect>* mask_boxes,
+    int max_missed_views, OutsideImagePolicy outside_image, double world_limit_m) {
   // Vertex enumeration is cubic in the number of planes: with many views (hull
   // refinement) bound the region with an evenly spread subset, which can only
   // enlarge the box.
@@ -725,12 +728,18 @@ StatusOr<std::optional<Eigen::AlignedBox3d>> SilhouetteConeBoundingBox(
   const int m = std::min(max_missed_views, s);
   std::vector<std::vector<HalfSpace>> per_view(s);
   std::vector<bool> view_empty(s, false), view_used(s, false);
-  // One mask scan per view, the views in parallel (vector<bool> is not
-  // thread-safe to write, so the flags go through bytes).
+  // One mask scan per view (unless the boxes are given), the views in
+  // parallel (vector<bool> is not thread-safe to write, so the flags go
+  // through bytes). With the boxes given, only distorted views (contours) are
+  // worth a thread.
+  bool any_distorted = false;
+  for (int i : subset) any_distorted |= views[i].camera.intrinsics.HasDistortion();
   std::vector<uint8_t> used(s, 0), empty_cone(s, 0);
-  ParallelFor(s, NumWorkers(0, s), [&](int64_t i, int) {
+  ParallelFor(s, NumWorkers(mask_boxes && !any_distorted ? 1 : 0, s), [&](int64_t i, int) {
     bool empty = false;
-    used[i] = ViewHalfSpaces(views[subset[i]], outside_image, &per_view[i], &empty);
+    const SilhouetteView& view = views[subset[i]];
+    const cv::Rect box = mask_boxes ? (*mask_boxes)[subset[i]] : cv::boundingRect(view.mask);
+    used[i] = ViewHalfSpaces(view, box, outside_image, &per_view[i], &empty);
     empty_cone[i] = empty;
   });
   for (int i = 0; i < s; ++i) {
@@ -778,6 +787,15 @@ StatusOr<std::optional<Eigen::AlignedBox3d>> SilhouetteConeBoundingBox(
   return result;
 }
 
+}  // namespace
+
+StatusOr<std::optional<Eigen::AlignedBox3d>> SilhouetteConeBoundingBox(
+    const std::vector<SilhouetteView>& views, int max_missed_views,
+    OutsideImagePolicy outside_image, double world_limit_m) {
+  SFSAT_RETURN_IF_ERROR(ValidateSilhouetteViews(views));
+  return ConeBoundingBox(views, nullptr, max_missed_views, outside_image, world_limit_m);
+}
+
 StatusOr<VisualHull> CarveVisualHull(const FrameObservation& frame,
                                      const VisualHullOptions& options) {
   return CarveVisualHull(SilhouetteViews(frame), options);
@@ -792,13 +810,60 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
   hull.num_views = static_cast<int>(views.size());
   hull.grid.voxel_size_m = options.voxel_size_m;
 
+  // Per-view carving data first: the search region reuses the mask boxes.
+  const int num_views = static_cast<int>(views.size());
+  std::vector<ViewData> view_data;
+  view_data.reserve(num_views);
+  for (const SilhouetteView& sv : views) view_data.emplace_back(sv);
+  const int workers_for_views = NumWorkers(options.num_threads, num_views);
+  const bool conservative = options.carving == CarvingMode::kConservative;
+  const bool need_integral = options.coarse_to_fine || conservative;
+  ParallelFor(num_views, workers_for_views, [&](int64_t i, int) {
+    ViewData& vd = view_data[i];
+    vd.width = vd.view->mask.cols;
+    vd.height = vd.view->mask.rows;
+    vd.margin_px = vd.projector.distorted() ? options.distorted_footprint_margin_px : 0.0;
+    const Eigen::Matrix3d steps = options.voxel_size_m * vd.projector.rotation();
+    for (int leaf = 0; leaf < 8; ++leaf) {
+      vd.leaf_offsets[leaf] = steps.col(0) * (leaf & 1) + steps.col(1) * ((leaf >> 1) & 1) +
+                              steps.col(2) * ((leaf >> 2) & 1);
+      vd.leaf_offset_x[leaf] = vd.leaf_offsets[leaf].x();
+      vd.leaf_offset_y[leaf] = vd.leaf_offsets[leaf].y();
+      vd.leaf_offset_z[leaf] = vd.leaf_offsets[leaf].z();
+    }
+    if (conservative) vd.margin_px += options.conservative_margin_px;
+    if (options.outside_image == OutsideImagePolicy::kUnconstrained) {
+      vd.border_sides = SilhouetteBorderSides(vd.view->mask);
+    }
+    vd.box = cv::boundingRect(vd.view->mask);  // also for the search region below
+    if (need_integral) {
+      if (vd.box.area() > 0) {
+        const int w = vd.box.width;
+        const size_t stride = static_cast<size_t>(w) + 1;
+        vd.counts.assign(stride * (vd.box.height + 1), 0);
+        for (int r = 0; r < vd.box.height; ++r) {
+          const uint8_t* mask_row = vd.view->mask.ptr<uint8_t>(vd.box.y + r) + vd.box.x;
+          const uint16_t* above = vd.counts.data() + r * stride;
+          uint16_t* row = vd.counts.data() + (r + 1) * stride;
+          uint16_t run = 0;  // foreground pixels of this row so far (mod 2^16)
+          for (int c = 0; c < w; ++c) {
+            run = static_cast<uint16_t>(run + (mask_row[c] != 0));
+            row[c + 1] = static_cast<uint16_t>(above[c + 1] + run);
+          }
+        }
+      }
+    }
+  });
+  std::vector<cv::Rect> mask_boxes(num_views);
+  for (int i = 0; i < num_views; ++i) mask_boxes[i] = view_data[i].box;
+
   Eigen::AlignedBox3d box;
   if (options.bounding_box) {
     box = *options.bounding_box;
   } else {
     SFSAT_ASSIGN_OR_RETURN(std::optional<Eigen::AlignedBox3d> cones,
-                           SilhouetteConeBoundingBox(views, options.max_missed_views,
-                                                     options.outside_image, options.world_limit_m));
+                           ConeBoundingBox(views, &mask_boxes, options.max_missed_views,
+                                           options.outside_image, options.world_limit_m));
     if (!cones) {
       hull.empty_because_of_silhouettes = true;
       hull.bounding_box_time_s = hull.total_time_s = SecondsSince(start);
@@ -829,49 +894,6 @@ StatusOr<VisualHull> CarveVisualHull(const std::vector<SilhouetteView>& views,
   grid.occupancy.assign(num_voxels, 0);
 
   const auto carve_start = Clock::now();
-  const int num_views = static_cast<int>(views.size());
-  std::vector<ViewData> view_data;
-  view_data.reserve(num_views);
-  for (const SilhouetteView& sv : views) view_data.emplace_back(sv);
-  const int workers_for_views = NumWorkers(options.num_threads, num_views);
-  const bool conservative = options.carving == CarvingMode::kConservative;
-  const bool need_integral = options.coarse_to_fine || conservative;
-  ParallelFor(num_views, workers_for_views, [&](int64_t i, int) {
-    ViewData& vd = view_data[i];
-    vd.width = vd.view->mask.cols;
-    vd.height = vd.view->mask.rows;
-    vd.margin_px = vd.projector.distorted() ? options.distorted_footprint_margin_px : 0.0;
-    const Eigen::Matrix3d steps = options.voxel_size_m * vd.projector.rotation();
-    for (int leaf = 0; leaf < 8; ++leaf) {
-      vd.leaf_offsets[leaf] = steps.col(0) * (leaf & 1) + steps.col(1) * ((leaf >> 1) & 1) +
-                              steps.col(2) * ((leaf >> 2) & 1);
-      vd.leaf_offset_x[leaf] = vd.leaf_offsets[leaf].x();
-      vd.leaf_offset_y[leaf] = vd.leaf_offsets[leaf].y();
-      vd.leaf_offset_z[leaf] = vd.leaf_offsets[leaf].z();
-    }
-    if (conservative) vd.margin_px += options.conservative_margin_px;
-    if (options.outside_image == OutsideImagePolicy::kUnconstrained) {
-      vd.border_sides = SilhouetteBorderSides(vd.view->mask);
-    }
-    if (need_integral) {
-      vd.box = cv::boundingRect(vd.view->mask);
-      if (vd.box.area() > 0) {
-        const int w = vd.box.width;
-        const size_t stride = static_cast<size_t>(w) + 1;
-        vd.counts.assign(stride * (vd.box.height + 1), 0);
-        for (int r = 0; r < vd.box.height; ++r) {
-          const uint8_t* mask_row = vd.view->mask.ptr<uint8_t>(vd.box.y + r) + vd.box.x;
-          const uint16_t* above = vd.counts.data() + r * stride;
-          uint16_t* row = vd.counts.data() + (r + 1) * stride;
-          uint16_t run = 0;  // foreground pixels of this row so far (mod 2^16)
-          for (int c = 0; c < w; ++c) {
-            run = static_cast<uint16_t>(run + (mask_row[c] != 0));
-            row[c + 1] = static_cast<uint16_t>(above[c + 1] + run);
-          }
-        }
-      }
-    }
-  });
   CarveContext ctx{&grid,
                    grid.occupancy.data(),
                    &view_data,
