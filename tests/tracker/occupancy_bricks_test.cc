@@ -47,6 +47,31 @@ TEST(OccupancyBricksTest, ReadsBackEveryVoxel) {
   }
 }
 
+// Packing only the box that holds the occupied voxels gives the same bricks.
+TEST(OccupancyBricksTest, PackingTheOccupiedBoxGivesTheSameBricks) {
+  VoxelGrid g = RandomGrid(Eigen::Vector3i(23, 18, 29), 0.4, 3);
+  const Eigen::Vector3i first(5, 3, 6), last(17, 13, 21);  // not brick-aligned
+  for (int z = 0; z < g.dims.z(); ++z) {
+    for (int y = 0; y < g.dims.y(); ++y) {
+      for (int x = 0; x < g.dims.x(); ++x) {
+        const bool in_box = x >= first.x() && y >= first.y() && z >= first.z() && x <= last.x() &&
+                            y <= last.y() && z <= last.z();
+        if (!in_box) g.occupancy[g.Index(x, y, z)] = 0;
+      }
+    }
+  }
+  const OccupancyBricks whole = PackOccupancy(g, 2);
+  EXPECT_EQ(PackOccupancy(g, first, last, 2).bits, whole.bits);
+  EXPECT_EQ(PackOccupancy(g, first, last, 1).bits, whole.bits);
+  // A box reaching beyond the grid is clipped; an empty box packs nothing.
+  EXPECT_EQ(
+      PackOccupancy(g, Eigen::Vector3i::Constant(-3), g.dims + Eigen::Vector3i::Ones(), 2).bits,
+      whole.bits);
+  const OccupancyBricks none = PackOccupancy(g, g.dims, Eigen::Vector3i::Constant(-1), 2);
+  for (uint64_t w : none.bits) EXPECT_EQ(w, 0u);
+  EXPECT_EQ(none.bits.size(), whole.bits.size());
+}
+
 TEST(OccupancyBricksTest, MarchTakesTheByteGridsDecisions) {
   const VoxelGrid g = RandomGrid(Eigen::Vector3i(23, 18, 29), 0.03, 11);
   const OccupancyBricks b = PackOccupancy(g, 2);

@@ -219,7 +219,19 @@ std::vector<HullDepthMap> BuildHullDepthMaps(const VisualHull& hull,
 
 HullVisibilityIndex BuildHullVisibilityIndex(const VisualHull& hull,
                                              const std::vector<Camera>& cameras, int num_threads) {
-  return {BuildHullDepthMaps(hull, cameras, num_threads), PackOccupancy(hull.grid, num_threads)};
+  // The surface voxels' box holds every occupied voxel (as in
+  // OccupiedFootprintBox); a hull without surface voxels gets its whole grid
+  // packed (it may be one that did not compute them).
+  if (hull.surface_voxels.empty()) {
+    return {BuildHullDepthMaps(hull, cameras, num_threads), PackOccupancy(hull.grid, num_threads)};
+  }
+  Eigen::Vector3i first = hull.grid.dims, last = Eigen::Vector3i::Constant(-1);
+  for (const Eigen::Vector3i& v : hull.surface_voxels) {
+    first = first.cwiseMin(v);
+    last = last.cwiseMax(v);
+  }
+  return {BuildHullDepthMaps(hull, cameras, num_threads),
+          PackOccupancy(hull.grid, first, last, num_threads)};
 }
 
 bool VisibleThroughHullWithDepthMap(const VoxelGrid& grid, const HullDepthMap& map,

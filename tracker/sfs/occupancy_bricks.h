@@ -35,4 +35,11 @@ struct OccupancyBricks {
 // The grid's occupancy in bricks (num_threads as VisualHullOptions).
 OccupancyBricks PackOccupancy(const VoxelGrid& grid, int num_threads);
 
+// The same bricks reading only the voxels of the index box [first, last]
+// (inclusive), which must hold every occupied voxel (e.g. the box of a
+// hull's surface voxels): the rest of the grid is not scanned. first > last
+// on some axis: no occupied voxel, all bricks empty.
+OccupancyBricks PackOccupancy(const VoxelGrid& grid, const Eigen::Vector3i& first,
+                              const Eigen::Vector3i& last, int num_threads);
+
 }  // namespace sfsat
