@@ -11,7 +11,8 @@
 // R the camera rotation rows, (x, y, z) the centre in camera coordinates),
 // grown by kDepthMapFootprintMarginPx for the perspective terms the affine
 // approximation drops; every pixel cell the rectangle overlaps gets the cube's
-// nearest depth, z - 0.5 s ||R_z||_1, if that is smaller. Only voxels that
+// nearest depth, z - 0.5 s ||R_z||_1 (as a 16-bit code rounded down,
+// HullDepthMap), if that is smaller. Only voxels that
 // face the camera are splatted: the first occupied voxel a ray from the camera
 // meets has an empty 6-neighbour on the camera's side (the voxel the ray
 // left), and every occupied voxel behind it along the ray is deeper.
