@@ -4,6 +4,8 @@
 // modeling pipeline) become further subcommands of `model`.
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "apps/command_registry.h"
 #include "core/model/articulated_model_io.h"
@@ -18,14 +20,18 @@ struct OracleCommandOptions {
   int frame = 0;
   double spacing_mm = 5.0;
   unsigned seed = 1;
+  std::vector<std::string> trunk_joints;
 };
 
 Status RunOracle(const OracleCommandOptions& o) {
   OracleModelOptions options;
   options.spacing_m = o.spacing_mm * 1e-3;
   options.seed = o.seed;
+  options.trunk_joints = o.trunk_joints;
   std::cerr << "model oracle: " << o.sequence << " frame " << o.frame << ", points every "
-            << o.spacing_mm << " mm\n";
+            << o.spacing_mm << " mm";
+  for (const std::string& role : o.trunk_joints) std::cerr << ", trunk joint " << role;
+  std::cerr << "\n";
   SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel model,
                          BuildOracleModel(o.sequence, o.frame, options));
   SFSAT_RETURN_IF_ERROR(WriteArticulatedModel(o.output, model));
@@ -38,8 +44,8 @@ Status RunOracle(const OracleCommandOptions& o) {
 
 void SetUp(CLI::App& cmd, CommandAction* action) {
   cmd.require_subcommand(1);
-  CLI::App* oracle = cmd.add_subcommand(
-      "oracle", "Build the oracle model from a sequence's ground truth (gt/)");
+  CLI::App* oracle =
+      cmd.add_subcommand("oracle", "Build the oracle model from a sequence's ground truth (gt/)");
   auto o = std::make_shared<OracleCommandOptions>();
   oracle->add_option("sequence", o->sequence, "Sequence directory with gt/ (e.g. a turntable)")
       ->required();
@@ -49,6 +55,11 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   oracle->add_option("--spacing-mm", o->spacing_mm, "Surface point spacing (mm)")
       ->capture_default_str();
   oracle->add_option("--seed", o->seed, "Seed of the surface sampler")->capture_default_str();
+  oracle
+      ->add_option("--trunk-joints", o->trunk_joints,
+                   "Split the torso at these torso joints, bottom up (e.g. spine,chest): each "
+                   "segment turns on a 3-DOF ball joint (beyond the paper's rigid torso)")
+      ->delimiter(',');
   *action = [o]() { return RunOracle(*o); };
 }
 

@@ -109,10 +109,13 @@ StatusOr<cv::Mat> ReadLabelPng(const std::string& path, int max_label, cv::Size 
 }
 
 cv::Vec3b LabelColor(int label) {
-  static const cv::Vec3b kPalette[10] = {
-      {0, 0, 0},       {180, 180, 180}, {40, 40, 230},   {120, 120, 255}, {230, 60, 40},
-      {255, 170, 120}, {40, 200, 40},   {150, 255, 150}, {0, 200, 230},   {150, 240, 255}};
-  if (label >= 0 && label < 10) return kPalette[label];
+  // 0 background, 1-9 the body parts, 10 the spine model's upper torso (darker than
+  // the torso's gray).
+  static const cv::Vec3b kPalette[11] = {{0, 0, 0},       {180, 180, 180}, {40, 40, 230},
+                                         {120, 120, 255}, {230, 60, 40},   {255, 170, 120},
+                                         {40, 200, 40},   {150, 255, 150}, {0, 200, 230},
+                                         {150, 240, 255}, {110, 110, 110}};
+  if (label >= 0 && label < 11) return kPalette[label];
   // Ids beyond the palette get a deterministic hash color.
   return cv::Vec3b(static_cast<uint8_t>(label * 53), static_cast<uint8_t>(label * 97),
                    static_cast<uint8_t>(label * 151));

@@ -131,7 +131,8 @@ Status ArticulatedModel::Validate() const {
   }
   for (size_t i = 0; i < end_sites.size(); ++i) {
     const ModelEndSite& site = end_sites[i];
-    if (site.role.empty()) return Status::Error(Field("end_sites", i, "role") + ": expected a name");
+    if (site.role.empty())
+      return Status::Error(Field("end_sites", i, "role") + ": expected a name");
     if (!roles.insert(site.role).second) {
       return Status::Error(Field("end_sites", i, "role") + ": duplicate role '" + site.role +
                            "' (joints and end sites share one name space)");
@@ -193,6 +194,33 @@ ArticulatedModel DefaultBodyModelStructure() {
     joint.type = info.dof == 3 ? JointType::kBall : JointType::kHinge;
     model.joints.push_back(joint);
   }
+  return model;
+}
+
+ArticulatedModel TrunkSegmentBodyModelStructure(const std::vector<std::string>& trunk_roles) {
+  const ArticulatedModel paper = DefaultBodyModelStructure();
+  ArticulatedModel model;
+  model.parts.push_back(paper.parts[0]);
+  int parent_id = paper.parts[0].id;
+  for (size_t k = 0; k < trunk_roles.size(); ++k) {
+    const int id = kFirstTrunkSegmentPartId + static_cast<int>(k);
+    model.parts.push_back({id, TrunkSegmentPartName(trunk_roles[k]), parent_id});
+    ModelJoint joint;
+    joint.role = trunk_roles[k];
+    joint.child_part_id = id;
+    joint.type = JointType::kBall;
+    model.joints.push_back(joint);
+    parent_id = id;
+  }
+  for (size_t p = 1; p < paper.parts.size(); ++p) {
+    ModelPart part = paper.parts[p];
+    const BodyPart body_part = static_cast<BodyPart>(part.id);
+    const bool is_arm =
+        body_part == BodyPart::kLeftUpperArm || body_part == BodyPart::kRightUpperArm;
+    if (is_arm) part.parent_id = parent_id;
+    model.parts.push_back(part);
+  }
+  for (const ModelJoint& joint : paper.joints) model.joints.push_back(joint);
   return model;
 }
 

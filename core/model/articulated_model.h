@@ -123,4 +123,12 @@ struct ArticulatedModel {
 // zero / +X for the caller to fill; no points or images.
 ArticulatedModel DefaultBodyModelStructure();
 
+// The default structure with trunk segments (body_model.h) at the given torso joint
+// roles, bottom up (e.g. {"spine", "chest"}): parts torso, then segment k (id
+// kFirstTrunkSegmentPartId + k, name TrunkSegmentPartName(role), parent the part
+// before it), then the default's limbs, the arms hanging off the last segment;
+// joints: one ball joint per segment with its role, then the default's 8. 22 + 3
+// DOF per segment. No roles: DefaultBodyModelStructure().
+ArticulatedModel TrunkSegmentBodyModelStructure(const std::vector<std::string>& trunk_roles);
+
 }  // namespace sfsat

@@ -69,6 +69,21 @@ GroundTruthFrame ComputeGroundTruthFrame(const Skeleton& skeleton,
   return frame;
 }
 
+StatusOr<std::vector<Rigid3d>> JointRoleMotions(const GroundTruth& gt, const std::string& role) {
+  const int joint = gt.skeleton.FindRole(role);
+  if (joint < 0) {
+    return Status::Error("ground truth skeleton: no joint with role '" + role + "'");
+  }
+  const std::vector<Rigid3d> reference = gt.skeleton.WorldFromJoint(gt.reference_pose);
+  const Rigid3d reference_inverse = reference[joint].Inverse();
+  std::vector<Rigid3d> motions;
+  motions.reserve(gt.frames.size());
+  for (const GroundTruthFrame& frame : gt.frames) {
+    motions.push_back(frame.world_from_joint[joint] * reference_inverse);
+  }
+  return motions;
+}
+
 namespace {
 
 nlohmann::json QuatJson(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
@@ -134,7 +149,8 @@ Status WriteGroundTruthTables(const std::string& gt_dir, const GroundTruth& gt) 
                           {"root_joint", roots[p] >= 0 ? skeleton.joint(roots[p]).name : ""}});
   }
   j["num_frames"] = gt.frames.size();
-  SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(gt_dir) / "skeleton.json").string(), j.dump(2) + "\n"));
+  SFSAT_RETURN_IF_ERROR(
+      WriteTextFile((fs::path(gt_dir) / "skeleton.json").string(), j.dump(2) + "\n"));
 
   std::ostringstream poses, motions, angles;
   poses << kPosesHeader << "\n";
@@ -155,29 +171,35 @@ Status WriteGroundTruthTables(const std::string& gt_dir, const GroundTruth& gt) 
       if (local.w() < 0) local.coeffs() = -local.coeffs();
       poses << f << ',' << joint.name << ',' << joint.role << ',' << PartName(parts[i]) << ','
             << FormatShortest(w.translation.x()) << ',' << FormatShortest(w.translation.y()) << ','
-            << FormatShortest(w.translation.z()) << ',' << FormatShortest(w.rotation.w()) << ',' << FormatShortest(w.rotation.x())
-            << ',' << FormatShortest(w.rotation.y()) << ',' << FormatShortest(w.rotation.z()) << ',' << FormatShortest(local.w())
-            << ',' << FormatShortest(local.x()) << ',' << FormatShortest(local.y()) << ',' << FormatShortest(local.z()) << "\n";
+            << FormatShortest(w.translation.z()) << ',' << FormatShortest(w.rotation.w()) << ','
+            << FormatShortest(w.rotation.x()) << ',' << FormatShortest(w.rotation.y()) << ','
+            << FormatShortest(w.rotation.z()) << ',' << FormatShortest(local.w()) << ','
+            << FormatShortest(local.x()) << ',' << FormatShortest(local.y()) << ','
+            << FormatShortest(local.z()) << "\n";
     }
     for (int p = 0; p < kNumBodyParts; ++p) {
       const Rigid3d& m = frame.part_motion[p];
       motions << f << ',' << PartTable()[p].name << ',' << FormatShortest(m.rotation.w()) << ','
-              << FormatShortest(m.rotation.x()) << ',' << FormatShortest(m.rotation.y()) << ',' << FormatShortest(m.rotation.z())
-              << ',' << FormatShortest(m.translation.x()) << ',' << FormatShortest(m.translation.y()) << ','
-              << FormatShortest(m.translation.z()) << "\n";
+              << FormatShortest(m.rotation.x()) << ',' << FormatShortest(m.rotation.y()) << ','
+              << FormatShortest(m.rotation.z()) << ',' << FormatShortest(m.translation.x()) << ','
+              << FormatShortest(m.translation.y()) << ',' << FormatShortest(m.translation.z())
+              << "\n";
     }
     for (int k = 0; k < 8; ++k) {
       const Eigen::Quaterniond& q = frame.joint_angle[k];
       const Eigen::Vector3d aa = AngleAxisFromQuaternion(q);
-      angles << f << ',' << TrackerJointTable()[k].role << ',' << FormatShortest(q.w()) << ',' << FormatShortest(q.x())
-             << ',' << FormatShortest(q.y()) << ',' << FormatShortest(q.z()) << ',' << FormatShortest(RadToDeg(aa.x())) << ','
+      angles << f << ',' << TrackerJointTable()[k].role << ',' << FormatShortest(q.w()) << ','
+             << FormatShortest(q.x()) << ',' << FormatShortest(q.y()) << ','
+             << FormatShortest(q.z()) << ',' << FormatShortest(RadToDeg(aa.x())) << ','
              << FormatShortest(RadToDeg(aa.y())) << ',' << FormatShortest(RadToDeg(aa.z())) << ','
              << FormatShortest(RadToDeg(aa.norm())) << "\n";
     }
   }
   SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(gt_dir) / "poses.csv").string(), poses.str()));
-  SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(gt_dir) / "part_motions.csv").string(), motions.str()));
-  SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(gt_dir) / "joint_angles.csv").string(), angles.str()));
+  SFSAT_RETURN_IF_ERROR(
+      WriteTextFile((fs::path(gt_dir) / "part_motions.csv").string(), motions.str()));
+  SFSAT_RETURN_IF_ERROR(
+      WriteTextFile((fs::path(gt_dir) / "joint_angles.csv").string(), angles.str()));
   return Status::Ok();
 }
 

@@ -68,6 +68,12 @@ GroundTruthFrame ComputeGroundTruthFrame(const Skeleton& skeleton,
                                          const std::vector<Rigid3d>& world_from_joint,
                                          const std::vector<Rigid3d>& world_from_joint_reference);
 
+// The motion of the skeleton joint with the given role in every frame, in the
+// convention of part_motion: W(t) W(ref)^-1 with W its world_from_joint and ref
+// the reference pose (the true motion of a trunk segment, body_model.h). Fails,
+// naming the role, when no joint has it.
+StatusOr<std::vector<Rigid3d>> JointRoleMotions(const GroundTruth& gt, const std::string& role);
+
 // Writes skeleton.json, poses.csv, part_motions.csv, joint_angles.csv into gt_dir.
 Status WriteGroundTruthTables(const std::string& gt_dir, const GroundTruth& gt);
 // Reads them back, validating every field; errors name file, line and column.

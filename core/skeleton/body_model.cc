@@ -54,6 +54,22 @@ const std::array<TrackerJointInfo, 8>& TrackerJointTable() {
   return kTable;
 }
 
+namespace {
+constexpr std::string_view kTrunkSegmentPrefix = "torso_";
+}  // namespace
+
+std::string TrunkSegmentPartName(std::string_view role) {
+  return std::string(kTrunkSegmentPrefix) + std::string(role);
+}
+
+std::string TrunkSegmentRole(std::string_view part_name) {
+  if (part_name.size() <= kTrunkSegmentPrefix.size() ||
+      part_name.substr(0, kTrunkSegmentPrefix.size()) != kTrunkSegmentPrefix) {
+    return "";
+  }
+  return std::string(part_name.substr(kTrunkSegmentPrefix.size()));
+}
+
 std::vector<BodyPart> JointParts(const Skeleton& skeleton) {
   std::vector<BodyPart> parts(skeleton.num_joints(), BodyPart::kTorso);
   for (int i = 0; i < skeleton.num_joints(); ++i) {

@@ -72,6 +72,19 @@ struct TrackerJointInfo {
 };
 const std::array<TrackerJointInfo, 8>& TrackerJointTable();
 
+// Trunk segments (beyond the paper; articulated_model.h TrunkSegmentBodyModelStructure):
+// the torso split at torso joints of the skeleton (roles "spine", "chest"), bottom
+// up. Part 1 keeps the region below the first split; each segment is a part named
+// "torso_<role>" that turns about its joint with a 3-DOF ball joint of that role,
+// the last one carries the arms. Segment ids count up from 10 in order. Label
+// images and the ground truth's part tables keep the 9 parts; the ground truth's
+// motion of a segment is that of the skeleton joint with its role.
+inline constexpr int kFirstTrunkSegmentPartId = 10;
+std::string TrunkSegmentPartName(std::string_view role);  // "torso_spine"
+// The role of a trunk segment's part name ("torso_spine" -> "spine"); "" for any
+// other name.
+std::string TrunkSegmentRole(std::string_view part_name);
+
 // Part of every joint of a skeleton, by the rule above.
 std::vector<BodyPart> JointParts(const Skeleton& skeleton);
 

@@ -143,21 +143,57 @@ StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int
     }
   }
 
-  ArticulatedModel model = DefaultBodyModelStructure();
-  for (const SampledPoint& s : SampleMesh(mesh, options.spacing_m, options.seed)) {
-    ModelPoint point;
-    point.position_in_reference_m = truth.part_motion[s.part - 1] * s.position;
-    point.color_rgb = s.color.cwiseMax(0.0).cwiseMin(1.0);
-    point.part_id = s.part;
-    model.points.push_back(point);
-  }
-
   const Skeleton& skeleton = gt.skeleton;
   const std::vector<Rigid3d> rest = skeleton.WorldFromJointRest();
   if (static_cast<int>(truth.world_from_joint.size()) != skeleton.num_joints()) {
     return Status::Error(gt_dir + ": poses of frame " + std::to_string(frame) +
                          " do not cover the skeleton's joints");
   }
+  ArticulatedModel model = TrunkSegmentBodyModelStructure(options.trunk_joints);
+  // Trunk segments: their motions to the frame and the rest heights of their joints.
+  std::vector<Rigid3d> segment_motion;
+  std::vector<double> segment_height_m;
+  Rigid3d rest_from_reference;
+  if (!options.trunk_joints.empty()) {
+    const std::string skeleton_path = (fs::path(gt_dir) / "skeleton.json").string();
+    const int pelvis = skeleton.FindRole("pelvis");
+    if (pelvis < 0) return Status::Error(skeleton_path + ": no joint with role 'pelvis'");
+    const std::vector<BodyPart> joint_parts = JointParts(skeleton);
+    for (const std::string& role : options.trunk_joints) {
+      const int j = skeleton.FindRole(role);
+      if (j < 0 || joint_parts[j] != BodyPart::kTorso || j == pelvis) {
+        return Status::Error(skeleton_path + ": trunk_joints: '" + role +
+                             "' is not a torso joint above the pelvis of the skeleton");
+      }
+      const double height = rest[j].translation.z();
+      if (!segment_height_m.empty() && !(height > segment_height_m.back())) {
+        return Status::Error(skeleton_path + ": trunk_joints: '" + role +
+                             "' is not above the joint before it at the rest pose");
+      }
+      segment_height_m.push_back(height);
+      SFSAT_ASSIGN_OR_RETURN(const std::vector<Rigid3d> motions, JointRoleMotions(gt, role));
+      segment_motion.push_back(motions[frame]);
+    }
+    const std::vector<Rigid3d> reference = skeleton.WorldFromJoint(gt.reference_pose);
+    rest_from_reference = rest[pelvis] * reference[pelvis].Inverse();
+  }
+  for (const SampledPoint& s : SampleMesh(mesh, options.spacing_m, options.seed)) {
+    ModelPoint point;
+    point.part_id = s.part;
+    point.position_in_reference_m = truth.part_motion[s.part - 1] * s.position;
+    if (s.part == static_cast<int>(BodyPart::kTorso) && !segment_height_m.empty()) {
+      const double height = (rest_from_reference * s.position).z();
+      for (size_t k = segment_height_m.size(); k-- > 0;) {
+        if (height < segment_height_m[k]) continue;
+        point.part_id = kFirstTrunkSegmentPartId + static_cast<int>(k);
+        point.position_in_reference_m = segment_motion[k] * s.position;
+        break;
+      }
+    }
+    point.color_rgb = s.color.cwiseMax(0.0).cwiseMin(1.0);
+    model.points.push_back(point);
+  }
+
   for (ModelJoint& joint : model.joints) {
     const int j = skeleton.FindRole(joint.role);
     if (j < 0) {
@@ -175,15 +211,19 @@ StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int
   }
   // End sites: the tracked model has no DOF for them, but their error shows what the
   // hinge angles do to the limb ends.
-  const std::pair<const char*, int> kEndSites[] = {{"pelvis", 1}, {"head", 1}, {"left_wrist", 3},
-                                                   {"right_wrist", 5}, {"left_ankle", 7},
-                                                   {"right_ankle", 9}};
+  const std::pair<const char*, int> kEndSites[] = {{"pelvis", 1},     {"head", 1},
+                                                   {"left_wrist", 3}, {"right_wrist", 5},
+                                                   {"left_ankle", 7}, {"right_ankle", 9}};
   for (const auto& [role, part_id] : kEndSites) {
     const int j = skeleton.FindRole(role);
     if (j < 0) continue;
     ModelEndSite site;
     site.role = role;
     site.part_id = part_id;
+    // The head rides on the highest trunk segment.
+    if (site.role == "head" && !segment_motion.empty()) {
+      site.part_id = kFirstTrunkSegmentPartId + static_cast<int>(segment_motion.size()) - 1;
+    }
     site.position_in_reference_m = truth.world_from_joint[j].translation;
     model.end_sites.push_back(site);
   }
@@ -204,18 +244,27 @@ StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int
   // metrics needs to put the tracker's angles (relative to this frame) next to the
   // ground truth's (relative to the rest pose). The tracker never reads provenance.
   nlohmann::json reference_part_motions = nlohmann::json::array();
-  for (int part = 1; part <= kNumBodyParts; ++part) {
-    const Rigid3d& m = truth.part_motion[part - 1];
+  const auto add_reference_motion = [&](int part, const Rigid3d& m) {
     reference_part_motions.push_back(
         {{"part", part},
          {"q_wxyz", {m.rotation.w(), m.rotation.x(), m.rotation.y(), m.rotation.z()}},
          {"t_m", {m.translation.x(), m.translation.y(), m.translation.z()}}});
+  };
+  for (int part = 1; part <= kNumBodyParts; ++part) {
+    add_reference_motion(part, truth.part_motion[part - 1]);
   }
-  model.provenance = {
-      {"builder", "oracle"},  {"sequence", sequence_dir},
-      {"frame", frame},       {"spacing_m", options.spacing_m},
-      {"seed", options.seed}, {"colors_from_images", options.colors_from_images}, {"source", "gt/mesh_reference.ply, gt/skeleton.json, gt/poses.csv"},
-      {"reference_part_motions", reference_part_motions}};
+  for (size_t k = 0; k < segment_motion.size(); ++k) {
+    add_reference_motion(kFirstTrunkSegmentPartId + static_cast<int>(k), segment_motion[k]);
+  }
+  model.provenance = {{"builder", "oracle"},
+                      {"sequence", sequence_dir},
+                      {"frame", frame},
+                      {"spacing_m", options.spacing_m},
+                      {"seed", options.seed},
+                      {"colors_from_images", options.colors_from_images},
+                      {"trunk_joints", options.trunk_joints},
+                      {"source", "gt/mesh_reference.ply, gt/skeleton.json, gt/poses.csv"},
+                      {"reference_part_motions", reference_part_motions}};
   SFSAT_RETURN_IF_ERROR(model.Validate().WithContext("BuildOracleModel"));
   return model;
 }

@@ -9,8 +9,9 @@
 //    nearest triangle corner, moved by the true rigid part motions from the
 //    reference pose to that frame; colored by the reference images where they are
 //    visible (gt/depth decides), else by the mesh's interpolated vertex colors;
-//  - the paper's 9 parts and 8 joints (DefaultBodyModelStructure), joint centres at
-//    the true joint positions of that frame, the torso pivot at the pelvis;
+//  - the paper's 9 parts and 8 joints (DefaultBodyModelStructure), with trunk
+//    segments when trunk_joints asks for them, joint centres at the true joint
+//    positions of that frame, the torso pivot at the pelvis;
 //  - hinge axes (elbows, knees): the motion scripts flex these joints about world
 //    +X at the rest pose, in the parent joint's motion (core/skeleton/pose_builder.h),
 //    so the axis is R(world_from_parent_joint(frame)) R(world_from_parent_joint(rest))^-1 X.
@@ -21,6 +22,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/model/articulated_model.h"
 #include "core/util/status.h"
@@ -38,6 +40,14 @@ struct OracleModelOptions {
   // shaded, so albedo would bias the color term; a model built from images (the
   // paper's) has image colors too.
   bool colors_from_images = true;
+  // Trunk segments (body_model.h, core/model/articulated_model.h
+  // TrunkSegmentBodyModelStructure; beyond the paper): the torso split at these
+  // torso joints of the skeleton, bottom up (e.g. {"spine", "chest"}), each segment
+  // on a ball joint at the true joint centre, 3 DOF more per segment. A torso point
+  // belongs to the highest segment whose joint it lies at or above, at the avatar's
+  // rest pose (the point taken there by the pelvis motion; the procedural avatar
+  // skins its trunk by height the same way). Empty: the paper's rigid torso, 22 DOF.
+  std::vector<std::string> trunk_joints;
 
   Status Check() const;
 };

@@ -153,12 +153,21 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
   SFSAT_ASSIGN_OR_RETURN(const auto reference_motions,
                          ReferencePartMotions(track.model_provenance));
   std::vector<Rigid3d> reference_inverse(num_parts);
+  // Trunk segments (body_model.h) move like their role's skeleton joint: per part,
+  // that joint's motion in every gt frame (empty for the 9 body parts).
+  std::vector<std::vector<Rigid3d>> segment_motions(num_parts);
   for (int p = 0; p < num_parts; ++p) {
     const ModelPart& part = track.parts[p];
-    if (part.id < 1 || part.id > kNumBodyParts || part.name != PartTable()[part.id - 1].name) {
+    const std::string segment_role = TrunkSegmentRole(part.name);
+    if (!segment_role.empty()) {
+      StatusOr<std::vector<Rigid3d>> motions = JointRoleMotions(gt, segment_role);
+      if (!motions.ok()) return motions.status().WithContext("track part '" + part.name + "'");
+      segment_motions[p] = std::move(*motions);
+    } else if (part.id < 1 || part.id > kNumBodyParts ||
+               part.name != PartTable()[part.id - 1].name) {
       return Status::Error("track part '" + part.name + "' (id " + std::to_string(part.id) +
                            ") is not a body part of the ground truth (core/skeleton/"
-                           "body_model.h ids and names)");
+                           "body_model.h ids and names) nor a trunk segment (torso_<role>)");
     }
     const auto it = std::find_if(reference_motions.begin(), reference_motions.end(),
                                  [&](const auto& m) { return m.first == part.id; });
@@ -245,7 +254,9 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
     eval.frames.push_back(record.frame);
     const GroundTruthFrame& g = gt.frames[record.frame];
     for (int p = 0; p < num_parts; ++p) {
-      truth[p] = g.part_motion[track.parts[p].id - 1] * reference_inverse[p];
+      const Rigid3d& motion = segment_motions[p].empty() ? g.part_motion[track.parts[p].id - 1]
+                                                         : segment_motions[p][record.frame];
+      truth[p] = motion * reference_inverse[p];
     }
     const std::vector<Rigid3d>& estimate = record.part_motions;
 

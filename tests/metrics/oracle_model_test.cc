@@ -71,13 +71,26 @@ OracleModelOptions AlbedoOptions() {
 class OracleModelTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    skeleton_ = NineJointSkeleton();
+    // Frame 0 at rest; frame 1: body shifted and turned, left shoulder swung 40 deg about Z.
+    SkeletonPose pose = SkeletonPose::Rest(skeleton_.num_joints());
+    pose.root_translation = Eigen::Vector3d(0.1, -0.05, 0.02);
+    pose.local_rotations[0] = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+    shoulder_swing_ = Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(40), Eigen::Vector3d::UnitZ()));
+    pose.local_rotations[1] = shoulder_swing_;
+    pose.local_rotations[2] = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
+    WriteSequence(pose, PartSquares(skeleton_));
+  }
+
+  // Writes the two-frame sequence of skeleton_ into dir_: frame 0 at rest, frame 1
+  // at `moved`, two 32x24 cameras, gt/ tables and the mesh.
+  void WriteSequence(const SkeletonPose& moved, const PlyMesh& mesh) {
     // One directory per test: ctest -j runs the cases of this suite in parallel.
     dir_ = (fs::path(SFSAT_TEST_TMP_DIR) / "oracle_model" /
             ::testing::UnitTest::GetInstance()->current_test_info()->name() / "seq")
                .string();
     std::error_code ec;
     fs::remove_all(dir_, ec);
-    skeleton_ = NineJointSkeleton();
     ASSERT_TRUE(skeleton_.Validate().ok()) << skeleton_.Validate().message();
     RingRigOptions rig_options;
     rig_options.num_cameras = 2;
@@ -102,24 +115,16 @@ class OracleModelTest : public ::testing::Test {
       }
     }
     ASSERT_TRUE(writer->Finalize().ok());
-
-    // Frame 0 at rest; frame 1: body shifted and turned, left shoulder swung 40 deg about Z.
     const std::vector<Rigid3d> rest = skeleton_.WorldFromJointRest();
-    SkeletonPose pose = SkeletonPose::Rest(skeleton_.num_joints());
-    pose.root_translation = Eigen::Vector3d(0.1, -0.05, 0.02);
-    pose.local_rotations[0] = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
-    shoulder_swing_ = Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(40), Eigen::Vector3d::UnitZ()));
-    pose.local_rotations[1] = shoulder_swing_;
-    pose.local_rotations[2] = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
     GroundTruth gt;
     gt.skeleton = skeleton_;
     gt.reference_pose = SkeletonPose::Rest(skeleton_.num_joints());
     gt.frames.push_back(ComputeGroundTruthFrame(skeleton_, rest, rest));
-    gt.frames.push_back(ComputeGroundTruthFrame(skeleton_, skeleton_.WorldFromJoint(pose), rest));
+    gt.frames.push_back(ComputeGroundTruthFrame(skeleton_, skeleton_.WorldFromJoint(moved), rest));
     moved_ = gt.frames[1];
     const std::string gt_dir = dir_ + "/gt";
     ASSERT_TRUE(WriteGroundTruthTables(gt_dir, gt).ok());
-    mesh_ = PartSquares(skeleton_);
+    mesh_ = mesh;
     ASSERT_TRUE(WritePly(gt_dir + "/mesh_reference.ply", mesh_).ok());
   }
 
@@ -214,6 +219,153 @@ TEST_F(OracleModelTest, HostileInputs) {
   fs::remove(dir_ + "/gt/mesh_reference.ply");
   EXPECT_THAT(BuildOracleModel(dir_, 0, AlbedoOptions()).message(),
               ::testing::HasSubstr("mesh_reference.ply"));
+}
+
+// The spine model: the skeleton gains a spine joint 10 cm above the pelvis that
+// carries the shoulders, and the torso a second square above it.
+class OracleSpineModelTest : public OracleModelTest {
+ protected:
+  void SetUp() override {
+    Skeleton plain = NineJointSkeleton();
+    std::vector<Joint> joints = plain.joints();
+    Joint spine;
+    spine.name = "spine";
+    spine.role = "spine";
+    spine.parent = 0;
+    spine.parent_from_joint_rest = Rigid3d::FromTranslation({0, 0, 0.1});
+    // Insert after the pelvis; the shoulders hang off the spine 0.35 m above it.
+    joints.insert(joints.begin() + 1, spine);
+    for (size_t j = 2; j < joints.size(); ++j) {
+      joints[j].parent = joints[j].parent >= 1 ? joints[j].parent + 1 : 0;
+      if (joints[j].role == "left_shoulder" || joints[j].role == "right_shoulder") {
+        joints[j].parent = 1;
+        joints[j].parent_from_joint_rest.translation.z() -= 0.1;
+      }
+    }
+    skeleton_ = Skeleton(joints);
+    PlyMesh mesh = PartSquares(skeleton_);
+    // The second torso square: 10 cm wide, from 2 cm to 12 cm above the spine joint.
+    const Eigen::Vector3d c = skeleton_.WorldFromJointRest()[1].translation;
+    const int base = mesh.num_vertices();
+    for (const auto& d : {Eigen::Vector2d(-1, 0.02), Eigen::Vector2d(1, 0.02),
+                          Eigen::Vector2d(1, 0.12), Eigen::Vector2d(-1, 0.12)}) {
+      mesh.positions.push_back((c + Eigen::Vector3d(0.05 * d.x(), 0.0, d.y())).cast<float>());
+      mesh.colors.push_back({20, 100, 200});
+      mesh.labels.push_back(static_cast<int>(BodyPart::kTorso));
+    }
+    mesh.triangles.push_back({base, base + 1, base + 2});
+    mesh.triangles.push_back({base, base + 2, base + 3});
+    // Frame 1: the body turned and shifted, the spine bent 30 deg forward about X.
+    SkeletonPose pose = SkeletonPose::Rest(skeleton_.num_joints());
+    pose.root_translation = Eigen::Vector3d(0.1, -0.05, 0.02);
+    pose.local_rotations[0] = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+    spine_bend_ = Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(30), Eigen::Vector3d::UnitX()));
+    pose.local_rotations[1] = spine_bend_;
+    WriteSequence(pose, mesh);
+    spine_rest_ = skeleton_.WorldFromJointRest()[1].translation;
+  }
+  OracleModelOptions SpineOptions() const {
+    OracleModelOptions options = AlbedoOptions();
+    options.trunk_joints = {"spine"};
+    return options;
+  }
+  Eigen::Quaterniond spine_bend_;
+  Eigen::Vector3d spine_rest_;
+};
+
+TEST_F(OracleSpineModelTest, TorsoSplitsAtTheSpineJoint) {
+  const auto model = BuildOracleModel(dir_, 0, SpineOptions());
+  ASSERT_TRUE(model.ok()) << model.message();
+  EXPECT_EQ(model->NumDof(), 25);
+  ASSERT_EQ(model->parts.size(), 10u);
+  EXPECT_EQ(model->parts[1].id, kFirstTrunkSegmentPartId);
+  EXPECT_EQ(model->parts[1].name, "torso_spine");
+  EXPECT_EQ(model->parts[model->FindPart(static_cast<int>(BodyPart::kLeftUpperArm))].parent_id,
+            kFirstTrunkSegmentPartId);
+  const int spine = model->FindJoint("spine");
+  ASSERT_EQ(spine, 0);
+  EXPECT_NEAR((model->joints[spine].position_in_reference_m - spine_rest_).norm(), 0, 1e-9);
+  // The upper square is the upper torso, the pelvis square stays the torso.
+  int upper = 0, lower = 0;
+  for (const ModelPoint& p : model->points) {
+    if (p.part_id == kFirstTrunkSegmentPartId) {
+      ++upper;
+      EXPECT_GE(p.position_in_reference_m.z(), spine_rest_.z());
+    } else if (p.part_id == static_cast<int>(BodyPart::kTorso)) {
+      ++lower;
+      EXPECT_LT(p.position_in_reference_m.z(), spine_rest_.z());
+    }
+  }
+  EXPECT_GT(upper, 70);
+  EXPECT_GT(lower, 70);
+  const nlohmann::json& motions = model->provenance.at("reference_part_motions");
+  EXPECT_EQ(motions.size(), 10u);
+  EXPECT_EQ(motions.back().at("part"), kFirstTrunkSegmentPartId);
+  EXPECT_EQ(model->provenance.at("trunk_joints"), nlohmann::json::array({"spine"}));
+  // The paper's model from the same data has one torso of both squares.
+  const auto paper = BuildOracleModel(dir_, 0, AlbedoOptions());
+  ASSERT_TRUE(paper.ok()) << paper.message();
+  EXPECT_EQ(paper->NumDof(), 22);
+  EXPECT_EQ(paper->points.size(), model->points.size());
+}
+
+TEST_F(OracleSpineModelTest, BentFrameMovesTheUpperTorsoWithTheSpine) {
+  const auto rest_model = BuildOracleModel(dir_, 0, SpineOptions());
+  const auto model = BuildOracleModel(dir_, 1, SpineOptions());
+  ASSERT_TRUE(model.ok()) << model.message();
+  ASSERT_TRUE(rest_model.ok());
+  ASSERT_EQ(model->points.size(), rest_model->points.size());
+  // The upper torso moves by the spine joint's motion: the torso's yaw, then the bend
+  // about the spine joint.
+  const Rigid3d& pelvis_motion = moved_.part_motion[0];
+  const Rigid3d upper_motion =
+      moved_.world_from_joint[1] * skeleton_.WorldFromJointRest()[1].Inverse();
+  EXPECT_NEAR(Eigen::AngleAxisd(pelvis_motion.rotation.conjugate() * upper_motion.rotation).angle(),
+              DegToRad(30), 1e-9);
+  for (size_t i = 0; i < model->points.size(); ++i) {
+    const int part = model->points[i].part_id;
+    ASSERT_EQ(part, rest_model->points[i].part_id);
+    const Rigid3d& motion =
+        part == kFirstTrunkSegmentPartId ? upper_motion : moved_.part_motion[part - 1];
+    EXPECT_NEAR((model->points[i].position_in_reference_m -
+                 motion * rest_model->points[i].position_in_reference_m)
+                    .norm(),
+                0.0, 1e-6);
+  }
+  // The shoulders ride on the upper torso.
+  const int shoulder = model->FindJoint("left_shoulder");
+  const int shoulder_joint = skeleton_.FindRole("left_shoulder");
+  EXPECT_NEAR((model->joints[shoulder].position_in_reference_m -
+               upper_motion * skeleton_.WorldFromJointRest()[shoulder_joint].translation)
+                  .norm(),
+              0, 1e-9);
+  // The model round-trips through the format.
+  const std::string out = (fs::path(SFSAT_TEST_TMP_DIR) / "oracle_model" / "spine_model").string();
+  fs::remove_all(out);
+  ASSERT_TRUE(WriteArticulatedModel(out, *model).ok());
+  const auto read = ReadArticulatedModel(out);
+  ASSERT_TRUE(read.ok()) << read.message();
+  EXPECT_EQ(read->NumDof(), 25);
+}
+
+TEST_F(OracleModelTest, TrunkJointsMustBeTorsoJointsOfTheSkeleton) {
+  OracleModelOptions options = AlbedoOptions();
+  options.trunk_joints = {"spine"};
+  EXPECT_THAT(BuildOracleModel(dir_, 0, options).message(),
+              ::testing::HasSubstr("skeleton.json: trunk_joints: 'spine' is not a torso joint"));
+  options.trunk_joints = {"left_elbow"};
+  EXPECT_THAT(BuildOracleModel(dir_, 0, options).message(),
+              ::testing::HasSubstr("trunk_joints: 'left_elbow' is not a torso joint"));
+}
+
+TEST_F(OracleSpineModelTest, TrunkJointsMustGoUp) {
+  OracleModelOptions options = SpineOptions();
+  options.trunk_joints = {"spine", "pelvis"};
+  EXPECT_THAT(BuildOracleModel(dir_, 0, options).message(),
+              ::testing::HasSubstr("'pelvis' is not a torso joint above the pelvis"));
+  options.trunk_joints = {"spine", "spine"};
+  EXPECT_THAT(BuildOracleModel(dir_, 0, options).message(),
+              ::testing::HasSubstr("'spine' is not above the joint before it"));
 }
 
 }  // namespace

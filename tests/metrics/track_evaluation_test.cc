@@ -85,6 +85,86 @@ TEST(TrackEvaluationTest, TrackBuiltFromTheTruthScoresZero) {
   EXPECT_NEAR(e.timing.total_s, (80 + 81 + 82 + 83 + 84 + 85) / 1000.0, 1e-12);
 }
 
+// The scene's track with a trunk segment at its chest joint (body_model.h). The
+// scene never bends the chest, so the segment's true joint rotation is the identity
+// and its true motion, that of the chest joint, is the torso's.
+TrackScene WithChestSegment(const TrackScene& paper) {
+  TrackScene scene = paper;
+  ArticulatedModel model = TrunkSegmentBodyModelStructure({"chest"});
+  for (ModelJoint& joint : model.joints) {
+    const int j = paper.model.FindJoint(joint.role);
+    if (j >= 0) {
+      joint = paper.model.joints[j];
+      continue;
+    }
+    const int chest = paper.gt.skeleton.FindRole("chest");
+    joint.position_in_reference_m =
+        paper.gt.frames[paper.reference_frame].world_from_joint[chest].translation;
+  }
+  model.end_sites = paper.model.end_sites;
+  for (ModelEndSite& site : model.end_sites) {
+    if (site.role == "head") site.part_id = kFirstTrunkSegmentPartId;
+  }
+  model.torso_pivot_in_reference_m = paper.model.torso_pivot_in_reference_m;
+  model.provenance = paper.model.provenance;
+  const auto chest_motions = JointRoleMotions(paper.gt, "chest");
+  EXPECT_TRUE(chest_motions.ok()) << chest_motions.message();
+  const Rigid3d& m = (*chest_motions)[paper.reference_frame];
+  model.provenance["reference_part_motions"].push_back(
+      {{"part", kFirstTrunkSegmentPartId},
+       {"q_wxyz", {m.rotation.w(), m.rotation.x(), m.rotation.y(), m.rotation.z()}},
+       {"t_m", {m.translation.x(), m.translation.y(), m.translation.z()}}});
+  EXPECT_TRUE(model.Validate().ok()) << model.Validate().message();
+  scene.model = model;
+  scene.track = TrackResultForModel(model, "model", "sequence");
+  for (size_t f = 0; f < paper.track.frames.size(); ++f) {
+    std::vector<double> state = paper.states[f];
+    state.insert(state.begin() + 6, 3, 0.0);  // the chest block follows the torso's
+    TrackFrameRecord record = paper.track.frames[f];
+    SetState(model, state, &record);
+    scene.states[f] = state;
+    scene.track.frames.push_back(record);
+  }
+  return scene;
+}
+
+TEST(TrackEvaluationTest, TrunkSegmentTrackBuiltFromTheTruthScoresZero) {
+  TrackScene scene = WithChestSegment(MakeTrackScene(6));
+  const TrackEvaluation e = Evaluate(scene);
+  ASSERT_EQ(e.rotations.size(), 10u);  // torso + chest + 8 joints
+  EXPECT_EQ(e.rotations[1].role, "chest");
+  for (const JointRotationError& r : e.rotations) EXPECT_LT(r.geodesic_stats.max, 1e-5) << r.role;
+  ASSERT_EQ(e.dofs.size(), 25u);
+  for (const DofSeries& d : e.dofs) EXPECT_LT(d.error_stats.max, 1e-5) << d.name;
+  EXPECT_LT(e.mpjpe_stats.max, 1e-6);
+
+  // Bending the segment 10 degrees at frame 3 is a 10 degree chest error there, and
+  // the arms it carries (their joints relative to it are unchanged) move off.
+  TrackFrameRecord& record = scene.track.frames[3];
+  std::vector<double> state = record.state;
+  state[6] = DegToRad(10);
+  SetState(scene.model, state, &record);
+  const TrackEvaluation bent = Evaluate(scene);
+  EXPECT_NEAR(bent.rotations[1].geodesic_error_deg[3], 10.0, 1e-6);
+  EXPECT_LT(bent.rotations[0].geodesic_error_deg[3], 1e-5);  // the torso did not move
+  for (const JointRotationError& r : bent.rotations) {
+    if (r.role != "chest") EXPECT_LT(r.geodesic_stats.max, 1e-5) << r.role;
+  }
+  EXPECT_GT(bent.mpjpe_mm[3], 1.0);
+}
+
+TEST(TrackEvaluationTest, TrunkSegmentNeedsItsRoleInTheTruth) {
+  TrackScene scene = WithChestSegment(MakeTrackScene(4));
+  scene.track.parts[1].name = "torso_spine";  // the scene's skeleton has no spine
+  EXPECT_EQ(EvaluateTrack(scene.track, scene.gt, {}).message(),
+            "track part 'torso_spine': ground truth skeleton: no joint with role 'spine'");
+  scene.track.parts[1].name = "abdomen";
+  EXPECT_NE(EvaluateTrack(scene.track, scene.gt, {})
+                .message()
+                .find("is not a body part of the ground truth"),
+            std::string::npos);
+}
+
 TEST(TrackEvaluationTest, ShoulderStateRotatedTenDegrees) {
   TrackScene scene = MakeTrackScene(5);
   // R_b' = R(10 deg about u) R_b for the left shoulder at frame 3: the whole arm swings

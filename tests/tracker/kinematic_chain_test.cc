@@ -10,6 +10,7 @@
 
 #include "core/geometry/rotation.h"
 #include "core/model/articulated_model.h"
+#include "core/skeleton/body_model.h"
 
 namespace sfsat {
 namespace {
@@ -69,6 +70,75 @@ TEST(KinematicChainTest, HierarchicalGroupsAreTorsoThenLimbs) {
   // Blocks: 1 left_shoulder 2 left_elbow 3 right_shoulder 4 right_elbow 5 left_hip ...
   EXPECT_EQ(chain->HierarchicalBlockGroups(),
             (std::vector<std::vector<int>>{{0}, {1, 2}, {3, 4}, {5, 6}, {7, 8}}));
+}
+
+TEST(KinematicChainTest, PaperModelTrunkIsTheTorso) {
+  const auto chain = KinematicChain::FromModel(BodyModel());
+  ASSERT_TRUE(chain.ok());
+  EXPECT_TRUE(chain->IsTrunk(0));
+  for (int part = 1; part < chain->num_parts(); ++part) {
+    EXPECT_FALSE(chain->IsTrunk(part)) << part;
+    // Upper limbs start their limb; lower limbs belong to their parent's.
+    const bool starts_limb = chain->parent(part) == 0;
+    EXPECT_EQ(chain->LimbRoot(part), starts_limb ? part : chain->parent(part)) << part;
+  }
+  EXPECT_EQ(chain->LimbRoot(0), -1);
+}
+
+TEST(KinematicChainTest, SpineSegmentModelTrunkHoldsBothTorsoParts) {
+  ArticulatedModel model = TrunkSegmentBodyModelStructure({"spine"});
+  const ArticulatedModel paper = BodyModel();
+  for (const ModelJoint& joint : paper.joints) {
+    model.joints[model.FindJoint(joint.role)] = joint;
+  }
+  model.joints[model.FindJoint("spine")].position_in_reference_m = {0.0, -0.02, 1.12};
+  model.torso_pivot_in_reference_m = paper.torso_pivot_in_reference_m;
+  const auto chain = KinematicChain::FromModel(model);
+  ASSERT_TRUE(chain.ok()) << chain.message();
+  EXPECT_EQ(chain->num_dof(), 25);
+  EXPECT_EQ(chain->num_parts(), 10);
+  const int upper_torso = chain->PartIndex(kFirstTrunkSegmentPartId);
+  ASSERT_EQ(upper_torso, 1);
+  EXPECT_TRUE(chain->IsTrunk(0));
+  EXPECT_TRUE(chain->IsTrunk(upper_torso));
+  EXPECT_EQ(chain->LimbRoot(upper_torso), -1);
+  // The arms hang off the upper torso and are still limbs of their own.
+  const int left_lower_arm = chain->PartIndex(static_cast<int>(BodyPart::kLeftLowerArm));
+  const int left_upper_arm = chain->PartIndex(static_cast<int>(BodyPart::kLeftUpperArm));
+  EXPECT_EQ(chain->parent(left_upper_arm), upper_torso);
+  EXPECT_EQ(chain->LimbRoot(left_lower_arm), left_upper_arm);
+  EXPECT_EQ(chain->BlockPath(left_lower_arm), (std::vector<int>{0, 1, 2, 3}));
+  // Blocks: 0 torso, 1 spine, 2 left_shoulder 3 left_elbow 4 right_shoulder ...
+  EXPECT_EQ(chain->HierarchicalBlockGroups(),
+            (std::vector<std::vector<int>>{{0, 1}, {2, 3}, {4, 5}, {6, 7}, {8, 9}}));
+  // Bending the spine moves the upper torso and the arms about the spine joint and
+  // leaves the pelvis part and the legs where they are.
+  std::vector<double> state(25, 0.0);
+  state[6] = 0.2;  // spine angle-axis x
+  const std::vector<Rigid3d> moved = PartTransformsRigid3d(*chain, state);
+  const Eigen::Vector3d spine = model.joints[model.FindJoint("spine")].position_in_reference_m;
+  EXPECT_NEAR((moved[upper_torso] * spine - spine).norm(), 0, 1e-12);
+  EXPECT_NEAR(RadToDeg(Eigen::AngleAxisd(moved[left_lower_arm].rotation).angle()), RadToDeg(0.2),
+              1e-9);
+  for (int part : {0, chain->PartIndex(static_cast<int>(BodyPart::kRightShin))}) {
+    EXPECT_NEAR(Eigen::AngleAxisd(moved[part].rotation).angle(), 0, 1e-12) << part;
+    EXPECT_NEAR(moved[part].translation.norm(), 0, 1e-12) << part;
+  }
+}
+
+TEST(KinematicChainTest, TwoSegmentTrunkIsOneStage) {
+  ArticulatedModel model = TrunkSegmentBodyModelStructure({"spine", "chest"});
+  model.joints[model.FindJoint("chest")].position_in_reference_m = {0.0, 0.0, 1.25};
+  const auto chain = KinematicChain::FromModel(model);
+  ASSERT_TRUE(chain.ok()) << chain.message();
+  EXPECT_EQ(chain->num_dof(), 28);
+  // The spine segment has one child (the chest segment) but is trunk: its subtree branches.
+  EXPECT_TRUE(chain->IsTrunk(chain->PartIndex(kFirstTrunkSegmentPartId)));
+  EXPECT_TRUE(chain->IsTrunk(chain->PartIndex(kFirstTrunkSegmentPartId + 1)));
+  EXPECT_EQ(model.parts[1].name, "torso_spine");
+  EXPECT_EQ(model.parts[2].name, "torso_chest");
+  EXPECT_EQ(chain->HierarchicalBlockGroups(),
+            (std::vector<std::vector<int>>{{0, 1, 2}, {3, 4}, {5, 6}, {7, 8}, {9, 10}}));
 }
 
 TEST(KinematicChainTest, RejectsInvalidStructure) {

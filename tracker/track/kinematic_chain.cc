@@ -35,6 +35,24 @@ StatusOr<KinematicChain> KinematicChain::FromModel(const ArticulatedModel& model
     part.block_path.push_back(part.block);
     chain.parts_.push_back(part);
   }
+  // Trunk parts: children-first, a part is trunk when it branches or a child is trunk.
+  const int num_parts = static_cast<int>(chain.parts_.size());
+  std::vector<int> num_children(num_parts, 0);
+  std::vector<bool> trunk(num_parts, false);
+  for (int p = num_parts - 1; p >= 0; --p) {
+    const int parent = chain.parts_[p].parent;
+    trunk[p] = trunk[p] || p == 0 || num_children[p] >= 2;
+    if (parent < 0) continue;
+    ++num_children[parent];
+    if (trunk[p]) trunk[parent] = true;
+  }
+  // Parents-first: a limb part's limb root is its own when its parent is trunk.
+  for (int p = 0; p < num_parts; ++p) {
+    Part& part = chain.parts_[p];
+    if (trunk[p]) continue;
+    const Part& parent = chain.parts_[part.parent];
+    part.limb_root = trunk[part.parent] ? p : parent.limb_root;
+  }
   return chain;
 }
 
@@ -46,15 +64,17 @@ int KinematicChain::PartIndex(int part_id) const {
 }
 
 std::vector<std::vector<int>> KinematicChain::HierarchicalBlockGroups() const {
-  std::vector<std::vector<int>> groups = {{0}};
-  for (size_t p = 1; p < parts_.size(); ++p) {
-    if (parts_[p].parent != 0) continue;
+  std::vector<int> trunk;
+  for (const Part& part : parts_) {
+    if (part.limb_root < 0) trunk.push_back(part.block);
+  }
+  std::sort(trunk.begin(), trunk.end());
+  std::vector<std::vector<int>> groups = {trunk};
+  for (size_t p = 0; p < parts_.size(); ++p) {
+    if (parts_[p].limb_root != static_cast<int>(p)) continue;
     std::vector<int> group;
-    // Parts are parents-first, so every descendant of p comes after it and has
-    // p's block second on its path.
-    for (size_t q = p; q < parts_.size(); ++q) {
-      const std::vector<int>& path = parts_[q].block_path;
-      if (path.size() >= 2 && path[1] == parts_[p].block) group.push_back(parts_[q].block);
+    for (const Part& part : parts_) {
+      if (part.limb_root == static_cast<int>(p)) group.push_back(part.block);
     }
     std::sort(group.begin(), group.end());
     groups.push_back(group);

@@ -47,9 +47,18 @@ class KinematicChain {
   int parent(int part) const { return parts_[part].parent; }  // -1 for the root
   // Blocks that move the part, root first: {0, ..., block of the part's joint}.
   const std::vector<int>& BlockPath(int part) const { return parts_[part].block_path; }
-  // Block groups of hierarchical tracking (Part II §3.3): {0} (the torso), then
-  // for each child part of the root the blocks of its whole subtree (a limb:
-  // shoulder + elbow), in joint order.
+  // The trunk: the root and every part whose subtree branches (a part with two or
+  // more child parts, or an ancestor of one). The paper's model has only the torso;
+  // the spine model (core/model/articulated_model.h) has the pelvis part and the
+  // upper torso that carries both arms. Everything else is a limb: a chain hanging
+  // off the trunk.
+  bool IsTrunk(int part) const { return parts_[part].limb_root < 0; }
+  // The first part of the limb holding `part` (its ancestor-or-self whose parent is
+  // in the trunk); -1 for a trunk part.
+  int LimbRoot(int part) const { return parts_[part].limb_root; }
+  // Block groups of hierarchical tracking (Part II §3.3): the trunk's blocks (for
+  // the paper's model {0}, the torso), then for each limb, in part order, the
+  // blocks of its parts (shoulder + elbow), ascending.
   std::vector<std::vector<int>> HierarchicalBlockGroups() const;
 
   // The motion contributed by one block, as a rigid transform in reference
@@ -79,6 +88,7 @@ class KinematicChain {
     int parent = -1;
     int block = 0;  // block of the joint that moves it (0 for the root)
     std::vector<int> block_path;
+    int limb_root = -1;  // LimbRoot()
   };
   std::vector<Part> parts_;
   std::vector<Block> block_geometry_;

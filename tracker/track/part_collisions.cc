@@ -27,17 +27,6 @@ Status PartCollisionOptions::Check() const {
   return Status::Ok();
 }
 
-namespace {
-
-// The root's child whose subtree holds part (the limb), or 0 for the root.
-int LimbOf(const KinematicChain& chain, int part) {
-  if (part == 0) return 0;
-  while (chain.parent(part) != 0) part = chain.parent(part);
-  return part;
-}
-
-}  // namespace
-
 StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedModel& model,
                                                            const KinematicChain& chain,
                                                            const PartCollisionOptions& options) {
@@ -203,10 +192,13 @@ StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedMode
   for (int a = 1; a < chain.num_parts(); ++a) {
     for (int b = 0; b < a; ++b) {
       std::vector<Eigen::Vector3d> shared;
-      if (b == 0) {
-        if (chain.parent(a) == 0) shared.push_back(joint_of(a));
-      } else if (LimbOf(chain, a) == LimbOf(chain, b)) {
-        if (chain.parent(a) != b && chain.parent(b) != a) continue;  // same limb, not adjacent
+      const bool adjacent = chain.parent(a) == b || chain.parent(b) == a;
+      if (chain.IsTrunk(a) && chain.IsTrunk(b)) {
+        continue;  // one body (the spine model's pelvis part and upper torso)
+      } else if (chain.IsTrunk(a) || chain.IsTrunk(b)) {
+        if (adjacent) shared.push_back(joint_of(chain.parent(a) == b ? a : b));
+      } else if (chain.LimbRoot(a) == chain.LimbRoot(b)) {
+        if (!adjacent) continue;  // same limb, not adjacent
         shared.push_back(joint_of(chain.parent(a) == b ? a : b));
       }
       checker.pairs_.emplace_back(a, b);

@@ -15,9 +15,11 @@
 // limb and torso) the points of A within joint_exclusion_m of that joint are not
 // tested: they touch B by construction.
 //
-// Tested pairs (the paper's): every limb part against the torso, each upper limb
-// against its own lower limb, and every part of one limb against every part of
-// another limb. Units: metres.
+// Tested pairs (the paper's): every limb part against the torso (every trunk part
+// of KinematicChain::IsTrunk: with a spine joint, the pelvis part and the upper
+// torso, which are not tested against each other), each upper limb against its own
+// lower limb, and every part of one limb against every part of another limb.
+// Units: metres.
 #pragma once
 
 #include <Eigen/Core>

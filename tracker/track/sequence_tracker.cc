@@ -32,15 +32,15 @@ std::vector<Eigen::Vector3d> MovedPoints(const ArticulatedModel& model, const Ki
   return moved;
 }
 
-// Blocks of the limbs (root-child subtrees) holding the given parts.
+// Blocks of the limbs (KinematicChain::LimbRoot) holding the given parts.
 std::vector<std::vector<int>> LimbGroupsOfParts(const KinematicChain& chain,
                                                 const std::set<int>& parts) {
   std::vector<std::vector<int>> groups;
   for (const std::vector<int>& group : chain.HierarchicalBlockGroups()) {
-    if (group.size() == 1 && group[0] == 0) continue;  // the torso
+    if (std::find(group.begin(), group.end(), 0) != group.end()) continue;  // the trunk
     bool involved = false;
     for (int part : parts) {
-      if (part == 0) continue;
+      if (chain.IsTrunk(part)) continue;
       for (int block : group) involved |= chain.BlockPath(part).back() == block;
     }
     if (involved) groups.push_back(group);
