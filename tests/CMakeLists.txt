@@ -109,6 +109,32 @@ add_test(NAME cli.track_kick_small
 set_tests_properties(cli.track_kick_small PROPERTIES
                      FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
                      FIXTURES_SETUP cli_kick_small_track TIMEOUT 600)
+# Trunk segments (beyond the paper): the oracle model split at the spine and chest,
+# tracked and scored like the paper's.
+add_test(NAME cli.model_oracle_trunk_small
+         COMMAND sfsat model oracle ${cli_dir}/turntable_small --frame 0
+                 -o ${cli_dir}/model_trunk_small --trunk-joints spine,chest)
+set_tests_properties(cli.model_oracle_trunk_small PROPERTIES FIXTURES_REQUIRED cli_turntable_small
+                     FIXTURES_SETUP cli_model_trunk_small TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "11 parts, 10 joints \\(28 DOF\\)")
+add_test(NAME cli.model_oracle_rejects_limb_trunk_joint
+         COMMAND sfsat model oracle ${cli_dir}/turntable_small --frame 0
+                 -o ${cli_dir}/none --trunk-joints spine,left_elbow)
+set_tests_properties(cli.model_oracle_rejects_limb_trunk_joint PROPERTIES
+                     FIXTURES_REQUIRED cli_turntable_small
+                     PASS_REGULAR_EXPRESSION "trunk_joints: 'left_elbow' is not a torso joint")
+add_test(NAME cli.track_kick_trunk_small
+         COMMAND sfsat track ${cli_dir}/model_trunk_small ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/kick_trunk_small_track --quiet)
+set_tests_properties(cli.track_kick_trunk_small PROPERTIES
+                     FIXTURES_REQUIRED "cli_model_trunk_small;cli_kick_track_small"
+                     FIXTURES_SETUP cli_kick_trunk_small_track TIMEOUT 600)
+add_test(NAME cli.eval_track_kick_trunk_small
+         COMMAND sfsat eval track ${cli_dir}/kick_trunk_small_track ${cli_dir}/kick_track_small)
+set_tests_properties(cli.eval_track_kick_trunk_small PROPERTIES
+                     FIXTURES_REQUIRED cli_kick_trunk_small_track TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "chest RMS / max"
+                     FAIL_REGULAR_EXPRESSION "lost frames +[1-9];joint rotation RMS +([3-9]|[1-9][0-9])")
 add_test(NAME cli.track_rejects_unknown_option
          COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small
                  -o ${cli_dir}/none --set alignment.use_bakward=false)

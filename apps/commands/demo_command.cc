@@ -3,7 +3,8 @@
 // Renders the demo suite (scenarios/library/demo_suite.yaml: the turntable and
 // KICK, 8 cameras), builds and scores the visual hull and colored surface points
 // of one KICK frame against ground truth, builds the oracle model from the
-// turntable's first frame, tracks KICK with it and scores the tracking, and
+// turntable's first frame (with trunk segments at the spine and chest unless
+// --rigid-torso), tracks KICK with it and scores the tracking, and
 // writes a summary (summary.md, summary.json) of what was done, how long it took
 // and how accurate it was.
 #include <filesystem>
@@ -11,14 +12,16 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "apps/command_registry.h"
 #include "apps/pipeline/evaluate_hull.h"
 #include "apps/pipeline/evaluate_track.h"
+#include "apps/pipeline/render_scenario.h"
 #include "apps/pipeline/track_sequence.h"
 #include "core/model/articulated_model_io.h"
 #include "metrics/oracle/oracle_model.h"
-#include "apps/pipeline/render_scenario.h"
 
 namespace sfsat {
 namespace {
@@ -32,6 +35,11 @@ struct DemoOptions {
   std::string model_sequence = "turntable";
   std::string track_sequence = "kick";
   bool no_track = false;
+  // The oracle model's trunk segments (OracleModelOptions::trunk_joints): the
+  // library's motions bend the spine and twist the chest, which the paper's rigid
+  // torso cannot follow. --rigid-torso clears them.
+  std::vector<std::string> trunk_joints = {"spine", "chest"};
+  bool rigid_torso = false;
   RenderOverrides render;
 };
 
@@ -95,9 +103,13 @@ Status RunDemo(const DemoOptions& o) {
     }
     // The oracle model from the reference pose, then the motion tracked with it.
     const std::string model_dir = (fs::path(o.output) / "model").string();
-    std::cerr << "sfsat demo: oracle model from " << o.model_sequence << " frame 0\n";
+    OracleModelOptions oracle;
+    if (!o.rigid_torso) oracle.trunk_joints = o.trunk_joints;
+    std::cerr << "sfsat demo: oracle model from " << o.model_sequence << " frame 0";
+    for (const std::string& role : oracle.trunk_joints) std::cerr << ", trunk joint " << role;
+    std::cerr << "\n";
     SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel model,
-                           BuildOracleModel(model_sequence->dir, 0, OracleModelOptions()));
+                           BuildOracleModel(model_sequence->dir, 0, oracle));
     SFSAT_RETURN_IF_ERROR(WriteArticulatedModel(model_dir, model));
     TrackRunOptions track;
     track.model = model_dir;
@@ -111,8 +123,8 @@ Status RunDemo(const DemoOptions& o) {
     eval.plots = true;
     SFSAT_ASSIGN_OR_RETURN(const TrackEvaluationRun scores, RunTrackEvaluation(eval));
     summary["track_evaluation"] = scores.metrics;
-    md << "\n## Tracking " << o.track_sequence << " with the oracle model ("
-       << tracked.frames.size() << " frames)\n\n"
+    md << "\n## Tracking " << o.track_sequence << " with the oracle model (" << model.NumDof()
+       << " DOF, " << tracked.frames.size() << " frames)\n\n"
        << "Outputs: " << track.output << " (state.csv, motion.bvh, overlays/, plots/)\n\n"
        << "```\n"
        << scores.table << "```\n";
@@ -141,9 +153,14 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   cmd.add_option("--model-sequence", o->model_sequence,
                  "Sequence whose frame 0 gives the oracle model")
       ->capture_default_str();
-  cmd.add_option("--track-sequence", o->track_sequence, "Sequence to track")
-      ->capture_default_str();
+  cmd.add_option("--track-sequence", o->track_sequence, "Sequence to track")->capture_default_str();
   cmd.add_flag("--no-track", o->no_track, "Skip the oracle model, tracking and its scores");
+  cmd.add_option("--trunk-joints", o->trunk_joints,
+                 "Torso joints at which the oracle model splits the torso, bottom up")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd.add_flag("--rigid-torso", o->rigid_torso,
+               "The paper's model: one rigid torso (22 DOF), no trunk segments");
   AddRenderOverrideOptions(cmd, &o->render);
   *action = [o]() { return RunDemo(*o); };
 }
