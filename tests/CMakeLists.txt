@@ -48,10 +48,10 @@ add_test(NAME cli.eval_hull_conservative_small
 set_tests_properties(cli.eval_hull_conservative_small PROPERTIES FIXTURES_REQUIRED cli_kick_small
                      TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "conservative.*mesh inside hull \\(strict\\) +(1\\.0000|0\\.99)")
-# Shared CSP visibility (every 10 mm along an edge) runs end to end, and a
-# negative spacing is an error naming the flag.
+# CSP visibility at every sample (the default shares it every 10 mm along an edge)
+# runs end to end, and a negative spacing is an error naming the flag.
 add_test(NAME cli.eval_hull_csp_visibility_spacing_small
-         COMMAND sfsat eval hull ${cli_dir}/kick_small --frame 2 --csp-visibility-spacing-mm 10)
+         COMMAND sfsat eval hull ${cli_dir}/kick_small --frame 2 --csp-visibility-spacing-mm 0)
 set_tests_properties(cli.eval_hull_csp_visibility_spacing_small PROPERTIES
                      FIXTURES_REQUIRED cli_kick_small TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "CSPs within 1 voxel +0\\.[5-9]")

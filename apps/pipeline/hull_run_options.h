@@ -18,7 +18,7 @@ struct HullRunOptions {
   bool conservative = false;  // CarvingMode::kConservative (contains the shape)
   int boundary_step_px = 2;
   // CspOptions.visibility_spacing_m in mm (0: visibility at every sample).
-  double csp_visibility_spacing_mm = 0.0;
+  double csp_visibility_spacing_mm = 10.0;
   int threads = 2;
   bool no_csps = false;
 };

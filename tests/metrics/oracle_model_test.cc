@@ -68,6 +68,17 @@ OracleModelOptions AlbedoOptions() {
   return options;
 }
 
+// The model round-trips through the format (written to oracle_model/<name>).
+void ExpectRoundTrip(const ArticulatedModel& model, const std::string& name, int num_dof) {
+  const std::string out = (fs::path(SFSAT_TEST_TMP_DIR) / "oracle_model" / name).string();
+  fs::remove_all(out);
+  ASSERT_TRUE(WriteArticulatedModel(out, model).ok());
+  const auto read = ReadArticulatedModel(out);
+  ASSERT_TRUE(read.ok()) << read.message();
+  EXPECT_EQ(read->points.size(), model.points.size());
+  EXPECT_EQ(read->NumDof(), num_dof);
+}
+
 class OracleModelTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -190,14 +201,7 @@ TEST_F(OracleModelTest, MovedFrameCarriesPointsJointsAndAxes) {
       (model->joints[elbow].position_in_reference_m - moved_.world_from_joint[2].translation)
           .norm(),
       0, 1e-9);
-  // The model round-trips through the format.
-  const std::string out = (fs::path(SFSAT_TEST_TMP_DIR) / "oracle_model" / "model").string();
-  fs::remove_all(out);
-  ASSERT_TRUE(WriteArticulatedModel(out, *model).ok());
-  const auto read = ReadArticulatedModel(out);
-  ASSERT_TRUE(read.ok()) << read.message();
-  EXPECT_EQ(read->points.size(), model->points.size());
-  EXPECT_EQ(read->NumDof(), 22);
+  ExpectRoundTrip(*model, "model", 22);
 }
 
 TEST_F(OracleModelTest, HostileInputs) {
@@ -339,13 +343,7 @@ TEST_F(OracleSpineModelTest, BentFrameMovesTheUpperTorsoWithTheSpine) {
                upper_motion * skeleton_.WorldFromJointRest()[shoulder_joint].translation)
                   .norm(),
               0, 1e-9);
-  // The model round-trips through the format.
-  const std::string out = (fs::path(SFSAT_TEST_TMP_DIR) / "oracle_model" / "spine_model").string();
-  fs::remove_all(out);
-  ASSERT_TRUE(WriteArticulatedModel(out, *model).ok());
-  const auto read = ReadArticulatedModel(out);
-  ASSERT_TRUE(read.ok()) << read.message();
-  EXPECT_EQ(read->NumDof(), 25);
+  ExpectRoundTrip(*model, "spine_model", 25);
 }
 
 TEST_F(OracleModelTest, TrunkJointsMustBeTorsoJointsOfTheSkeleton) {

@@ -85,7 +85,11 @@ struct CspOptions {
   // shared by the samples nearest to each (0: at every sample). Visibility
   // changes slowly along an edge; sharing saves most of the marching time
   // (kVoxelMarch); with depth maps most visible samples cost one lookup.
-  double visibility_spacing_m = 0.0;
+  // Measured on KICK frames 10/30/50 (640x480, 8 cameras, 5 mm voxels): 10 mm gives
+  // 3-5 % fewer CSPs with a lower mean distance to the true surface (3.38 / 2.70 /
+  // 2.09 mm against 3.45 / 2.97 / 2.34 at every sample), and edges + CSPs take
+  // 29.6 ms instead of 42.0 (benchmarks/sfs_benchmark medians, idle machine).
+  double visibility_spacing_m = 0.01;
   int num_threads = 2;  // <= 0: hardware concurrency
 
   Status Check() const;
