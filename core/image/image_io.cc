@@ -109,8 +109,8 @@ StatusOr<cv::Mat> ReadLabelPng(const std::string& path, int max_label, cv::Size 
 }
 
 cv::Vec3b LabelColor(int label) {
-  // 0 background, 1-9 the body parts, 10 the spine model's upper torso (darker than
-  // the torso's gray).
+  // 0 background, 1-9 the body parts, 10 the first trunk segment (body_model.h;
+  // darker than the torso's gray); further segments get hash colors.
   static const cv::Vec3b kPalette[11] = {{0, 0, 0},       {180, 180, 180}, {40, 40, 230},
                                          {120, 120, 255}, {230, 60, 40},   {255, 170, 120},
                                          {40, 200, 40},   {150, 255, 150}, {0, 200, 230},

@@ -49,9 +49,9 @@ class KinematicChain {
   const std::vector<int>& BlockPath(int part) const { return parts_[part].block_path; }
   // The trunk: the root and every part whose subtree branches (a part with two or
   // more child parts, or an ancestor of one). The paper's model has only the torso;
-  // the spine model (core/model/articulated_model.h) has the pelvis part and the
-  // upper torso that carries both arms. Everything else is a limb: a chain hanging
-  // off the trunk.
+  // with trunk segments (core/model/articulated_model.h TrunkSegmentBodyModelStructure)
+  // it holds the torso and every segment up to the one that carries both arms. Everything else is a
+  // limb: a chain hanging off the trunk.
   bool IsTrunk(int part) const { return parts_[part].limb_root < 0; }
   // The first part of the limb holding `part` (its ancestor-or-self whose parent is
   // in the trunk); -1 for a trunk part.

@@ -194,7 +194,7 @@ StatusOr<PartCollisionChecker> PartCollisionChecker::Build(const ArticulatedMode
       std::vector<Eigen::Vector3d> shared;
       const bool adjacent = chain.parent(a) == b || chain.parent(b) == a;
       if (chain.IsTrunk(a) && chain.IsTrunk(b)) {
-        continue;  // one body (the spine model's pelvis part and upper torso)
+        continue;  // one body (the torso and its trunk segments)
       } else if (chain.IsTrunk(a) || chain.IsTrunk(b)) {
         if (adjacent) shared.push_back(joint_of(chain.parent(a) == b ? a : b));
       } else if (chain.LimbRoot(a) == chain.LimbRoot(b)) {

@@ -16,8 +16,8 @@
 // tested: they touch B by construction.
 //
 // Tested pairs (the paper's): every limb part against the torso (every trunk part
-// of KinematicChain::IsTrunk: with a spine joint, the pelvis part and the upper
-// torso, which are not tested against each other), each upper limb against its own
+// of KinematicChain::IsTrunk: with trunk segments, the torso and its segments,
+// which are not tested against each other), each upper limb against its own
 // lower limb, and every part of one limb against every part of another limb.
 // Units: metres.
 #pragma once
