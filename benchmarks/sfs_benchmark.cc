@@ -20,6 +20,7 @@
 #include "tracker/sfs/bounding_edges.h"
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/sfs/colored_surface_points.h"
+#include "tracker/sfs/hull_depth_map.h"
 #include "tracker/sfs/visual_hull.h"
 
 namespace sfsat {
@@ -166,6 +167,22 @@ void BM_Csps(benchmark::State& state) {
 BENCHMARK(BM_Csps)
     ->Arg(0)
     ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+
+// The hull visibility index that CSP extraction builds when not given one
+// (depth maps of the 8 cameras + the occupancy bricks); part of BM_Csps.
+void BM_HullVisibilityIndex(benchmark::State& state) {
+  const BenchFrame& f = Frame();
+  const std::vector<Camera> cameras = FrameCameras(f.observation);
+  for (auto _ : state) {
+    auto index = BuildHullVisibilityIndex(f.hull, cameras, 2);
+    benchmark::DoNotOptimize(index);
+  }
+  state.counters["surface_voxels"] = static_cast<double>(f.hull.surface_voxels.size());
+}
+BENCHMARK(BM_HullVisibilityIndex)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime();

@@ -143,5 +143,62 @@ TEST(HullDepthMapTest, DecisionsEqualTheVoxelMarch) {
   }
 }
 
+// The property the visibility shortcut rests on: at the pixel of any point of
+// any surface voxel's cube, the map is at most the point's depth (every
+// occupied voxel behind lies deeper than the facing one the ray met first).
+// Checked at the centre and near the 8 corners of every surface voxel, for
+// footprints of about a pixel (the analytic scenes; the splat's 3 x 3 path)
+// and of several pixels (a near cube: the general path).
+int CountBoundViolations(const VisualHull& hull, const std::vector<Camera>& cameras,
+                         int* num_checked) {
+  const auto maps = BuildHullDepthMaps(hull, cameras, 2);
+  int violations = 0;
+  const double s = hull.grid.voxel_size_m;
+  for (size_t l = 0; l < cameras.size(); ++l) {
+    const HullDepthMap& map = maps[l];
+    EXPECT_TRUE(map.bounded) << "camera " << l;
+    const ViewProjector projector(cameras[l]);
+    for (const Eigen::Vector3i& v : hull.surface_voxels) {
+      const Eigen::Vector3d centre = hull.grid.Center(v);
+      for (int corner = 0; corner < 9; ++corner) {
+        Eigen::Vector3d p = centre;
+        if (corner < 8) {
+          p += 0.45 * s *
+               Eigen::Vector3d(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
+        }
+        Eigen::Vector2d uv;
+        if (!projector.Project(p, &uv) || !cameras[l].InImage(uv)) continue;
+        const double depth = projector.ToCamera(p).z();
+        ++*num_checked;
+        violations += !(map.At(PixelIndex(uv.x()), PixelIndex(uv.y())) <= depth);
+      }
+    }
+  }
+  return violations;
+}
+
+TEST(HullDepthMapTest, MapIsALowerBoundOfEverySurfaceVoxel) {
+  for (int scene_index = 0; scene_index < 3; ++scene_index) {
+    const testing::Scene scene = testing::SceneByIndex(scene_index);
+    const testing::RenderedFrame f = testing::Render(scene, testing::TestRing(320, 240));
+    VisualHullOptions options;
+    options.voxel_size_m = 0.005;
+    auto hull = CarveVisualHull(testing::ViewsOf(f), options);
+    ASSERT_TRUE(hull.ok()) << hull.message();
+    ASSERT_GT(hull->surface_voxels.size(), 1000u);
+    int checked = 0;
+    EXPECT_EQ(CountBoundViolations(*hull, f.rig.cameras, &checked), 0) << "scene " << scene_index;
+    EXPECT_GT(checked, 1000);
+  }
+  // 1 cm voxels with the front face 0.25 m away: ~20 px footprints for a
+  // 500 px focal length (camera shifted off the cube's axis), ~2.4 px for 60 px.
+  const VisualHull cube = CubeHull(10, 0.01, 0.3);
+  Camera side = AxisCamera(201, 201, 500.0);
+  side.cam_from_world.translation = Eigen::Vector3d(0.02, -0.01, 0.0);
+  int checked = 0;
+  EXPECT_EQ(CountBoundViolations(cube, {side, AxisCamera(101, 101, 60.0)}, &checked), 0);
+  EXPECT_GT(checked, 1000);
+}
+
 }  // namespace
 }  // namespace sfsat

@@ -23,21 +23,6 @@ Status PrepareOptions::Check() const {
   return Status::Ok();
 }
 
-Eigen::Vector3f BilinearColor(const cv::Mat& color_rgb, double u, double v) {
-  const int w = color_rgb.cols, h = color_rgb.rows;
-  u = std::clamp(u, 0.0, static_cast<double>(w - 1));
-  v = std::clamp(v, 0.0, static_cast<double>(h - 1));
-  const int c0 = std::min(static_cast<int>(u), w - 1), r0 = std::min(static_cast<int>(v), h - 1);
-  const int c1 = std::min(c0 + 1, w - 1), r1 = std::min(r0 + 1, h - 1);
-  const float a = static_cast<float>(u - c0), b = static_cast<float>(v - r0);
-  const cv::Vec3f* row0 = color_rgb.ptr<cv::Vec3f>(r0);
-  const cv::Vec3f* row1 = color_rgb.ptr<cv::Vec3f>(r1);
-  const cv::Vec3f top = row0[c0] * (1 - a) + row0[c1] * a;
-  const cv::Vec3f bottom = row1[c0] * (1 - a) + row1[c1] * a;
-  const cv::Vec3f c = top * (1 - b) + bottom * b;
-  return Eigen::Vector3f(c[0], c[1], c[2]);
-}
-
 StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& image_bgr,
                                        const cv::Mat& mask, const PrepareOptions& options) {
   SFSAT_RETURN_IF_ERROR(options.Check());

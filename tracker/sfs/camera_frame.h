@@ -19,6 +19,7 @@
 
 #include <ceres/cubic_interpolation.h>
 
+#include <algorithm>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -87,8 +88,22 @@ struct PreparedCamera {
 };
 
 // Bilinear RGB color in [0, 1] of a CV_32FC3 image at pixel (u, v), clamped
-// to the border. Cheaper than the bicubic accessor; used for CSP extraction.
-Eigen::Vector3f BilinearColor(const cv::Mat& color_rgb, double u, double v);
+// to the border. Cheaper than the bicubic accessor; used for CSP extraction
+// (inline: it runs for every seeing view of every CSP sample).
+inline Eigen::Vector3f BilinearColor(const cv::Mat& color_rgb, double u, double v) {
+  const int w = color_rgb.cols, h = color_rgb.rows;
+  u = std::clamp(u, 0.0, static_cast<double>(w - 1));
+  v = std::clamp(v, 0.0, static_cast<double>(h - 1));
+  const int c0 = std::min(static_cast<int>(u), w - 1), r0 = std::min(static_cast<int>(v), h - 1);
+  const int c1 = std::min(c0 + 1, w - 1), r1 = std::min(r0 + 1, h - 1);
+  const float a = static_cast<float>(u - c0), b = static_cast<float>(v - r0);
+  const cv::Vec3f* row0 = color_rgb.ptr<cv::Vec3f>(r0);
+  const cv::Vec3f* row1 = color_rgb.ptr<cv::Vec3f>(r1);
+  const cv::Vec3f top = row0[c0] * (1 - a) + row0[c1] * a;
+  const cv::Vec3f bottom = row1[c0] * (1 - a) + row1[c1] * a;
+  const cv::Vec3f c = top * (1 - b) + bottom * b;
+  return Eigen::Vector3f(c[0], c[1], c[2]);
+}
 
 struct FrameObservation {
   std::vector<PreparedCamera> cameras;

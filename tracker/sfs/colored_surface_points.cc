@@ -23,6 +23,8 @@ struct alignas(64) EdgeScratch {
   std::vector<double> variances;
   std::vector<uint8_t> visible;               // [visibility point][view]
   std::vector<Eigen::Vector3d> ray_a, ray_b;  // the edge in each view's camera frame
+  std::vector<Eigen::Vector3d> q_vis;         // the visibility point in each view's camera frame
+  std::vector<Eigen::Vector2d> uv_vis;        // and its pixel
   int64_t visibility_tests = 0;
   int samples = 0;
 };
@@ -46,6 +48,23 @@ inline bool FarFromBoundary(const InnerDistance& inner, const Eigen::Vector2d& u
   const cv::Mat& far = inner.far_from_boundary;
   if (c < 0 || r < 0 || c >= far.cols || r >= far.rows) return false;
   return far.at<uint8_t>(r, c) != 0;
+}
+
+// Cache hints for the reads of FarFromBoundary and BilinearColor at a pixel
+// (no effect on any result).
+inline void PrefetchFarFromBoundary(const InnerDistance& inner, const Eigen::Vector2d& uv) {
+  if (!inner.enabled) return;
+  const int c = PixelIndex(std::clamp(uv.x(), -1e8, 1e8)) - inner.offset.x;
+  const int r = PixelIndex(std::clamp(uv.y(), -1e8, 1e8)) - inner.offset.y;
+  const cv::Mat& far = inner.far_from_boundary;
+  if (c < 0 || r < 0 || c >= far.cols || r >= far.rows) return;
+  __builtin_prefetch(far.ptr<uint8_t>(r) + c);
+}
+inline void PrefetchColor(const cv::Mat& color_rgb, double u, double v) {
+  const int c = static_cast<int>(std::clamp(u, 0.0, color_rgb.cols - 1.0));
+  const int r = static_cast<int>(std::clamp(v, 0.0, color_rgb.rows - 1.0));
+  __builtin_prefetch(color_rgb.ptr<cv::Vec3f>(r) + c);
+  __builtin_prefetch(color_rgb.ptr<cv::Vec3f>(std::min(r + 1, color_rgb.rows - 1)) + c);
 }
 
 // Per-extraction visibility state: the hull's visibility index (null for the
@@ -75,6 +94,11 @@ struct Visibility {
     return VisibleThroughHullWithDepthMap(*grid, index->depth_maps[view], (*centres)[view],
                                           p_in_world, p_in_camera, u, v, start_offset_voxels,
                                           &index->bricks);
+  }
+  // Prefetches the depth-map cell that Visible(view, ..., p_in_camera, u, v)
+  // will read (nothing without an index, or off the map).
+  void Prefetch(int view, double u, double v) const {
+    if (index) index->depth_maps[view].Prefetch(u, v);
   }
 };
 
@@ -107,20 +131,53 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
     ray_a[l] = projectors[l].ToCamera(edge.ray_origin_in_world);
     ray_b[l] = projectors[l].rotation() * edge.ray_direction_in_world;
   }
+  // Camera coordinates and pixel of every visibility point of the edge in
+  // every distortion-free view, [point][view], computed up front so that the
+  // memory they will read (depth-map cell, color pixels, boundary-distance
+  // byte) is prefetched for the whole edge at once: those reads are scattered
+  // over 7 views, and issued one test at a time their cache misses would not
+  // overlap. For n_vis == n the points are the samples, with the same values
+  // as the sample's own projection below (the same expressions).
+  std::vector<Eigen::Vector3d>& q_vis = scratch->q_vis;
+  std::vector<Eigen::Vector2d>& uv_vis = scratch->uv_vis;
+  q_vis.resize(static_cast<size_t>(n_vis) * num_views);
+  uv_vis.resize(static_cast<size_t>(n_vis) * num_views);
+  for (int j = 0; j < n_vis; ++j) {
+    const double t_vis = edge.start_m + (j + 0.5) * length / n_vis;
+    for (int l = 0; l < num_views; ++l) {
+      if (l == edge.camera || projectors[l].distorted()) continue;
+      const size_t cell = static_cast<size_t>(j) * num_views + l;
+      Eigen::Vector3d& q = q_vis[cell];
+      q = ray_a[l] + t_vis * ray_b[l];
+      const CameraIntrinsics& k = projectors[l].intrinsics();
+      const double inv = 1.0 / q.z();  // q.z() <= 0 falls back to the march
+      uv_vis[cell] = Eigen::Vector2d(k.fx * q.x() * inv + k.cx, k.fy * q.y() * inv + k.cy);
+      if (!(q.z() > kMinDepthM)) continue;
+      visibility.Prefetch(l, uv_vis[cell].x(), uv_vis[cell].y());
+      PrefetchColor(frame.cameras[l].color_rgb, uv_vis[cell].x(), uv_vis[cell].y());
+      PrefetchFarFromBoundary(inner_distances[l], uv_vis[cell]);
+    }
+  }
   for (int i = 0; i < n; ++i) {
     const double t = edge.start_m + (i + 0.5) * length / n;
     const Eigen::Vector3d p = edge.PointAt(t);
     const int j = std::min(n_vis - 1, static_cast<int>((i + 0.5) * n_vis / n));
     const double t_vis = n_vis == n ? t : edge.start_m + (j + 0.5) * length / n_vis;
     const Eigen::Vector3d p_vis = n_vis == n ? p : edge.PointAt(t_vis);
-    Eigen::Vector3f colors[64];
-    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    // First the views that see the sample (and whether one of them reads it
+    // near its silhouette boundary), then their colors: samples that end up
+    // unscored read none.
+    Eigen::Vector2d seeing_uv[64];
+    int seeing_view[64];
     int count = 0;
     bool near_boundary = false;
     for (int l = 0; l < num_views && count < 64; ++l) {
       if (l == edge.camera) continue;
-      const PreparedCamera& cam = frame.cameras[l];
       uint8_t& vis = scratch->visible[static_cast<size_t>(j) * num_views + l];
+      // Known hidden: whether the sample projects into the image no longer
+      // matters (a view is used only when it sees the visibility point).
+      if (vis == 0) continue;
+      const PreparedCamera& cam = frame.cameras[l];
       Eigen::Vector2d uv;
       if (projectors[l].distorted()) {
         if (!projectors[l].Project(p, &uv)) continue;
@@ -138,14 +195,8 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
         if (!cam.camera.InImage(uv)) continue;
         if (vis == 2) {
           ++scratch->visibility_tests;
-          if (n_vis == n) {
-            vis = visibility.Visible(l, p, q, uv.x(), uv.y());
-          } else {
-            const Eigen::Vector3d q_vis = ray_a[l] + t_vis * ray_b[l];
-            const double inv = 1.0 / q_vis.z();  // q_vis.z() <= 0 falls back to the march
-            vis = visibility.Visible(l, p_vis, q_vis, k.fx * q_vis.x() * inv + k.cx,
-                                     k.fy * q_vis.y() * inv + k.cy);
-          }
+          const size_t cell = static_cast<size_t>(j) * num_views + l;
+          vis = visibility.Visible(l, p_vis, q_vis[cell], uv_vis[cell].x(), uv_vis[cell].y());
         }
       }
       if (!vis) continue;
@@ -156,11 +207,18 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
         near_boundary = true;
         break;
       }
-      colors[count] = BilinearColor(cam.color_rgb, uv.x(), uv.y());
-      sum += colors[count];
+      seeing_uv[count] = uv;
+      seeing_view[count] = l;
       ++count;
     }
     if (near_boundary || count < options.min_views) continue;
+    Eigen::Vector3f colors[64];
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (int c = 0; c < count; ++c) {
+      colors[c] = BilinearColor(frame.cameras[seeing_view[c]].color_rgb, seeing_uv[c].x(),
+                                seeing_uv[c].y());
+      sum += colors[c];
+    }
     const Eigen::Vector3f mean = sum / static_cast<float>(count);
     double variance = 0;
     for (int c = 0; c < count; ++c) variance += (colors[c] - mean).squaredNorm();

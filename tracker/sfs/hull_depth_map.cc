@@ -64,9 +64,17 @@ void OccupiedFootprintBox(const VoxelGrid& g, const Eigen::Vector3i& first,
   *r0 = std::max(0, cell(v_min) - 1), *r1 = std::min(h - 1, cell(v_max) + 1);
 }
 
+// Per-worker arrays of SplatCamera: one block of facing voxels (indices,
+// then footprints).
+struct alignas(64) SplatScratch {
+  static constexpr int kBlock = 256;
+  double x[kBlock], y[kBlock], z[kBlock];
+  double u[kBlock], v[kBlock], mu[kBlock], mv[kBlock], near_depth[kBlock], steps[kBlock];
+};
+
 void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
                  const Eigen::Vector3i& first, const Eigen::Vector3i& last, const Camera& camera,
-                 HullDepthMap* map) {
+                 SplatScratch* scratch, HullDepthMap* map) {
   const VoxelGrid& g = hull.grid;
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
   map->width = w;
@@ -146,44 +154,104 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
   auto last_cell = [](double x, int box_hi) {  // min(box_hi, floor(x)), x >= 0
     return x >= box_hi ? box_hi : static_cast<int>(x);
   };
-  for (size_t i = 0; i < hull.surface_voxels.size(); ++i) {
-    const Eigen::Vector3i& v = hull.surface_voxels[i];
-    const uint8_t facing = uint8_t((v.x() >= low_from[0]) | (v.x() <= high_to[0]) << 1 |
-                                   (v.y() >= low_from[1]) << 2 | (v.y() <= high_to[1]) << 3 |
-                                   (v.z() >= low_from[2]) << 4 | (v.z() <= high_to[2]) << 5);
-    if (!(empty_bits[i] & facing)) continue;
-    const Eigen::Vector3d q = q0 + steps * v.cast<double>();
-    if (!(q.z() - depth_half > kMinDepthM)) {
-      Unbounded(map);  // a voxel reaches the camera: rays start inside the hull
-      return;
+  // Three passes over blocks of surface voxels, so that the footprint
+  // arithmetic runs as a loop without branches (which the compiler turns into
+  // SIMD code): gather the facing voxels (without a branch per voxel: which
+  // voxels face the camera follows the hull's shape, not a pattern a branch
+  // predictor could learn), compute their footprints and depth codes, then
+  // write them.
+  constexpr size_t kBlock = SplatScratch::kBlock;
+  SplatScratch& sc = *scratch;
+  uint16_t* const codes = map->depth_code.data();
+  const size_t stride = static_cast<size_t>(map->box_width);
+  const double r00 = r0.x(), r01 = r0.y(), r02 = r0.z();
+  const double r10 = r1.x(), r11 = r1.y(), r12 = r1.z();
+  const double r20 = r2.x(), r21 = r2.y(), r22 = r2.z();
+  const double q0x = q0.x(), q0y = q0.y(), q0z = q0.z();
+  const double hfx = half * fx, hfy = half * fy;
+  const double margin = 0.5 + kDepthMapFootprintMarginPx;
+  const size_t num_surface = hull.surface_voxels.size();
+  for (size_t block = 0; block < num_surface; block += kBlock) {
+    const size_t block_end = std::min(num_surface, block + kBlock);
+    size_t num_facing = 0;
+    for (size_t i = block; i < block_end; ++i) {
+      const Eigen::Vector3i& v = hull.surface_voxels[i];
+      const uint8_t facing = uint8_t((v.x() >= low_from[0]) | (v.x() <= high_to[0]) << 1 |
+                                     (v.y() >= low_from[1]) << 2 | (v.y() <= high_to[1]) << 3 |
+                                     (v.z() >= low_from[2]) << 4 | (v.z() <= high_to[2]) << 5);
+      sc.x[num_facing] = v.x();
+      sc.y[num_facing] = v.y();
+      sc.z[num_facing] = v.z();
+      num_facing += (empty_bits[i] & facing) != 0;
     }
-    const double inv_z = 1.0 / q.z();
-    const double xn = q.x() * inv_z, yn = q.y() * inv_z;
-    const double u = fx * xn + cx, vv = fy * yn + cy;
-    const double hu = half * fx * inv_z * (r0 - xn * r2).lpNorm<1>();
-    const double hv = half * fy * inv_z * (r1 - yn * r2).lpNorm<1>();
-    // Pixel cells [c - 1/2, c + 1/2) overlapping [u - hu, u + hu] (same in v),
-    // within the map's box.
-    const double mu = hu + 0.5 + kDepthMapFootprintMarginPx;
-    const double mv = hv + 0.5 + kDepthMapFootprintMarginPx;
-    if (!(u + mu >= box_c0 && u - mu <= box_c1 && vv + mv >= box_r0 && vv - mv <= box_r1)) {
-      continue;
+    // Footprints (see the header comment): centre (u, v), half-widths in
+    // cells (mu, mv: the affine half-widths plus half a cell and the margin),
+    // the nearest depth in code steps above the origin.
+    for (size_t k = 0; k < num_facing; ++k) {
+      const double vx = sc.x[k], vy = sc.y[k], vz = sc.z[k];
+      const double qx = q0x + (steps(0, 0) * vx + steps(0, 1) * vy + steps(0, 2) * vz);
+      const double qy = q0y + (steps(1, 0) * vx + steps(1, 1) * vy + steps(1, 2) * vz);
+      const double qz = q0z + (steps(2, 0) * vx + steps(2, 1) * vy + steps(2, 2) * vz);
+      const double inv_z = 1.0 / qz;
+      const double xn = qx * inv_z, yn = qy * inv_z;
+      sc.u[k] = fx * xn + cx;
+      sc.v[k] = fy * yn + cy;
+      sc.mu[k] =
+          hfx * inv_z *
+              (std::abs(r00 - xn * r20) + std::abs(r01 - xn * r21) + std::abs(r02 - xn * r22)) +
+          margin;
+      sc.mv[k] =
+          hfy * inv_z *
+              (std::abs(r10 - yn * r20) + std::abs(r11 - yn * r21) + std::abs(r12 - yn * r22)) +
+          margin;
+      const double near_depth = qz - depth_half;
+      const double steps_above_origin = (near_depth - origin) * inv_step;
+      sc.near_depth[k] = near_depth;
+      sc.steps[k] = steps_above_origin;
     }
-    const int c0 = first_cell(u - mu, box_c0), c1 = last_cell(u + mu, box_c1);
-    const int row0 = first_cell(vv - mv, box_r0), row1 = last_cell(vv + mv, box_r1);
-    // The code one step below the nearest depth's (rounding cannot lift the
-    // decoded depth above it: the step is ~1e11 times the rounding error).
-    const double steps_above_origin = (q.z() - depth_half - origin) * inv_step;
-    if (!(steps_above_origin >= 0) || steps_above_origin > kCodeRange + 1) {
-      Unbounded(map);  // outside the codes' range (cannot happen; never a wrong bound)
-      return;
-    }
-    const uint16_t code =
-        static_cast<uint16_t>(std::max(0, static_cast<int>(steps_above_origin) - 1));
-    for (int r = row0; r <= row1; ++r) {
-      uint16_t* row = map->depth_code.data() +
-                      static_cast<size_t>(r - map->box_y) * map->box_width - map->box_x;
-      for (int c = c0; c <= c1; ++c) row[c] = std::min(row[c], code);
+    for (size_t k = 0; k < num_facing; ++k) {
+      if (!(sc.near_depth[k] > kMinDepthM)) {
+        Unbounded(map);  // a voxel reaches the camera: rays start inside the hull
+        return;
+      }
+      const double u = sc.u[k], vv = sc.v[k], mu = sc.mu[k], mv = sc.mv[k];
+      // Pixel cells [c - 1/2, c + 1/2) overlapping [u - hu, u + hu] (same in
+      // v), within the map's box.
+      if (!(u + mu >= box_c0 && u - mu <= box_c1 && vv + mv >= box_r0 && vv - mv <= box_r1)) {
+        continue;
+      }
+      const int c0 = first_cell(u - mu, box_c0), c1 = last_cell(u + mu, box_c1);
+      const int row0 = first_cell(vv - mv, box_r0), row1 = last_cell(vv + mv, box_r1);
+      // The code one step below the nearest depth's (rounding cannot lift the
+      // decoded depth above it: the step is ~1e11 times the rounding error).
+      const double steps_above_origin = sc.steps[k];
+      if (!(steps_above_origin >= 0) || steps_above_origin > kCodeRange + 1) {
+        Unbounded(map);  // outside the codes' range (cannot happen; never a wrong bound)
+        return;
+      }
+      const uint16_t code =
+          static_cast<uint16_t>(std::max(0, static_cast<int>(steps_above_origin) - 1));
+      uint16_t* const first_row =
+          codes + static_cast<size_t>(row0 - map->box_y) * stride + (c0 - map->box_x);
+      const int num_cols = c1 - c0 + 1, num_rows = row1 - row0 + 1;
+      if (num_cols <= 3 && num_rows <= 3 && c0 + 2 <= box_c1 && row0 + 2 <= box_r1) {
+        // Footprints of voxels about a pixel wide cover 2 or 3 cells per
+        // axis, unpredictably: a fixed 3 x 3 block without branches, whose
+        // cells beyond the footprint take kNoVoxel (no change; they are
+        // inside the box).
+        for (int dr = 0; dr < 3; ++dr) {
+          uint16_t* row = first_row + dr * stride;
+          for (int dc = 0; dc < 3; ++dc) {
+            const uint16_t splat = dr < num_rows && dc < num_cols ? code : HullDepthMap::kNoVoxel;
+            row[dc] = std::min(row[dc], splat);
+          }
+        }
+        continue;
+      }
+      for (int dr = 0; dr < num_rows; ++dr) {
+        uint16_t* row = first_row + dr * stride;
+        for (int dc = 0; dc < num_cols; ++dc) row[dc] = std::min(row[dc], code);
+      }
     }
   }
 }
@@ -211,8 +279,9 @@ std::vector<HullDepthMap> BuildHullDepthMaps(const VisualHull& hull,
   std::vector<HullDepthMap> maps(cameras.size());
   const int64_t num_cameras = static_cast<int64_t>(cameras.size());
   const int workers = NumWorkers(num_threads, num_cameras);
-  ParallelFor(num_cameras, workers, [&](int64_t c, int) {
-    SplatCamera(hull, empty_bits, first, last, cameras[c], &maps[c]);
+  std::vector<SplatScratch> scratch(workers);
+  ParallelFor(num_cameras, workers, [&](int64_t c, int worker) {
+    SplatCamera(hull, empty_bits, first, last, cameras[c], &scratch[worker], &maps[c]);
   });
   return maps;
 }

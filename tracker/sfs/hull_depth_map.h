@@ -75,6 +75,15 @@ struct HullDepthMap {
     if (code == kNoVoxel) return std::numeric_limits<double>::infinity();
     return depth_origin_m + code * depth_step_m;
   }
+  // Hints the cache to load the code of the cell holding pixel (u, v) (as
+  // VisibleThroughHullWithDepthMap reads it); no effect on any result.
+  void Prefetch(double u, double v) const {
+    if (!bounded) return;
+    const int c = PixelIndex(std::clamp(u, -1e8, 1e8)) - box_x;
+    const int r = PixelIndex(std::clamp(v, -1e8, 1e8)) - box_y;
+    if (c < 0 || r < 0 || c >= box_width || r >= box_height) return;
+    __builtin_prefetch(depth_code.data() + static_cast<size_t>(r) * box_width + c);
+  }
 };
 
 // One map per camera. Needs hull.surface_voxels (VisualHullOptions
