@@ -185,6 +185,55 @@ TEST_P(PartPointsCostTest, PackedImageGivesTheSameResidualsAndJacobians) {
   }
 }
 
+// Linearize() equals J^T J, J^T r and 1/2 |r|^2 formed from Evaluate()'s
+// residuals and Jacobians, for every part (paths of 6, 9 and 10 DOFs) and each
+// term alone.
+TEST_P(PartPointsCostTest, LinearizeEqualsNormalEquationsOfTheJacobian) {
+  const bool inverse = GetParam();
+  for (const auto [use_silhouette, use_color] :
+       {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
+    PartPointsCostTerms terms;
+    terms.sqrt_tau = sqrt_tau_;
+    terms.use_silhouette = use_silhouette;
+    terms.use_color = use_color;
+    for (int part = 0; part < chain_.num_parts(); ++part) {
+      const std::vector<double*> blocks = PathParameterBlocks(chain_, part, state_.data());
+      PartPointsCost cost(chain_, part, camera_, inverse, points_, colors_, terms);
+      std::vector<double> r;
+      Eigen::MatrixXd j;
+      EvaluateDense(cost, blocks, &r, &j);
+      const Eigen::Map<const Eigen::VectorXd> residuals(r.data(), r.size());
+      const Eigen::MatrixXd expected_jtj = j.transpose() * j;
+      const Eigen::VectorXd expected_jtr = j.transpose() * residuals;
+      const int n = static_cast<int>(j.cols());
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jtj(n, n);
+      Eigen::VectorXd jtr(n);
+      double half_squares = -1;
+      ASSERT_TRUE(cost.Linearize(blocks.data(), &half_squares, jtj.data(), jtr.data()));
+      const std::string where = "part " + std::to_string(part) + " silhouette " +
+                                std::to_string(use_silhouette) + " color " +
+                                std::to_string(use_color);
+      ASSERT_GT(expected_jtj.norm(), 1e-3) << where;
+      EXPECT_NEAR(half_squares, 0.5 * residuals.squaredNorm(), 1e-12 * (1 + half_squares)) << where;
+      EXPECT_LT((jtj - expected_jtj).norm(), 1e-9 * expected_jtj.norm()) << where;
+      EXPECT_LT((jtr - expected_jtr).norm(), 1e-9 * (1e-9 + expected_jtr.norm())) << where;
+    }
+  }
+}
+
+TEST_P(PartPointsCostTest, LinearizeRejectsAPointBehindTheCamera) {
+  std::vector<Eigen::Vector3d> points = points_;
+  points.push_back(camera_.camera.CenterInWorld() - camera_.camera.AxisInWorld());
+  std::vector<Eigen::Vector3d> colors = colors_;
+  colors.emplace_back(0, 0, 0);
+  std::vector<double> zero(chain_.num_dof(), 0.0);
+  PartPointsCost cost(chain_, 0, camera_, GetParam(), points, colors, PartPointsCostTerms{});
+  const std::vector<double*> blocks = PathParameterBlocks(chain_, 0, zero.data());
+  std::vector<double> jtj(36), jtr(6);
+  double half_squares = 0;
+  EXPECT_FALSE(cost.Linearize(blocks.data(), &half_squares, jtj.data(), jtr.data()));
+}
+
 TEST_P(PartPointsCostTest, PointBehindTheCameraRejectsTheStep) {
   std::vector<Eigen::Vector3d> points = points_;
   points.push_back(camera_.camera.CenterInWorld() - camera_.camera.AxisInWorld());

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "tracker/track/alignment_costs.h"
+#include "tracker/track/dense_levenberg_marquardt.h"
 #include "tracker/track/part_points_cost.h"
 
 namespace sfsat {
@@ -32,11 +33,10 @@ Status ArticulatedAlignmentOptions::Check() const {
     return Status::Error("function_tolerance: expected a number in (0, 1)");
   }
   if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
-  if (linear_solver != "dense_normal_cholesky" && linear_solver != "sparse_normal_cholesky") {
+  if (solver != "dense_lm" && solver != "ceres_sparse" && solver != "ceres_dense") {
     return Status::Error(
-        "linear_solver: expected \"dense_normal_cholesky\" or "
-        "\"sparse_normal_cholesky\", got \"" +
-        linear_solver + "\"");
+        "solver: expected \"dense_lm\", \"ceres_sparse\" or \"ceres_dense\", got \"" + solver +
+        "\"");
   }
   return visibility.Check().WithContext("visibility");
 }
@@ -213,24 +213,36 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
       if (!is_free[b]) problem.SetParameterBlockConstant(state->data() + chain.layout()[b].offset);
     }
 
-    ceres::Solver::Options solver_options;
-    solver_options.minimizer_type = ceres::TRUST_REGION;
-    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    solver_options.linear_solver_type = options.linear_solver == "dense_normal_cholesky"
-                                            ? ceres::DENSE_NORMAL_CHOLESKY
-                                            : ceres::SPARSE_NORMAL_CHOLESKY;
-    solver_options.max_num_iterations = options.max_lm_iterations;
-    solver_options.function_tolerance = options.function_tolerance;
-    solver_options.num_threads = options.num_threads;
-    solver_options.logging_type = ceres::SILENT;
-    solver_options.minimizer_progress_to_stdout = false;
-    ceres::Solver::Summary solver_summary;
-    ceres::Solve(solver_options, &problem, &solver_summary);
-
-    if (outer == 0) summary.initial_cost = solver_summary.initial_cost;
-    summary.final_cost = solver_summary.final_cost;
-    summary.num_lm_iterations += static_cast<int>(solver_summary.iterations.size()) - 1;
-    summary.lm_converged = solver_summary.termination_type == ceres::CONVERGENCE;
+    if (options.solver == "dense_lm") {
+      DenseLmOptions lm;
+      lm.max_iterations = options.max_lm_iterations;
+      lm.function_tolerance = options.function_tolerance;
+      lm.num_threads = options.num_threads;
+      SFSAT_ASSIGN_OR_RETURN(const DenseLmSummary lm_summary,
+                             SolveDenseLevenbergMarquardt(&problem, lm));
+      if (outer == 0) summary.initial_cost = lm_summary.initial_cost;
+      summary.final_cost = lm_summary.final_cost;
+      summary.num_lm_iterations += lm_summary.num_iterations;
+      summary.lm_converged = lm_summary.converged;
+    } else {
+      ceres::Solver::Options solver_options;
+      solver_options.minimizer_type = ceres::TRUST_REGION;
+      solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+      solver_options.linear_solver_type = options.solver == "ceres_dense"
+                                              ? ceres::DENSE_NORMAL_CHOLESKY
+                                              : ceres::SPARSE_NORMAL_CHOLESKY;
+      solver_options.max_num_iterations = options.max_lm_iterations;
+      solver_options.function_tolerance = options.function_tolerance;
+      solver_options.num_threads = options.num_threads;
+      solver_options.logging_type = ceres::SILENT;
+      solver_options.minimizer_progress_to_stdout = false;
+      ceres::Solver::Summary solver_summary;
+      ceres::Solve(solver_options, &problem, &solver_summary);
+      if (outer == 0) summary.initial_cost = solver_summary.initial_cost;
+      summary.final_cost = solver_summary.final_cost;
+      summary.num_lm_iterations += static_cast<int>(solver_summary.iterations.size()) - 1;
+      summary.lm_converged = solver_summary.termination_type == ceres::CONVERGENCE;
+    }
     summary.num_outer_iterations = outer + 1;
 
     double max_step = 0;

@@ -82,10 +82,15 @@ struct ArticulatedAlignmentOptions {
   double function_tolerance = 1e-6;
   PointVisibilityOptions visibility;
   int num_threads = 1;
-  // Ceres linear solver: "dense_normal_cholesky" or "sparse_normal_cholesky". The
-  // Jacobian is block sparse (a part's residuals touch only its path's blocks), so
-  // the sparse solver forms J^T J much faster when many blocks are free.
-  std::string linear_solver = "sparse_normal_cholesky";
+  // The LM solver of each run:
+  //   "dense_lm":     SolveDenseLevenbergMarquardt (tracker/track/
+  //                   dense_levenberg_marquardt.h): Ceres' LM iteration, with each
+  //                   part's J^T J summed without forming its Jacobian;
+  //   "ceres_sparse": ceres::Solve, SPARSE_NORMAL_CHOLESKY (the Jacobian is block
+  //                   sparse: a part's residuals touch only its path's blocks);
+  //   "ceres_dense":  ceres::Solve, DENSE_NORMAL_CHOLESKY.
+  // num_threads threads evaluate the residuals in each.
+  std::string solver = "dense_lm";
   // Optional extra residuals (pose priors, tracker/track/pose_priors.h), added to
   // each LM problem: called with which blocks are free, the state the problem
   // optimises and the problem. Not part of the configuration.

@@ -1,27 +1,90 @@
 #include "tracker/track/csp_segmentation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <unordered_map>
 
 namespace sfsat {
 namespace {
 
-struct CellKey {
-  int x, y, z;
-  bool operator==(const CellKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct CellHash {
-  size_t operator()(const CellKey& k) const {
-    return (static_cast<size_t>(k.x) * 73856093u) ^ (static_cast<size_t>(k.y) * 19349663u) ^
-           (static_cast<size_t>(k.z) * 83492791u);
+// The model points sorted into a dense grid of cubic cells over their bounding
+// box (compressed rows: the points of cell c are sorted_[cell_start_[c] ..
+// cell_start_[c + 1])).
+class PointGrid {
+ public:
+  PointGrid(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& part_ids,
+            double preferred_cell_m) {
+    Eigen::Vector3d lo = points[0], hi = points[0];
+    for (const Eigen::Vector3d& p : points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    // Cells no smaller than needed to keep the grid at about kMaxCells (a stray
+    // point far from the body would otherwise make it huge); any size is exact.
+    constexpr double kMaxCells = 1 << 21;
+    const Eigen::Vector3d extent = hi - lo;
+    const double volume = (extent.array() + preferred_cell_m).prod();
+    cell_ = std::max(preferred_cell_m, std::cbrt(volume / kMaxCells));
+    origin_ = lo;
+    for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::floor(extent[a] / cell_)) + 1;
+    const size_t num_cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
+    cell_start_.assign(num_cells + 1, 0);
+    std::vector<uint32_t> cell_of(points.size());
+    for (size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3i c = CellOf(points[i]);
+      cell_of[i] = static_cast<uint32_t>(Index(c[0], c[1], c[2]));
+      ++cell_start_[cell_of[i] + 1];
+    }
+    for (size_t c = 0; c < num_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    sorted_.resize(points.size());
+    std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (size_t i = 0; i < points.size(); ++i) {
+      sorted_[fill[cell_of[i]]++] = {points[i], part_ids[i]};
+    }
   }
-};
 
-CellKey KeyOf(const Eigen::Vector3d& p, double cell) {
-  return {static_cast<int>(std::floor(p.x() / cell)), static_cast<int>(std::floor(p.y() / cell)),
-          static_cast<int>(std::floor(p.z() / cell))};
-}
+  struct Entry {
+    Eigen::Vector3d position;
+    int part;
+  };
+
+  double cell_m() const { return cell_; }
+  // Cell coordinates of a position, clamped to the grid (positions outside it
+  // map to the nearest border cell; the ring search below stays exact because a
+  // clamped cell is still no farther, per axis, than the position's own).
+  Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const {
+    Eigen::Vector3i c;
+    for (int a = 0; a < 3; ++a) {
+      const double f = std::floor((p[a] - origin_[a]) / cell_);
+      c[a] = static_cast<int>(std::clamp(f, -1.0, static_cast<double>(dims_[a])));
+    }
+    return c;
+  }
+  // The unclamped cell coordinate along an axis, as a double (may be far outside).
+  double CellCoordinate(const Eigen::Vector3d& p, int axis) const {
+    return std::floor((p[axis] - origin_[axis]) / cell_);
+  }
+  bool Inside(int x, int y, int z) const {
+    return x >= 0 && y >= 0 && z >= 0 && x < dims_[0] && y < dims_[1] && z < dims_[2];
+  }
+  size_t Index(int x, int y, int z) const {
+    return (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x;
+  }
+  int dim(int axis) const { return dims_[axis]; }
+  template <typename Fn>
+  void ForEachInCell(int x, int y, int z, Fn fn) const {
+    const size_t c = Index(x, y, z);
+    for (uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) fn(sorted_[i]);
+  }
+
+ private:
+  double cell_ = 1;
+  Eigen::Vector3d origin_;
+  int dims_[3] = {1, 1, 1};
+  std::vector<uint32_t> cell_start_;
+  std::vector<Entry> sorted_;
+};
 
 }  // namespace
 
@@ -39,48 +102,78 @@ std::vector<int> SegmentCspsByNearestModelPoint(const std::vector<Eigen::Vector3
                                                 const std::vector<int>& part_ids,
                                                 const std::vector<Eigen::Vector3d>& csps_in_world,
                                                 const CspSegmentationOptions& options) {
-  // Cells this large make the 27-cell neighbourhood cover every point that can
-  // decide the CSP: the nearest one (<= max_distance_m) and, for the ambiguity
-  // test, any other part within ambiguity_ratio times that distance.
-  const double cell = options.max_distance_m * options.ambiguity_ratio;
-  std::unordered_map<CellKey, std::vector<int>, CellHash> grid;
-  for (size_t i = 0; i < points_in_world.size(); ++i) {
-    grid[KeyOf(points_in_world[i], cell)].push_back(static_cast<int>(i));
-  }
   std::vector<int> result(csps_in_world.size(), 0);
+  if (points_in_world.empty()) return result;
+  // Cells of 2/5 of max_distance_m: a CSP on the surface (nearest point a
+  // centimetre away) is usually decided by its own cell and the 26 around it,
+  // about 30 points, where one cell of the whole search radius held ~250.
+  const PointGrid grid(points_in_world, part_ids, 0.4 * options.max_distance_m);
+  const double cell = grid.cell_m();
+  const double max_d2 = options.max_distance_m * options.max_distance_m;
+  const double ratio2 = options.ambiguity_ratio * options.ambiguity_ratio;
+  std::vector<std::pair<int, double>> per_part;  // nearest squared distance per part seen
   for (size_t c = 0; c < csps_in_world.size(); ++c) {
     const Eigen::Vector3d& q = csps_in_world[c];
-    const CellKey key = KeyOf(q, cell);
+    // Search shells of cells at Chebyshev distance r = 0, 1, ... from q's cell.
+    // Once shells 0..r are done, every point within r * cell of q has been seen
+    // (a point in a cell more than r away differs from q by more than r * cell
+    // along that axis), so the search ends when r * cell covers both the nearest
+    // point and, for the ambiguity test, ambiguity_ratio times its distance; or
+    // when it covers max_distance_m and nothing is that near.
+    double key[3];
+    for (int a = 0; a < 3; ++a) key[a] = grid.CellCoordinate(q, a);
+    // Shells up to the one that covers ambiguity_ratio * max_distance_m.
+    const int max_r =
+        static_cast<int>(std::ceil(options.ambiguity_ratio * options.max_distance_m / cell));
+    // Skip the search for a CSP whose whole search cube misses the grid.
+    bool reachable = true;
+    for (int a = 0; a < 3; ++a) {
+      reachable &= key[a] + max_r >= 0 && key[a] - max_r < grid.dim(a);
+    }
+    if (!reachable) continue;
+    const int kx = static_cast<int>(key[0]), ky = static_cast<int>(key[1]),
+              kz = static_cast<int>(key[2]);
     double best = std::numeric_limits<double>::infinity();
     int best_part = 0;
-    // Nearest squared distance per part, only for the few parts nearby.
-    std::vector<std::pair<int, double>> per_part;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find({key.x + dx, key.y + dy, key.z + dz});
-          if (it == grid.end()) continue;
-          for (int i : it->second) {
-            const double d2 = (points_in_world[i] - q).squaredNorm();
-            const int part = part_ids[i];
-            bool found = false;
-            for (auto& entry : per_part) {
-              if (entry.first == part) {
-                entry.second = std::min(entry.second, d2);
-                found = true;
+    per_part.clear();
+    bool decided = false;
+    for (int r = 0; r <= max_r && !decided; ++r) {
+      for (int dz = -r; dz <= r; ++dz) {
+        for (int dy = -r; dy <= r; ++dy) {
+          const bool on_face = std::abs(dz) == r || std::abs(dy) == r;
+          // Inside the shell only the two end cells of each x row are new.
+          const int step = on_face ? 1 : std::max(1, 2 * r);
+          for (int dx = -r; dx <= r; dx += step) {
+            const int x = kx + dx, y = ky + dy, z = kz + dz;
+            if (!grid.Inside(x, y, z)) continue;
+            grid.ForEachInCell(x, y, z, [&](const PointGrid::Entry& e) {
+              const double d2 = (e.position - q).squaredNorm();
+              bool found = false;
+              for (auto& entry : per_part) {
+                if (entry.first == e.part) {
+                  entry.second = std::min(entry.second, d2);
+                  found = true;
+                  break;
+                }
               }
-            }
-            if (!found) per_part.push_back({part, d2});
-            if (d2 < best) {
-              best = d2;
-              best_part = part;
-            }
+              if (!found) per_part.push_back({e.part, d2});
+              if (d2 < best) {
+                best = d2;
+                best_part = e.part;
+              }
+            });
           }
         }
       }
+      const double covered = r * cell;
+      const double covered2 = covered * covered;
+      if (covered2 >= max_d2 && best > max_d2) break;  // nothing near enough
+      decided = best <= covered2 && ratio2 * best <= covered2;
     }
-    if (best_part == 0 || best > options.max_distance_m * options.max_distance_m) continue;
-    const double limit = options.ambiguity_ratio * options.ambiguity_ratio * best;
+    if (best_part == 0 || best > max_d2) continue;
+    // max_r covers ambiguity_ratio * max_distance_m, so the search is exact even
+    // when it ran out of shells before `decided`.
+    const double limit = ratio2 * best;
     bool ambiguous = false;
     for (const auto& entry : per_part) {
       if (entry.first != best_part && entry.second < limit) ambiguous = true;

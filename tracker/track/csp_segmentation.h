@@ -3,8 +3,11 @@
 // moved to the predicted pose; a CSP is left out (part 0) when it is far from
 // every model point, or when the nearest point of another part is nearly as close
 // (it sits near a joint or where two parts touch and would pull the wrong part).
-// Nearest neighbours come from a uniform hash grid, exact (tests compare against
-// brute force).
+// Nearest neighbours come from a dense grid of small cells searched in growing
+// shells until the nearest point and the ambiguity radius are covered: exact
+// (tests compare against brute force), and about 8x fewer distances than one
+// cell of the whole search radius (it ran once per twist-search candidate, 14 %
+// of tracking's CPU time).
 #pragma once
 
 #include <Eigen/Core>

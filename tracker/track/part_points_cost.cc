@@ -50,47 +50,72 @@ bool PartPointsCost::Evaluate(double const* const* parameters, double* residuals
   return EvaluateWithJets<kMaxPathDof>(parameters, residuals, jacobians);
 }
 
-template <int N>
-bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* residuals,
-                                      double** jacobians) const {
-  using Jet = ceres::Jet<double, N>;
-  const std::vector<int>& path = chain_->BlockPath(part_);
-  const int num_blocks = static_cast<int>(path.size());
+bool PartPointsCost::Linearize(double const* const* parameters, double* cost, double* jtj,
+                               double* jtr) const {
+  if (path_dof_ <= 6) return LinearizeWithJets<6>(parameters, cost, jtj, jtr);
+  if (path_dof_ <= 10) return LinearizeWithJets<10>(parameters, cost, jtj, jtr);
+  if (path_dof_ <= 16) return LinearizeWithJets<16>(parameters, cost, jtj, jtr);
+  return LinearizeWithJets<kMaxPathDof>(parameters, cost, jtj, jtr);
+}
 
-  // The part's transform (or its inverse) with derivatives over the path's DOFs:
-  // DOF k of the path is derivative slot k.
+// The part's motion x = R p + t (or its inverse) and its derivatives with respect
+// to the path's DOFs: DOF k of the path (blocks in BlockPath order) is slot k.
+template <int N>
+struct PartPointsCost::PathMotion {
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation;
+  std::array<Eigen::Matrix3d, N> d_rotation;
+  std::array<Eigen::Vector3d, N> d_translation;
+  int num_dof = 0;
+  std::array<int, 16> column_offset;  // first slot of each path block
+};
+
+template <int N>
+PartPointsCost::PathMotion<N> PartPointsCost::ComputePathMotion(
+    double const* const* parameters) const {
+  using Jet = ceres::Jet<double, N>;
+  const int num_blocks = static_cast<int>(chain_->BlockPath(part_).size());
+  PathMotion<N> motion;
   std::array<std::array<Jet, 6>, 16> storage;  // no block has more than 6 values
   CHECK_LE(num_blocks, static_cast<int>(storage.size()));
   std::array<const Jet*, 16> block_values;
-  std::vector<int> column_offset(num_blocks);
   int slot = 0;
   for (int i = 0; i < num_blocks; ++i) {
     const int size = parameter_block_sizes()[i];
-    column_offset[i] = slot;
+    motion.column_offset[i] = slot;
     for (int j = 0; j < size; ++j) storage[i][j] = Jet(parameters[i][j], slot++);
     block_values[i] = storage[i].data();
   }
+  motion.num_dof = slot;
   RigidArray<Jet> m = chain_->PartTransform(part_, block_values.data());
   if (inverse_) m = InverseRigid(m);
-
-  // x = R p + t with R, t and their derivatives dR_k, dt_k as plain matrices.
-  Eigen::Matrix3d rotation;
-  std::array<Eigen::Matrix3d, N> d_rotation;
-  Eigen::Vector3d translation;
-  std::array<Eigen::Vector3d, N> d_translation;
   for (int c = 0; c < 3; ++c) {
     const Jet unit[3] = {Jet(c == 0 ? 1.0 : 0.0), Jet(c == 1 ? 1.0 : 0.0), Jet(c == 2 ? 1.0 : 0.0)};
     Jet column[3];
     QuaternionRotatePoint(m.q, unit, column);
     for (int r = 0; r < 3; ++r) {
-      rotation(r, c) = column[r].a;
-      for (int k = 0; k < slot; ++k) d_rotation[k](r, c) = column[r].v[k];
+      motion.rotation(r, c) = column[r].a;
+      for (int k = 0; k < slot; ++k) motion.d_rotation[k](r, c) = column[r].v[k];
     }
   }
   for (int r = 0; r < 3; ++r) {
-    translation[r] = m.t[r].a;
-    for (int k = 0; k < slot; ++k) d_translation[k][r] = m.t[r].v[k];
+    motion.translation[r] = m.t[r].a;
+    for (int k = 0; k < slot; ++k) motion.d_translation[k][r] = m.t[r].v[k];
   }
+  return motion;
+}
+
+template <int N>
+bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* residuals,
+                                      double** jacobians) const {
+  const int num_blocks = static_cast<int>(chain_->BlockPath(part_).size());
+  const PathMotion<N> motion = ComputePathMotion<N>(parameters);
+  const Eigen::Matrix3d& rotation = motion.rotation;
+  const Eigen::Vector3d& translation = motion.translation;
+  const std::array<Eigen::Matrix3d, N>& d_rotation = motion.d_rotation;
+  const std::array<Eigen::Vector3d, N>& d_translation = motion.d_translation;
+  const std::array<int, 16>& column_offset = motion.column_offset;
+  const int slot = motion.num_dof;
 
   const Camera& camera = camera_->camera;
   const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
@@ -186,6 +211,104 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
       }
     }
   }
+  return true;
+}
+
+template <int N>
+bool PartPointsCost::LinearizeWithJets(double const* const* parameters, double* cost, double* jtj,
+                                       double* jtr) const {
+  const PathMotion<N> motion = ComputePathMotion<N>(parameters);
+  const int n = motion.num_dof;
+  // The twist of each DOF: dx/d(theta_k) = omega_k x x + v_k for x = R p + t, with
+  // [omega_k]_x = dR_k R^T (skew, as R stays orthogonal; its skew part is taken
+  // to drop rounding) and v_k = dt_k - omega_k x t.
+  Eigen::Matrix<double, 6, N> twists;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Matrix3d omega_hat = motion.d_rotation[k] * motion.rotation.transpose();
+    const Eigen::Vector3d omega(0.5 * (omega_hat(2, 1) - omega_hat(1, 2)),
+                                0.5 * (omega_hat(0, 2) - omega_hat(2, 0)),
+                                0.5 * (omega_hat(1, 0) - omega_hat(0, 1)));
+    twists.template block<3, 1>(0, k) = omega;
+    twists.template block<3, 1>(3, k) = motion.d_translation[k] - omega.cross(motion.translation);
+  }
+
+  const Camera& camera = camera_->camera;
+  const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
+  const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
+  const BicubicSampler sampler(*camera_, packed_);
+  const bool both_terms = terms_.use_silhouette && terms_.use_color;
+  using Jet3 = ceres::Jet<double, 3>;
+
+  // Sums over the points in twist coordinates: S = sum E^T A E, beta = sum E^T b.
+  Eigen::Matrix<double, 6, 6> s = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> beta = Eigen::Matrix<double, 6, 1>::Zero();
+  double sum_squares = 0;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const Eigen::Vector3d mapped = motion.rotation * points_[i] + motion.translation;
+    const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
+    const Jet3 in_cam_jet[3] = {Jet3(in_cam[0], 0), Jet3(in_cam[1], 1), Jet3(in_cam[2], 2)};
+    Jet3 uv_jet[2];
+    if (!ProjectPointInCamera(camera.intrinsics, in_cam_jet, uv_jet, kMinDepthM)) return false;
+    Eigen::Matrix<double, 2, 3> d_uv_d_cam;
+    d_uv_d_cam.row(0) = uv_jet[0].v.transpose();
+    d_uv_d_cam.row(1) = uv_jet[1].v.transpose();
+    const Eigen::Matrix<double, 2, 3> d_uv_d_mapped = d_uv_d_cam * cam_rotation;
+    // E = d(u, v)/d(omega, v): d(uv_r) = P_r . (omega x x + v) = omega . (x x P_r) + v . P_r.
+    Eigen::Matrix<double, 2, 6> e;
+    for (int r = 0; r < 2; ++r) {
+      const Eigen::Vector3d p_row = d_uv_d_mapped.row(r).transpose();
+      e.template block<1, 3>(r, 0) = mapped.cross(p_row).transpose();
+      e.template block<1, 3>(r, 3) = p_row.transpose();
+    }
+
+    const BicubicSampler::Stencil stencil = sampler.MakeStencil(uv_jet[0].a, uv_jet[1].a);
+    double d = 0, dd_dv = 0, dd_du = 0;
+    double c[3], dc_dv[3], dc_du[3];
+    if (both_terms) {
+      sampler.SampleDistanceAndColor(stencil, &d, &dd_du, &dd_dv, c, dc_du, dc_dv);
+    } else if (terms_.use_silhouette) {
+      sampler.SampleDistance(stencil, &d, &dd_du, &dd_dv);
+    } else {
+      sampler.SampleColor(stencil, c, dc_du, dc_dv);
+    }
+    // A = sum over the point's residual rows of g g^T, b = sum of g r, with g the
+    // row's gradient along (u, v).
+    double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0;
+    if (terms_.use_silhouette) {
+      const double excess = d - terms_.boundary_offset_px;
+      if (excess > 0.0) {
+        const double r = terms_.sqrt_tau * excess;
+        const double gu = terms_.sqrt_tau * dd_du;
+        const double gv = terms_.sqrt_tau * dd_dv;
+        a00 += gu * gu;
+        a01 += gu * gv;
+        a11 += gv * gv;
+        b0 += gu * r;
+        b1 += gv * r;
+        sum_squares += r * r;
+      }
+    }
+    if (terms_.use_color) {
+      for (int ch = 0; ch < 3; ++ch) {
+        const double r = c[ch] - colors_[i][ch];
+        a00 += dc_du[ch] * dc_du[ch];
+        a01 += dc_du[ch] * dc_dv[ch];
+        a11 += dc_dv[ch] * dc_dv[ch];
+        b0 += dc_du[ch] * r;
+        b1 += dc_dv[ch] * r;
+        sum_squares += r * r;
+      }
+    }
+    Eigen::Matrix2d a;
+    a << a00, a01, a01, a11;
+    s.noalias() += e.transpose() * (a * e);
+    beta.noalias() += e.transpose() * Eigen::Vector2d(b0, b1);
+  }
+  *cost = 0.5 * sum_squares;
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> g = twists.leftCols(n);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> h(jtj, n, n);
+  h.noalias() = g.transpose() * s * g;
+  Eigen::Map<Eigen::VectorXd>(jtr, n).noalias() = g.transpose() * beta;
   return true;
 }
 

@@ -15,6 +15,16 @@
 // point then costs a 3x3 product per DOF, a 2x3 projection Jacobian and one
 // bicubic lookup with derivatives.
 //
+// Linearize() (for SolveDenseLevenbergMarquardt, tracker/track/
+// dense_levenberg_marquardt.h) adds up J^T J and J^T r of all the points without
+// forming J: the derivative of a moved point x with respect to path DOF k is
+// omega_k x x + v_k, with the twist (omega_k, v_k) of the part's motion, the same
+// for every point (R orthogonal: dR_k R^T is skew). So each point adds E^T A E to
+// a 6x6 sum, E = d(u, v)/d(twist) (2x6) and A = (d r/d(u, v))^T (d r/d(u, v)) (2x2),
+// and the path's J^T J is G^T S G once per evaluation, G = the 6 x path-DOF
+// twists: about 100 multiply-adds per point instead of the 600-1000 of writing J
+// and forming J^T J from it.
+//
 // Parameter blocks: the blocks on the part's path, KinematicChain::BlockPath order
 // (PathParameterBlocks()). Lifetimes: chain and camera must outlive the cost.
 #pragma once
@@ -25,6 +35,7 @@
 #include <vector>
 
 #include "tracker/sfs/camera_frame.h"
+#include "tracker/track/dense_levenberg_marquardt.h"
 #include "tracker/track/kinematic_chain.h"
 #include "tracker/track/packed_camera_image.h"
 
@@ -37,7 +48,7 @@ struct PartPointsCostTerms {
   double boundary_offset_px = 0.5;
 };
 
-class PartPointsCost : public ceres::CostFunction {
+class PartPointsCost : public ceres::CostFunction, public LinearizableCost {
  public:
   // Paths with more than kMaxPathDof DOFs are rejected (CHECK); the default body's
   // longest path has 10.
@@ -54,14 +65,25 @@ class PartPointsCost : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
+  // LinearizableCost: cost, J^T J and J^T r over the path's DOFs (BlockPath order),
+  // equal to those of Evaluate()'s residuals and Jacobians up to rounding.
+  bool Linearize(double const* const* parameters, double* cost, double* jtj,
+                 double* jtr) const override;
 
   int num_points() const { return static_cast<int>(points_.size()); }
   int residuals_per_point() const { return residuals_per_point_; }
 
  private:
   template <int N>
+  struct PathMotion;
+  template <int N>
+  PathMotion<N> ComputePathMotion(double const* const* parameters) const;
+  template <int N>
   bool EvaluateWithJets(double const* const* parameters, double* residuals,
                         double** jacobians) const;
+  template <int N>
+  bool LinearizeWithJets(double const* const* parameters, double* cost, double* jtj,
+                         double* jtr) const;
 
   const KinematicChain* chain_;
   int part_;

@@ -135,7 +135,7 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
         {"outer_visibility_change", a.outer_visibility_change},
         {"function_tolerance", a.function_tolerance},
         {"num_threads", a.num_threads},
-        {"linear_solver", a.linear_solver}}},
+        {"solver", a.solver}}},
       {"visibility",
        {{"splat_radius_px", a.visibility.splat_radius_px},
         {"depth_tolerance_m", a.visibility.depth_tolerance_m}}},
@@ -219,7 +219,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   a.outer_visibility_change = ja["outer_visibility_change"];
   a.function_tolerance = ja["function_tolerance"];
   a.num_threads = ja["num_threads"];
-  a.linear_solver = ja["linear_solver"];
+  a.solver = ja["solver"];
   a.visibility.splat_radius_px = j["visibility"]["splat_radius_px"];
   a.visibility.depth_tolerance_m = j["visibility"]["depth_tolerance_m"];
   const json& js = j["sfs"];
