@@ -111,6 +111,44 @@ TEST(PointVisibilityTest, MatchesBruteForceZBuffer) {
   }
 }
 
+// Testing some points against a buffer of the others gives, for them, exactly
+// the flags of one z-buffer of all the points.
+TEST(PointVisibilityTest, OccluderBufferEqualsOneBufferOfTheUnion) {
+  const Camera camera = TestCamera();
+  std::mt19937 rng(17);
+  // A dense still surface at 2.6 m; moving points in front of and behind it,
+  // partly outside its box, and one behind the camera.
+  std::uniform_real_distribution<double> u(30, 120), v(20, 100), jitter(-0.01, 0.01);
+  std::uniform_real_distribution<double> depth(2.4, 3.2);
+  std::vector<Eigen::Vector3d> still, moving;
+  for (int i = 0; i < 3000; ++i) {
+    still.push_back(PointAtPixel(camera, u(rng), v(rng), 2.6 + jitter(rng)));
+  }
+  std::uniform_real_distribution<double> wide_u(0, 159), wide_v(0, 119);
+  for (int i = 0; i < 300; ++i) {
+    moving.push_back(PointAtPixel(camera, wide_u(rng), wide_v(rng), depth(rng)));
+  }
+  moving.push_back(camera.cam_from_world.Inverse() * Eigen::Vector3d(0.0, 0.0, -1.0));
+  std::vector<Eigen::Vector3d> all = still;
+  all.insert(all.end(), moving.begin(), moving.end());
+  for (int radius : {0, 1, 2}) {
+    SCOPED_TRACE("radius " + std::to_string(radius));
+    PointVisibilityOptions options;
+    options.splat_radius_px = radius;
+    const std::vector<uint8_t> expected = ComputePointVisibility(camera, all, options);
+    const PointDepthBuffer occluders(camera, still, radius);
+    const std::vector<uint8_t> visible = ComputePointVisibility(camera, moving, occluders, options);
+    ASSERT_EQ(visible.size(), moving.size());
+    int num_visible = 0;
+    for (size_t i = 0; i < moving.size(); ++i) {
+      EXPECT_EQ(visible[i], expected[still.size() + i]) << "moving point " << i;
+      num_visible += visible[i];
+    }
+    EXPECT_GT(num_visible, 50);
+    EXPECT_LT(num_visible, 280) << "the still points must hide some moving ones";
+  }
+}
+
 TEST(PointVisibilityTest, NothingInViewGivesAnEmptyWindow) {
   const Camera camera = TestCamera();
   const std::vector<Eigen::Vector3d> points = {PointAtPixel(camera, -50.0, -50.0, 3.0)};

@@ -67,5 +67,62 @@ TEST_F(TwistSearchTest, TheSearchRecoversTheTwist) {
   EXPECT_LT(error_deg, 2.0);
 }
 
+// The shared occluders of the search change no score: for the left arm turned
+// by several angles (and straightened), LimbAlignmentCost with and without them
+// is the same number; occluders of another state's fixed blocks are refused.
+TEST_F(TwistSearchTest, SharedOccludersGiveTheSameScores) {
+  auto loaded = testing_fixtures::LoadOracleModelAndChain(dir_);
+  ASSERT_TRUE(loaded);
+  loaded->model.points = ThinModelPoints(loaded->model.points, 0.02);  // as the tracker
+  const std::vector<TwistLimb> limbs = FindTwistLimbs(loaded->model, loaded->chain);
+  ASSERT_FALSE(limbs.empty());
+  const TwistLimb& limb = limbs.front();
+  auto reader = SequenceReader::Open(dir_);
+  ASSERT_TRUE(reader.ok()) << reader.message();
+  std::vector<cv::Mat> images, masks;
+  for (int k = 0; k < reader->calibration().size(); ++k) {
+    auto image = reader->ReadImage(k, 0);
+    auto mask = reader->ReadMask(k, 0);
+    ASSERT_TRUE(image.ok() && mask.ok());
+    images.push_back(*image);
+    masks.push_back(*mask);
+  }
+  PrepareOptions prepare;
+  prepare.prepare_color = true;
+  prepare.prepare_distance = true;
+  auto frame = PrepareFrame(reader->calibration(), images, masks, prepare);
+  ASSERT_TRUE(frame.ok()) << frame.message();
+  ArticulatedAlignmentOptions alignment;
+  alignment.use_backward = false;
+  LimbCostFrame cost_frame;
+  cost_frame.chain = &loaded->chain;
+  cost_frame.model = &loaded->model;
+  cost_frame.frame = &*frame;
+  cost_frame.alignment = &alignment;
+  const std::vector<double> start(loaded->chain.num_dof(), 0.0);
+  const LimbOccluders occluders = BuildLimbOccluders(cost_frame, limb.parts, start);
+  int compared = 0;
+  for (double angle_deg : {0.0, 45.0, 135.0, -90.0}) {
+    for (bool straighten : {false, true}) {
+      const std::vector<double> candidate =
+          TwistLimbState(limb, start, angle_deg * M_PI / 180.0, straighten);
+      const StatusOr<double> plain = LimbAlignmentCost(cost_frame, limb.parts, candidate);
+      const StatusOr<double> shared =
+          LimbAlignmentCost(cost_frame, limb.parts, candidate, &occluders);
+      ASSERT_TRUE(plain.ok()) << plain.message();
+      ASSERT_TRUE(shared.ok()) << shared.message();
+      EXPECT_EQ(*plain, *shared) << angle_deg << " deg, straighten " << straighten;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 8);
+  std::vector<double> moved_torso = start;
+  moved_torso[3] += 0.01;
+  const StatusOr<double> refused =
+      LimbAlignmentCost(cost_frame, limb.parts, moved_torso, &occluders);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("occluders"), std::string::npos) << refused.message();
+}
+
 }  // namespace
 }  // namespace sfsat

@@ -17,6 +17,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/track/packed_camera_image.h"
 
@@ -109,6 +113,40 @@ class BicubicSampler {
   // neighbourhood lies in its window. Needs both images.
   void SampleDistanceAndColor(const Stencil& s, double* d, double* dd_du, double* dd_dv,
                               double rgb[3], double drgb_du[3], double drgb_dv[3]) const {
+#if defined(__SSE2__)
+    // Two channels per SSE2 register, (distance, r) and (g, b): each lane does the
+    // scalar code's multiplies and adds in its order, so the results are the same
+    // bit for bit, in half the instructions.
+    __m128d f01 = _mm_setzero_pd(), f23 = f01, fu01 = f01, fu23 = f01, fv01 = f01, fv23 = f01;
+    ForEachRow(s, [&](int i, const float* const distance[4], const float* const color[4]) {
+      __m128d g01 = _mm_setzero_pd(), g23 = g01, h01 = g01, h23 = g01;
+      for (int j = 0; j < 4; ++j) {
+        const __m128d t01 = _mm_set_pd(color[j][0], distance[j][0]);
+        const __m128d t23 = _mm_set_pd(color[j][2], color[j][1]);
+        const __m128d wc = _mm_set1_pd(s.wc[j]);
+        const __m128d dwc = _mm_set1_pd(s.dwc[j]);
+        g01 = _mm_add_pd(g01, _mm_mul_pd(wc, t01));
+        g23 = _mm_add_pd(g23, _mm_mul_pd(wc, t23));
+        h01 = _mm_add_pd(h01, _mm_mul_pd(dwc, t01));
+        h23 = _mm_add_pd(h23, _mm_mul_pd(dwc, t23));
+      }
+      const __m128d wr = _mm_set1_pd(s.wr[i]);
+      const __m128d dwr = _mm_set1_pd(s.dwr[i]);
+      f01 = _mm_add_pd(f01, _mm_mul_pd(wr, g01));
+      f23 = _mm_add_pd(f23, _mm_mul_pd(wr, g23));
+      fv01 = _mm_add_pd(fv01, _mm_mul_pd(dwr, g01));
+      fv23 = _mm_add_pd(fv23, _mm_mul_pd(dwr, g23));
+      fu01 = _mm_add_pd(fu01, _mm_mul_pd(wr, h01));
+      fu23 = _mm_add_pd(fu23, _mm_mul_pd(wr, h23));
+    });
+    double f[4], fu[4], fv[4];
+    _mm_storeu_pd(f, f01);
+    _mm_storeu_pd(f + 2, f23);
+    _mm_storeu_pd(fu, fu01);
+    _mm_storeu_pd(fu + 2, fu23);
+    _mm_storeu_pd(fv, fv01);
+    _mm_storeu_pd(fv + 2, fv23);
+#else
     double f[4] = {0, 0, 0, 0}, fu[4] = {0, 0, 0, 0}, fv[4] = {0, 0, 0, 0};
     ForEachRow(s, [&](int i, const float* const distance[4], const float* const color[4]) {
       double g[4] = {0, 0, 0, 0}, h[4] = {0, 0, 0, 0};
@@ -125,6 +163,7 @@ class BicubicSampler {
         fu[ch] += s.wr[i] * h[ch];
       }
     });
+#endif
     *d = f[0];
     *dd_du = fu[0];
     *dd_dv = fv[0];
@@ -138,6 +177,23 @@ class BicubicSampler {
   // Values only (no derivatives), equal bit for bit to the values of the calls
   // above: for residual-only evaluations. Needs both images.
   void DistanceAndColorValue(const Stencil& s, double* d, double rgb[3]) const {
+#if defined(__SSE2__)
+    __m128d f01 = _mm_setzero_pd(), f23 = f01;  // as SampleDistanceAndColor
+    ForEachRow(s, [&](int i, const float* const distance[4], const float* const color[4]) {
+      __m128d g01 = _mm_setzero_pd(), g23 = g01;
+      for (int j = 0; j < 4; ++j) {
+        const __m128d wc = _mm_set1_pd(s.wc[j]);
+        g01 = _mm_add_pd(g01, _mm_mul_pd(wc, _mm_set_pd(color[j][0], distance[j][0])));
+        g23 = _mm_add_pd(g23, _mm_mul_pd(wc, _mm_set_pd(color[j][2], color[j][1])));
+      }
+      const __m128d wr = _mm_set1_pd(s.wr[i]);
+      f01 = _mm_add_pd(f01, _mm_mul_pd(wr, g01));
+      f23 = _mm_add_pd(f23, _mm_mul_pd(wr, g23));
+    });
+    double f[4];
+    _mm_storeu_pd(f, f01);
+    _mm_storeu_pd(f + 2, f23);
+#else
     double f[4] = {0, 0, 0, 0};
     ForEachRow(s, [&](int i, const float* const distance[4], const float* const color[4]) {
       double g[4] = {0, 0, 0, 0};
@@ -147,6 +203,7 @@ class BicubicSampler {
       }
       for (int ch = 0; ch < 4; ++ch) f[ch] += s.wr[i] * g[ch];
     });
+#endif
     *d = f[0];
     for (int ch = 0; ch < 3; ++ch) rgb[ch] = f[1 + ch];
   }

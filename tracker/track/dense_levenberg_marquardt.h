@@ -76,7 +76,10 @@ struct DenseLmOptions {
 struct DenseLmSummary {
   double initial_cost = 0;
   double final_cost = 0;
-  int num_iterations = 0;  // steps tried, accepted or not (Ceres' iterations - 1)
+  // Steps evaluated, accepted or not, including the last one that met the
+  // function tolerance; Ceres leaves that one out of its iterations, so on the
+  // same trajectory it reports one iteration fewer for the same work.
+  int num_iterations = 0;
   int num_successful_steps = 0;
   int num_free_parameters = 0;
   int num_residuals = 0;

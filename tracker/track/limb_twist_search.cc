@@ -130,8 +130,63 @@ std::vector<double> TwistLimbState(const TwistLimb& limb, const std::vector<doub
   return twisted;
 }
 
+namespace {
+
+// Per part: whether it moves with the blocks of `parts` (its path holds one).
+std::vector<bool> PartsMovingWith(const KinematicChain& chain, const std::vector<int>& parts) {
+  std::vector<bool> own_block(chain.num_blocks(), false);
+  for (int part : parts) own_block[chain.BlockPath(part).back()] = true;
+  std::vector<bool> moving(chain.num_parts(), false);
+  for (int p = 0; p < chain.num_parts(); ++p) {
+    for (int block : chain.BlockPath(p)) moving[p] = moving[p] || own_block[block];
+  }
+  return moving;
+}
+
+}  // namespace
+
+LimbOccluders BuildLimbOccluders(const LimbCostFrame& f, const std::vector<int>& parts,
+                                 const std::vector<double>& state) {
+  const KinematicChain& chain = *f.chain;
+  LimbOccluders occluders;
+  occluders.parts = parts;
+  occluders.state = state;
+  const std::vector<bool> moving = PartsMovingWith(chain, parts);
+  occluders.block_moves.assign(chain.num_blocks(), false);
+  for (int p = 0; p < chain.num_parts(); ++p) {
+    if (moving[p]) occluders.block_moves[chain.BlockPath(p).back()] = true;
+  }
+  const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, state);
+  std::vector<Eigen::Vector3d> still;
+  for (const ModelPoint& p : f.model->points) {
+    const int part = chain.PartIndex(p.part_id);
+    if (!moving[part]) still.push_back(transforms[part] * p.position_in_reference_m);
+  }
+  for (const PreparedCamera& camera : f.frame->cameras) {
+    occluders.buffers.emplace_back(camera.camera, still, f.alignment->visibility.splat_radius_px);
+  }
+  return occluders;
+}
+
 StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int>& parts,
-                                   const std::vector<double>& input_state) {
+                                   const std::vector<double>& input_state,
+                                   const LimbOccluders* occluders) {
+  if (occluders != nullptr) {
+    bool same = occluders->parts == parts && occluders->state.size() == input_state.size() &&
+                occluders->buffers.size() == f.frame->cameras.size();
+    for (int b = 0; same && b < f.chain->num_blocks(); ++b) {
+      if (occluders->block_moves[b]) continue;
+      const DofBlock& block = f.chain->layout()[b];
+      for (int k = block.offset; k < block.offset + block.size; ++k) {
+        same = same && occluders->state[k] == input_state[k];
+      }
+    }
+    if (!same) {
+      return Status::Error(
+          "LimbAlignmentCost: the occluders were built for other parts or for a state whose "
+          "fixed blocks differ");
+    }
+  }
   const KinematicChain& chain = *f.chain;
   const ArticulatedModel& model = *f.model;
   const ArticulatedAlignmentOptions& options = *f.alignment;
@@ -153,10 +208,31 @@ StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int
       point_part[i] = chain.PartIndex(model.points[i].part_id);
       moved[i] = transforms[point_part[i]] * model.points[i].position_in_reference_m;
     }
+    // With occluders only the moving parts' points are splatted here, and only
+    // the scored parts' points are tested (moving_index: their index in `moving`).
+    std::vector<Eigen::Vector3d> moving;
+    std::vector<int> moving_index(model.points.size(), -1);
+    if (occluders != nullptr) {
+      const std::vector<bool> part_moves = PartsMovingWith(chain, parts);
+      for (size_t i = 0; i < model.points.size(); ++i) {
+        if (!part_moves[point_part[i]]) continue;
+        moving_index[i] = static_cast<int>(moving.size());
+        moving.push_back(moved[i]);
+      }
+    }
     for (size_t k = 0; k < f.frame->cameras.size(); ++k) {
       const PreparedCamera& camera = f.frame->cameras[k];
-      const std::vector<uint8_t> visible =
-          ComputePointVisibility(camera.camera, moved, options.visibility);
+      std::vector<uint8_t> visible;
+      if (occluders != nullptr) {
+        const std::vector<uint8_t> moving_visible = ComputePointVisibility(
+            camera.camera, moving, occluders->buffers[k], options.visibility);
+        visible.assign(model.points.size(), 0);
+        for (size_t i = 0; i < model.points.size(); ++i) {
+          if (moving_index[i] >= 0) visible[i] = moving_visible[moving_index[i]];
+        }
+      } else {
+        visible = ComputePointVisibility(camera.camera, moved, options.visibility);
+      }
       for (int part : parts) {
         std::vector<Eigen::Vector3d> points, colors;
         for (size_t i = 0; i < model.points.size(); ++i) {
@@ -178,7 +254,7 @@ StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int
     }
   }
   if (options.use_backward && f.reference != nullptr && f.segment) {
-    const std::vector<BackwardPoint> csps = f.segment(state);
+    const std::vector<BackwardPoint> csps = f.segment(state, parts);
     const ReferenceViews& reference = *f.reference;
     const size_t num_reference = reference.observation.cameras.size();
     const bool packed = reference.packed.size() == num_reference;
@@ -222,7 +298,9 @@ StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& 
     TwistSearchOutcome outcome;
     outcome.role = limb.role;
     outcome.bend_deg = bend * 180.0 / M_PI;
-    const StatusOr<double> aligned_cost = LimbAlignmentCost(frame, limb.parts, *state);
+    // Every scored state below differs from *state only in the limb's blocks.
+    const LimbOccluders occluders = BuildLimbOccluders(frame, limb.parts, *state);
+    const StatusOr<double> aligned_cost = LimbAlignmentCost(frame, limb.parts, *state, &occluders);
     if (!aligned_cost.ok()) continue;  // the limb out of view: nothing to compare
     outcome.aligned_cost = *aligned_cost;
     // The candidates are straightened (the end kept on the limb's line), so that
@@ -235,7 +313,7 @@ StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& 
       double angle = 2.0 * M_PI * step / options.steps;
       if (angle > M_PI) angle -= 2.0 * M_PI;
       std::vector<double> candidate = TwistLimbState(limb, *state, angle, /*straighten=*/true);
-      const StatusOr<double> cost = LimbAlignmentCost(frame, limb.parts, candidate);
+      const StatusOr<double> cost = LimbAlignmentCost(frame, limb.parts, candidate, &occluders);
       if (!cost.ok()) continue;  // the limb out of view in that candidate
       if (*cost < best_cost) {
         best_cost = *cost;
@@ -247,7 +325,8 @@ StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& 
     if (!best.empty()) {
       const Status realigned = realign(limb.blocks, &best);
       const StatusOr<double> realigned_cost =
-          realigned.ok() ? LimbAlignmentCost(frame, limb.parts, best) : StatusOr<double>(realigned);
+          realigned.ok() ? LimbAlignmentCost(frame, limb.parts, best, &occluders)
+                         : StatusOr<double>(realigned);
       outcome.realigned_cost = realigned_cost.ok() ? *realigned_cost : 0.0;
       if (realigned_cost.ok() && *realigned_cost < outcome.aligned_cost) {
         *state = std::move(best);

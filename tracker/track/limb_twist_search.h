@@ -41,6 +41,7 @@
 #include "core/util/status.h"
 #include "tracker/track/articulated_alignment.h"
 #include "tracker/track/kinematic_chain.h"
+#include "tracker/track/point_visibility.h"
 
 namespace sfsat {
 
@@ -101,18 +102,40 @@ struct LimbCostFrame {
   const FrameObservation* frame = nullptr;
   const std::vector<PackedCameraImage>* frame_packed = nullptr;  // may be null
   const ReferenceViews* reference = nullptr;                     // null when use_backward is false
-  // The frame's CSPs segmented into parts at a state (may be null: no backward
-  // term). Each scored state is segmented anew: which CSPs belong to the limb
-  // depends on where the limb is, and a fixed segmentation favours the state it
-  // was made at (measured on KUNGFU frame 51).
-  std::function<std::vector<BackwardPoint>(const std::vector<double>& state)> segment;
+  // The frame's CSPs segmented into parts at a state, those labelled with one of
+  // the given parts (part indices) only (may be null: no backward term). Each
+  // scored state is segmented anew: which CSPs belong to the limb depends on
+  // where the limb is, and a fixed segmentation favours the state it was made at
+  // (measured on KUNGFU frame 51).
+  std::function<std::vector<BackwardPoint>(const std::vector<double>& state,
+                                           const std::vector<int>& parts)>
+      segment;
   const ArticulatedAlignmentOptions* alignment = nullptr;
 };
 
+// The forward z-buffers, one per run-time camera, of the model points that do
+// not move when the blocks of `parts` change (the parts whose block path holds
+// none of those blocks), at a state: every twist candidate of a limb and its
+// re-alignment change only the limb's blocks, so they share these occluders and
+// splat only the moving points themselves (point_visibility.h; the visibility
+// flags are exactly those of one z-buffer of all the points).
+struct LimbOccluders {
+  std::vector<int> parts;
+  std::vector<bool> block_moves;  // per block: a block of a moving part
+  std::vector<double> state;      // the state they were built at
+  std::vector<PointDepthBuffer> buffers;
+};
+LimbOccluders BuildLimbOccluders(const LimbCostFrame& frame, const std::vector<int>& parts,
+                                 const std::vector<double>& state);
+
 // The mean squared residual of the given parts at a state (see the top); fails
-// when none of their points is visible.
+// when none of their points is visible. occluders (may be null) from
+// BuildLimbOccluders for the same parts at a state that differs from this one
+// only in the moving blocks (an error otherwise); the result is the same with
+// and without them.
 StatusOr<double> LimbAlignmentCost(const LimbCostFrame& frame, const std::vector<int>& parts,
-                                   const std::vector<double>& state);
+                                   const std::vector<double>& state,
+                                   const LimbOccluders* occluders = nullptr);
 
 struct TwistSearchOutcome {
   std::string role;           // the limb's

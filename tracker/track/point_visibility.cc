@@ -114,4 +114,21 @@ std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
   return visible;
 }
 
+std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
+                                            const std::vector<Eigen::Vector3d>& points_in_world,
+                                            const PointDepthBuffer& occluders,
+                                            const PointVisibilityOptions& options) {
+  const std::vector<PointDepthBuffer::Splat> splats =
+      PointDepthBuffer::ProjectAll(camera, points_in_world);
+  const PointDepthBuffer buffer(camera, splats, options.splat_radius_px);
+  std::vector<uint8_t> visible(points_in_world.size(), 0);
+  for (size_t i = 0; i < splats.size(); ++i) {
+    const PointDepthBuffer::Splat& s = splats[i];
+    if (!s.valid) continue;
+    const float nearest = std::min(buffer.DepthAt(s.col, s.row), occluders.DepthAt(s.col, s.row));
+    visible[i] = s.depth_m <= nearest + options.depth_tolerance_m ? 1 : 0;
+  }
+  return visible;
+}
+
 }  // namespace sfsat

@@ -56,6 +56,10 @@ class PointDepthBuffer {
   friend std::vector<uint8_t> ComputePointVisibility(const Camera&,
                                                      const std::vector<Eigen::Vector3d>&,
                                                      const PointVisibilityOptions&);
+  friend std::vector<uint8_t> ComputePointVisibility(const Camera&,
+                                                     const std::vector<Eigen::Vector3d>&,
+                                                     const PointDepthBuffer&,
+                                                     const PointVisibilityOptions&);
   struct Splat {
     int col = 0, row = 0;
     double depth_m = 0;
@@ -74,6 +78,16 @@ class PointDepthBuffer {
 // set as occluders (the forward term's per-camera z-buffer).
 std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
                                             const std::vector<Eigen::Vector3d>& points_in_world,
+                                            const PointVisibilityOptions& options);
+
+// The same flags as ComputePointVisibility over points_in_world and the points
+// already splatted into `occluders` (a buffer of the same camera with the same
+// splat radius) together, for points_in_world only: the buffer of a union is the
+// pixelwise minimum of the buffers of its parts. For re-testing a few moving
+// points against many that stay put.
+std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
+                                            const std::vector<Eigen::Vector3d>& points_in_world,
+                                            const PointDepthBuffer& occluders,
                                             const PointVisibilityOptions& options);
 
 }  // namespace sfsat

@@ -29,7 +29,8 @@ struct BallLimitCost {
   bool operator()(const T* aa, T* residual) const {
     const T squared = aa[0] * aa[0] + aa[1] * aa[1] + aa[2] * aa[2];
     residual[0] = T(0.0);
-    if (squared > T(max_angle * max_angle)) residual[0] = T(weight) * (sqrt(squared) - T(max_angle));
+    if (squared > T(max_angle * max_angle))
+      residual[0] = T(weight) * (sqrt(squared) - T(max_angle));
     return true;
   }
 };
@@ -101,9 +102,9 @@ int AddPosePriors(const ArticulatedModel& model, const KinematicChain& chain,
         const auto it = options.hinge_limits_deg.find(joint.role);
         if (it != options.hinge_limits_deg.end()) {
           problem->AddResidualBlock(
-              new ceres::AutoDiffCostFunction<HingeLimitCost, 1, 1>(new HingeLimitCost{
-                  it->second.first * kDegToRad, it->second.second * kDegToRad,
-                  options.limit_weight}),
+              new ceres::AutoDiffCostFunction<HingeLimitCost, 1, 1>(
+                  new HingeLimitCost{it->second.first * kDegToRad, it->second.second * kDegToRad,
+                                     options.limit_weight}),
               nullptr, values);
           ++added;
         }

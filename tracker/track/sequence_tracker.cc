@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -237,30 +238,56 @@ StatusOr<SequenceTracker::FrameData> SequenceTracker::PrepareFrameData(
 }
 
 std::vector<BackwardPoint> SequenceTracker::SegmentCsps(const FrameData& frame,
-                                                        const std::vector<double>& state) const {
+                                                        const std::vector<double>& state,
+                                                        const std::vector<int>* only_parts) const {
   std::vector<BackwardPoint> csps;
-  if (options_.alignment.use_backward) {
-    std::vector<Eigen::Vector3d> csp_positions;
-    for (const ColoredSurfacePoint& csp : frame.sfs.csps.points) {
-      csp_positions.push_back(csp.position_in_world);
+  if (!options_.alignment.use_backward) return csps;
+  const std::vector<ColoredSurfacePoint>& points = frame.sfs.csps.points;
+  // The CSPs that enter the backward term: an even subsample (by index) of at
+  // most backward_max_csps.
+  const size_t max_csps = options_.backward_max_csps;
+  const double step = max_csps > 0 && points.size() > max_csps
+                          ? static_cast<double>(points.size()) / max_csps
+                          : 1.0;
+  const std::vector<Eigen::Vector3d> moved = MovedPoints(model_, chain_, state);
+  // With only_parts, a CSP farther than max_distance_m from the box of those
+  // parts' points cannot take one of them (segmentation.max_distance_m).
+  std::vector<bool> wanted(chain_.num_parts(), only_parts == nullptr);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  if (only_parts != nullptr) {
+    for (int part : *only_parts) wanted[part] = true;
+    lo = hi;
+    hi = -hi;
+    for (size_t i = 0; i < moved.size(); ++i) {
+      if (!wanted[chain_.PartIndex(model_.points[i].part_id)]) continue;
+      lo = lo.cwiseMin(moved[i]);
+      hi = hi.cwiseMax(moved[i]);
     }
-    std::vector<int> part_ids;
-    for (const ModelPoint& p : model_.points) part_ids.push_back(p.part_id);
-    const std::vector<int> labels = SegmentCspsByNearestModelPoint(
-        MovedPoints(model_, chain_, state), part_ids, csp_positions, options_.segmentation);
-    const size_t max_csps = options_.backward_max_csps;
-    const double step = max_csps > 0 && labels.size() > max_csps
-                            ? static_cast<double>(labels.size()) / max_csps
-                            : 1.0;
-    for (double next = 0; next < labels.size(); next += step) {
-      const size_t i = static_cast<size_t>(next);
-      if (labels[i] <= 0) continue;
-      BackwardPoint point;
-      point.position_in_world_m = csp_positions[i];
-      point.color_rgb = frame.sfs.csps.points[i].color_rgb.cast<double>();
-      point.part_id = labels[i];
-      csps.push_back(point);
-    }
+    lo.array() -= options_.segmentation.max_distance_m;
+    hi.array() += options_.segmentation.max_distance_m;
+  }
+  std::vector<size_t> candidates;
+  std::vector<Eigen::Vector3d> candidate_positions;
+  for (double next = 0; next < points.size(); next += step) {
+    const size_t i = static_cast<size_t>(next);
+    const Eigen::Vector3d& p = points[i].position_in_world;
+    if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+    candidates.push_back(i);
+    candidate_positions.push_back(p);
+  }
+  std::vector<int> part_ids;
+  part_ids.reserve(model_.points.size());
+  for (const ModelPoint& p : model_.points) part_ids.push_back(p.part_id);
+  const std::vector<int> labels =
+      SegmentCspsByNearestModelPoint(moved, part_ids, candidate_positions, options_.segmentation);
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    if (labels[c] <= 0 || !wanted[chain_.PartIndex(labels[c])]) continue;
+    BackwardPoint point;
+    point.position_in_world_m = candidate_positions[c];
+    point.color_rgb = points[candidates[c]].color_rgb.cast<double>();
+    point.part_id = labels[c];
+    csps.push_back(point);
   }
   return csps;
 }
@@ -316,7 +343,9 @@ StatusOr<bool> SequenceTracker::SearchTwists(const FrameData& frame,
   cost_frame.frame = &frame.sfs.observation;
   cost_frame.frame_packed = &frame.packed;
   cost_frame.reference = reference_ ? &*reference_ : nullptr;
-  cost_frame.segment = [&](const std::vector<double>& at) { return SegmentCsps(frame, at); };
+  cost_frame.segment = [&](const std::vector<double>& at, const std::vector<int>& parts) {
+    return SegmentCsps(frame, at, &parts);
+  };
   cost_frame.alignment = &options_.alignment;
   const LimbRealign realign = [&](const std::vector<int>& blocks, std::vector<double>* trial) {
     const StatusOr<ArticulatedAlignmentSummary> stage =

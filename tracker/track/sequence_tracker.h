@@ -183,9 +183,11 @@ class SequenceTracker {
                                        const std::vector<cv::Mat>& masks,
                                        std::vector<PackedCameraImage>* reuse = nullptr) const;
   // The frame's CSPs segmented into parts at the state (the backward term's input;
-  // empty when it is off).
-  std::vector<BackwardPoint> SegmentCsps(const FrameData& frame,
-                                         const std::vector<double>& state) const;
+  // empty when it is off). With only_parts (part indices), just the CSPs labelled
+  // with one of them: the same points, in the same order, as filtering the full
+  // result, found faster by segmenting only the CSPs within reach of those parts.
+  std::vector<BackwardPoint> SegmentCsps(const FrameData& frame, const std::vector<double>& state,
+                                         const std::vector<int>* only_parts = nullptr) const;
   // The twist search on the aligned *state (TrackerOptions::twist_search); returns
   // whether it changed a limb. Its re-alignments' iterations go to *record.
   StatusOr<bool> SearchTwists(const FrameData& frame, const std::vector<double>& previous_state,
