@@ -103,11 +103,32 @@ std::vector<int> SegmentCspsByNearestModelPoint(const std::vector<Eigen::Vector3
                                                 const std::vector<Eigen::Vector3d>& csps_in_world,
                                                 const CspSegmentationOptions& options) {
   std::vector<int> result(csps_in_world.size(), 0);
-  if (points_in_world.empty()) return result;
+  if (points_in_world.empty() || csps_in_world.empty()) return result;
+  // Only model points within ambiguity_ratio * max_distance_m of the CSPs' box
+  // can decide a CSP (the nearest must be within max_distance_m, the ambiguity
+  // test looks within ambiguity_ratio times that): the grid holds just those, so
+  // a few CSPs near one limb (the twist search) do not pay for a grid of the body.
+  Eigen::Vector3d lo = csps_in_world[0], hi = csps_in_world[0];
+  for (const Eigen::Vector3d& q : csps_in_world) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const double reach = options.ambiguity_ratio * options.max_distance_m;
+  lo.array() -= reach;
+  hi.array() += reach;
+  std::vector<Eigen::Vector3d> near_points;
+  std::vector<int> near_parts;
+  for (size_t i = 0; i < points_in_world.size(); ++i) {
+    const Eigen::Vector3d& p = points_in_world[i];
+    if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+    near_points.push_back(p);
+    near_parts.push_back(part_ids[i]);
+  }
+  if (near_points.empty()) return result;
   // Cells of 2/5 of max_distance_m: a CSP on the surface (nearest point a
   // centimetre away) is usually decided by its own cell and the 26 around it,
   // about 30 points, where one cell of the whole search radius held ~250.
-  const PointGrid grid(points_in_world, part_ids, 0.4 * options.max_distance_m);
+  const PointGrid grid(near_points, near_parts, 0.4 * options.max_distance_m);
   const double cell = grid.cell_m();
   const double max_d2 = options.max_distance_m * options.max_distance_m;
   const double ratio2 = options.ambiguity_ratio * options.ambiguity_ratio;

@@ -314,6 +314,10 @@ StatusOr<ArticulatedAlignmentSummary> SequenceTracker::Align(
     refinement.max_lm_iterations = options_.refine_max_lm_iterations;
   }
   ArticulatedAlignmentOptions limb = alignment;
+  // Independent limb stages already run num_threads at a time: each on one thread.
+  if (options_.limb_stages == LimbStageOrder::kIndependent && options_.num_threads > 1) {
+    limb.num_threads = 1;
+  }
   if (options_.limb_outer_visibility_change >= 0) {
     limb.outer_visibility_change = options_.limb_outer_visibility_change;
   }
