@@ -190,7 +190,7 @@ TEST_P(PartPointsCostTest, PackedImageGivesTheSameResidualsAndJacobians) {
 // term alone.
 TEST_P(PartPointsCostTest, LinearizeEqualsNormalEquationsOfTheJacobian) {
   const bool inverse = GetParam();
-  for (const auto [use_silhouette, use_color] :
+  for (const auto& [use_silhouette, use_color] :
        {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
     PartPointsCostTerms terms;
     terms.sqrt_tau = sqrt_tau_;
