@@ -9,6 +9,7 @@
 #include "tracker/sfs/hull_depth_map.h"
 #include "tracker/sfs/hull_visibility.h"
 #include "tracker/sfs/parallel_for.h"
+#include "tracker/sfs/prefetch.h"
 
 namespace sfsat {
 namespace {
@@ -19,12 +20,20 @@ enum class EdgeOutcome { kCsp, kTooFewViews, kHighVariance, kNotDistinctive };
 
 // One per worker thread, on its own cache line (its counters are written on
 // every sample; two workers sharing a line would stall each other).
+// An edge's geometry in every view (PrepareEdge).
+struct PreparedEdge {
+  int n = 0, n_vis = 0;                       // samples, visibility points
+  std::vector<Eigen::Vector3d> ray_a, ray_b;  // the edge in each view's camera frame
+  // Every visibility point in every distortion-free view's camera frame, and
+  // its pixel, [point][view].
+  std::vector<Eigen::Vector3d> q_vis;
+  std::vector<Eigen::Vector2d> uv_vis;
+};
+
 struct alignas(64) EdgeScratch {
   std::vector<double> variances;
-  std::vector<uint8_t> visible;               // [visibility point][view]
-  std::vector<Eigen::Vector3d> ray_a, ray_b;  // the edge in each view's camera frame
-  std::vector<Eigen::Vector3d> q_vis;         // the visibility point in each view's camera frame
-  std::vector<Eigen::Vector2d> uv_vis;        // and its pixel
+  std::vector<uint8_t> visible;  // [visibility point][view]
+  PreparedEdge prepared[2];      // the current edge and the next one
   int64_t visibility_tests = 0;
   int samples = 0;
 };
@@ -58,13 +67,13 @@ inline void PrefetchFarFromBoundary(const InnerDistance& inner, const Eigen::Vec
   const int r = PixelIndex(std::clamp(uv.y(), -1e8, 1e8)) - inner.offset.y;
   const cv::Mat& far = inner.far_from_boundary;
   if (c < 0 || r < 0 || c >= far.cols || r >= far.rows) return;
-  __builtin_prefetch(far.ptr<uint8_t>(r) + c);
+  PrefetchForRead(far.ptr<uint8_t>(r) + c);
 }
 inline void PrefetchColor(const cv::Mat& color_rgb, double u, double v) {
   const int c = static_cast<int>(std::clamp(u, 0.0, color_rgb.cols - 1.0));
   const int r = static_cast<int>(std::clamp(v, 0.0, color_rgb.rows - 1.0));
-  __builtin_prefetch(color_rgb.ptr<cv::Vec3f>(r) + c);
-  __builtin_prefetch(color_rgb.ptr<cv::Vec3f>(std::min(r + 1, color_rgb.rows - 1)) + c);
+  PrefetchForRead(color_rgb.ptr<cv::Vec3f>(r) + c);
+  PrefetchForRead(color_rgb.ptr<cv::Vec3f>(std::min(r + 1, color_rgb.rows - 1)) + c);
 }
 
 // Per-extraction visibility state: the hull's visibility index (null for the
@@ -102,10 +111,16 @@ struct Visibility {
   }
 };
 
-EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewProjector>& projectors,
-                        const std::vector<InnerDistance>& inner_distances,
-                        const Visibility& visibility, const BoundingEdge& edge,
-                        const CspOptions& options, EdgeScratch* scratch, ColoredSurfacePoint* csp) {
+// The sample counts of an edge, its ray in every view and the camera
+// coordinates and pixel of its visibility points; their memory reads
+// (depth-map cell, color pixels, boundary-distance byte) are prefetched.
+// Called one edge ahead of ProcessEdge: those reads are scattered over 7
+// views, and issued only when needed their cache misses would stall the
+// sample loop. For n_vis == n the points are the samples, with the same
+// values as the sample's own projection in ProcessEdge (the same expressions).
+void PrepareEdge(const FrameObservation& frame, const std::vector<ViewProjector>& projectors,
+                 const std::vector<InnerDistance>& inner_distances, const Visibility& visibility,
+                 const BoundingEdge& edge, const CspOptions& options, PreparedEdge* prepared) {
   const int num_views = static_cast<int>(frame.cameras.size());
   const double length = edge.length_m();
   const int n = std::max(1, static_cast<int>(std::ceil(length / options.sample_spacing_m)));
@@ -114,32 +129,20 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
           ? std::min(
                 n, std::max(1, static_cast<int>(std::ceil(length / options.visibility_spacing_m))))
           : n;
-  scratch->samples += n;
-  scratch->visible.assign(static_cast<size_t>(n_vis) * num_views, 2);  // 2 = not computed
-  scratch->variances.clear();
-  double best = 1e300;
-  int best_views = 0;
-  Eigen::Vector3d best_position = Eigen::Vector3d::Zero();
-  Eigen::Vector3f best_color = Eigen::Vector3f::Zero();
+  prepared->n = n;
+  prepared->n_vis = n_vis;
   // The edge in every distortion-free view's camera frame, a + t b: a sample's
   // projection costs a division instead of a rotation.
-  std::vector<Eigen::Vector3d>& ray_a = scratch->ray_a;
-  std::vector<Eigen::Vector3d>& ray_b = scratch->ray_b;
+  std::vector<Eigen::Vector3d>& ray_a = prepared->ray_a;
+  std::vector<Eigen::Vector3d>& ray_b = prepared->ray_b;
   ray_a.resize(num_views);
   ray_b.resize(num_views);
   for (int l = 0; l < num_views; ++l) {
     ray_a[l] = projectors[l].ToCamera(edge.ray_origin_in_world);
     ray_b[l] = projectors[l].rotation() * edge.ray_direction_in_world;
   }
-  // Camera coordinates and pixel of every visibility point of the edge in
-  // every distortion-free view, [point][view], computed up front so that the
-  // memory they will read (depth-map cell, color pixels, boundary-distance
-  // byte) is prefetched for the whole edge at once: those reads are scattered
-  // over 7 views, and issued one test at a time their cache misses would not
-  // overlap. For n_vis == n the points are the samples, with the same values
-  // as the sample's own projection below (the same expressions).
-  std::vector<Eigen::Vector3d>& q_vis = scratch->q_vis;
-  std::vector<Eigen::Vector2d>& uv_vis = scratch->uv_vis;
+  std::vector<Eigen::Vector3d>& q_vis = prepared->q_vis;
+  std::vector<Eigen::Vector2d>& uv_vis = prepared->uv_vis;
   q_vis.resize(static_cast<size_t>(n_vis) * num_views);
   uv_vis.resize(static_cast<size_t>(n_vis) * num_views);
   for (int j = 0; j < n_vis; ++j) {
@@ -158,6 +161,28 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
       PrefetchFarFromBoundary(inner_distances[l], uv_vis[cell]);
     }
   }
+}
+
+// The CSP candidate of one edge; `prepared` is PrepareEdge's for it.
+EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewProjector>& projectors,
+                        const std::vector<InnerDistance>& inner_distances,
+                        const Visibility& visibility, const BoundingEdge& edge,
+                        const PreparedEdge& prepared, const CspOptions& options,
+                        EdgeScratch* scratch, ColoredSurfacePoint* csp) {
+  const int num_views = static_cast<int>(frame.cameras.size());
+  const double length = edge.length_m();
+  const int n = prepared.n, n_vis = prepared.n_vis;
+  scratch->samples += n;
+  scratch->visible.assign(static_cast<size_t>(n_vis) * num_views, 2);  // 2 = not computed
+  scratch->variances.clear();
+  double best = 1e300;
+  int best_views = 0;
+  Eigen::Vector3d best_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3f best_color = Eigen::Vector3f::Zero();
+  const std::vector<Eigen::Vector3d>& ray_a = prepared.ray_a;
+  const std::vector<Eigen::Vector3d>& ray_b = prepared.ray_b;
+  const std::vector<Eigen::Vector3d>& q_vis = prepared.q_vis;
+  const std::vector<Eigen::Vector2d>& uv_vis = prepared.uv_vis;
   for (int i = 0; i < n; ++i) {
     const double t = edge.start_m + (i + 0.5) * length / n;
     const Eigen::Vector3d p = edge.PointAt(t);
@@ -356,12 +381,27 @@ StatusOr<CspResult> ExtractColoredSurfacePoints(const FrameObservation& frame,
   const int64_t num_edges = result.num_edges;
   std::vector<EdgeOutcome> outcomes(num_edges);
   std::vector<ColoredSurfacePoint> candidates(num_edges);
-  const int workers = NumWorkers(options.num_threads, num_edges);
+  // Runs of edges per task, each edge prepared while the one before it is
+  // processed (PrepareEdge).
+  constexpr int64_t kEdgesPerTask = 32;
+  const int64_t num_tasks = (num_edges + kEdgesPerTask - 1) / kEdgesPerTask;
+  const int workers = NumWorkers(options.num_threads, num_tasks);
   std::vector<EdgeScratch> scratch(workers);
-  ParallelFor(num_edges, workers, [&](int64_t i, int worker) {
-    outcomes[i] = ProcessEdge(frame, projectors, inner_distances, visibility, edges.edges[i],
-                              options, &scratch[worker], &candidates[i]);
-    candidates[i].edge = static_cast<int>(i);
+  ParallelFor(num_tasks, workers, [&](int64_t task, int worker) {
+    EdgeScratch& s = scratch[worker];
+    const int64_t begin = task * kEdgesPerTask, end = std::min(num_edges, begin + kEdgesPerTask);
+    PrepareEdge(frame, projectors, inner_distances, visibility, edges.edges[begin], options,
+                &s.prepared[0]);
+    for (int64_t i = begin; i < end; ++i) {
+      const int current = static_cast<int>((i - begin) & 1);
+      if (i + 1 < end) {
+        PrepareEdge(frame, projectors, inner_distances, visibility, edges.edges[i + 1], options,
+                    &s.prepared[1 - current]);
+      }
+      outcomes[i] = ProcessEdge(frame, projectors, inner_distances, visibility, edges.edges[i],
+                                s.prepared[current], options, &s, &candidates[i]);
+      candidates[i].edge = static_cast<int>(i);
+    }
   });
   for (const EdgeScratch& s : scratch) {
     result.num_samples += s.samples;

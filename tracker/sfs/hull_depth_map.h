@@ -41,6 +41,7 @@
 #include "core/camera/camera.h"
 #include "tracker/sfs/hull_visibility.h"
 #include "tracker/sfs/occupancy_bricks.h"
+#include "tracker/sfs/prefetch.h"
 #include "tracker/sfs/silhouette_view.h"
 #include "tracker/sfs/visual_hull.h"
 
@@ -82,7 +83,7 @@ struct HullDepthMap {
     const int c = PixelIndex(std::clamp(u, -1e8, 1e8)) - box_x;
     const int r = PixelIndex(std::clamp(v, -1e8, 1e8)) - box_y;
     if (c < 0 || r < 0 || c >= box_width || r >= box_height) return;
-    __builtin_prefetch(depth_code.data() + static_cast<size_t>(r) * box_width + c);
+    PrefetchForRead(depth_code.data() + static_cast<size_t>(r) * box_width + c);
   }
 };
 
