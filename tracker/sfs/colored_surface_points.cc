@@ -145,8 +145,17 @@ void PrepareEdge(const FrameObservation& frame, const std::vector<ViewProjector>
   std::vector<Eigen::Vector2d>& uv_vis = prepared->uv_vis;
   q_vis.resize(static_cast<size_t>(n_vis) * num_views);
   uv_vis.resize(static_cast<size_t>(n_vis) * num_views);
+  // Points closer than kPrefetchSpacingM read mostly the same cache lines:
+  // only every prefetch_stride-th is prefetched.
+  constexpr double kPrefetchSpacingM = 0.01;
+  const double point_spacing = length / n_vis;
+  const int prefetch_stride =
+      point_spacing > 0
+          ? static_cast<int>(std::clamp(kPrefetchSpacingM / point_spacing, 1.0, double(n_vis)))
+          : n_vis;
   for (int j = 0; j < n_vis; ++j) {
     const double t_vis = edge.start_m + (j + 0.5) * length / n_vis;
+    const bool prefetch = j % prefetch_stride == 0;
     for (int l = 0; l < num_views; ++l) {
       if (l == edge.camera || projectors[l].distorted()) continue;
       const size_t cell = static_cast<size_t>(j) * num_views + l;
@@ -155,7 +164,7 @@ void PrepareEdge(const FrameObservation& frame, const std::vector<ViewProjector>
       const CameraIntrinsics& k = projectors[l].intrinsics();
       const double inv = 1.0 / q.z();  // q.z() <= 0 falls back to the march
       uv_vis[cell] = Eigen::Vector2d(k.fx * q.x() * inv + k.cx, k.fy * q.y() * inv + k.cy);
-      if (!(q.z() > kMinDepthM)) continue;
+      if (!prefetch || !(q.z() > kMinDepthM)) continue;
       visibility.Prefetch(l, uv_vis[cell].x(), uv_vis[cell].y());
       PrefetchColor(frame.cameras[l].color_rgb, uv_vis[cell].x(), uv_vis[cell].y());
       PrefetchFarFromBoundary(inner_distances[l], uv_vis[cell]);
@@ -212,15 +221,22 @@ EdgeOutcome ProcessEdge(const FrameObservation& frame, const std::vector<ViewPro
           vis = visibility.Visible(l, p_vis);
         }
       } else {
-        const Eigen::Vector3d q = ray_a[l] + t * ray_b[l];
-        if (!(q.z() > kMinDepthM)) continue;
-        const CameraIntrinsics& k = projectors[l].intrinsics();
-        const double inv_z = 1.0 / q.z();
-        uv = Eigen::Vector2d(k.fx * q.x() * inv_z + k.cx, k.fy * q.y() * inv_z + k.cy);
+        const size_t cell = static_cast<size_t>(j) * num_views + l;
+        if (n_vis == n) {
+          // The sample is its own visibility point: PrepareEdge projected it
+          // (the same values).
+          if (!(q_vis[cell].z() > kMinDepthM)) continue;
+          uv = uv_vis[cell];
+        } else {
+          const Eigen::Vector3d q = ray_a[l] + t * ray_b[l];
+          if (!(q.z() > kMinDepthM)) continue;
+          const CameraIntrinsics& k = projectors[l].intrinsics();
+          const double inv_z = 1.0 / q.z();
+          uv = Eigen::Vector2d(k.fx * q.x() * inv_z + k.cx, k.fy * q.y() * inv_z + k.cy);
+        }
         if (!cam.camera.InImage(uv)) continue;
         if (vis == 2) {
           ++scratch->visibility_tests;
-          const size_t cell = static_cast<size_t>(j) * num_views + l;
           vis = visibility.Visible(l, p_vis, q_vis[cell], uv_vis[cell].x(), uv_vis[cell].y());
         }
       }
