@@ -202,52 +202,50 @@ StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int
   int64_t count = 0;
 
   if (options.use_forward) {
-    std::vector<Eigen::Vector3d> moved(model.points.size());
-    std::vector<int> point_part(model.points.size());
+    // The points splatted here: all of them, or with occluders only those of the
+    // parts that move with `parts` (the rest are in the occluders' buffers).
+    const std::vector<bool> part_moves = occluders != nullptr
+                                             ? PartsMovingWith(chain, parts)
+                                             : std::vector<bool>(chain.num_parts(), true);
+    std::vector<Eigen::Vector3d> moved;
+    std::vector<int> moved_point;  // model point index of each moved point
     for (size_t i = 0; i < model.points.size(); ++i) {
-      point_part[i] = chain.PartIndex(model.points[i].part_id);
-      moved[i] = transforms[point_part[i]] * model.points[i].position_in_reference_m;
+      const int part = chain.PartIndex(model.points[i].part_id);
+      if (!part_moves[part]) continue;
+      moved_point.push_back(static_cast<int>(i));
+      moved.push_back(transforms[part] * model.points[i].position_in_reference_m);
     }
-    // With occluders only the moving parts' points are splatted here, and only
-    // the scored parts' points are tested (moving_index: their index in `moving`).
-    std::vector<Eigen::Vector3d> moving;
-    std::vector<int> moving_index(model.points.size(), -1);
-    if (occluders != nullptr) {
-      const std::vector<bool> part_moves = PartsMovingWith(chain, parts);
-      for (size_t i = 0; i < model.points.size(); ++i) {
-        if (!part_moves[point_part[i]]) continue;
-        moving_index[i] = static_cast<int>(moving.size());
-        moving.push_back(moved[i]);
+    // Per scored part, the indices into `moved` of its points.
+    std::vector<std::vector<int>> scored(parts.size());
+    for (size_t m = 0; m < moved.size(); ++m) {
+      const int part = chain.PartIndex(model.points[moved_point[m]].part_id);
+      for (size_t j = 0; j < parts.size(); ++j) {
+        if (parts[j] == part) scored[j].push_back(static_cast<int>(m));
       }
     }
     for (size_t k = 0; k < f.frame->cameras.size(); ++k) {
       const PreparedCamera& camera = f.frame->cameras[k];
-      std::vector<uint8_t> visible;
-      if (occluders != nullptr) {
-        const std::vector<uint8_t> moving_visible = ComputePointVisibility(
-            camera.camera, moving, occluders->buffers[k], options.visibility);
-        visible.assign(model.points.size(), 0);
-        for (size_t i = 0; i < model.points.size(); ++i) {
-          if (moving_index[i] >= 0) visible[i] = moving_visible[moving_index[i]];
-        }
-      } else {
-        visible = ComputePointVisibility(camera.camera, moved, options.visibility);
-      }
-      for (int part : parts) {
+      const std::vector<uint8_t> visible =
+          occluders != nullptr
+              ? ComputePointVisibility(camera.camera, moved, occluders->buffers[k],
+                                       options.visibility)
+              : ComputePointVisibility(camera.camera, moved, options.visibility);
+      for (size_t j = 0; j < parts.size(); ++j) {
         std::vector<Eigen::Vector3d> points, colors;
-        for (size_t i = 0; i < model.points.size(); ++i) {
-          if (point_part[i] != part || !visible[i]) continue;
-          points.push_back(model.points[i].position_in_reference_m);
-          colors.push_back(model.points[i].color_rgb);
+        for (int m : scored[j]) {
+          if (!visible[m]) continue;
+          const ModelPoint& point = model.points[moved_point[m]];
+          points.push_back(point.position_in_reference_m);
+          colors.push_back(point.color_rgb);
         }
         if (points.empty()) continue;
         const PackedCameraImage* packed =
             f.frame_packed != nullptr && f.frame_packed->size() == f.frame->cameras.size()
                 ? &(*f.frame_packed)[k]
                 : nullptr;
-        const PartPointsCost cost(chain, part, camera, /*inverse=*/false, std::move(points),
+        const PartPointsCost cost(chain, parts[j], camera, /*inverse=*/false, std::move(points),
                                   std::move(colors), terms, packed);
-        if (!AddPartCost(cost, chain, part, num_terms, &state, &sum, &count)) {
+        if (!AddPartCost(cost, chain, parts[j], num_terms, &state, &sum, &count)) {
           return Status::Error("LimbAlignmentCost: a model point is behind a run-time camera");
         }
       }
