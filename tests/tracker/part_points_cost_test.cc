@@ -221,6 +221,40 @@ TEST_P(PartPointsCostTest, LinearizeEqualsNormalEquationsOfTheJacobian) {
   }
 }
 
+// Costs sharing a PartMotionCache linearize exactly as without it, also when the
+// parameters change between calls (the cache must not serve a stale motion).
+TEST_P(PartPointsCostTest, SharedMotionCacheChangesNothing) {
+  PartPointsCostTerms terms;
+  terms.sqrt_tau = sqrt_tau_;
+  PartMotionCache cache(chain_.num_parts());
+  const int part = chain_.num_parts() - 1;
+  const std::vector<Eigen::Vector3d> half(points_.begin(), points_.begin() + 20);
+  const std::vector<Eigen::Vector3d> half_colors(colors_.begin(), colors_.begin() + 20);
+  PartPointsCost plain(chain_, part, camera_, GetParam(), points_, colors_, terms);
+  PartPointsCost cached(chain_, part, camera_, GetParam(), points_, colors_, terms);
+  PartPointsCost other(chain_, part, camera_, GetParam(), half, half_colors, terms);
+  cached.set_motion_cache(&cache);
+  other.set_motion_cache(&cache);
+  std::vector<double> state = state_;
+  const std::vector<double*> blocks = PathParameterBlocks(chain_, part, state.data());
+  const int n = 10;
+  for (int round = 0; round < 3; ++round) {
+    // Rounds 0 and 2 use the same state; round 1 moves the shoulder.
+    state = state_;
+    if (round == 1) state[7] += 0.05;
+    std::vector<double> jtj_plain(n * n), jtr_plain(n), jtj_cached(n * n), jtr_cached(n);
+    std::vector<double> jtj_other(n * n), jtr_other(n);
+    double cost_plain = 0, cost_cached = 0, cost_other = 0;
+    ASSERT_TRUE(other.Linearize(blocks.data(), &cost_other, jtj_other.data(), jtr_other.data()));
+    ASSERT_TRUE(
+        cached.Linearize(blocks.data(), &cost_cached, jtj_cached.data(), jtr_cached.data()));
+    ASSERT_TRUE(plain.Linearize(blocks.data(), &cost_plain, jtj_plain.data(), jtr_plain.data()));
+    EXPECT_EQ(cost_cached, cost_plain) << "round " << round;
+    EXPECT_EQ(jtj_cached, jtj_plain) << "round " << round;
+    EXPECT_EQ(jtr_cached, jtr_plain) << "round " << round;
+  }
+}
+
 TEST_P(PartPointsCostTest, LinearizeRejectsAPointBehindTheCamera) {
   std::vector<Eigen::Vector3d> points = points_;
   points.push_back(camera_.camera.CenterInWorld() - camera_.camera.AxisInWorld());

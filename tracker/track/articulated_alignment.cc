@@ -126,16 +126,19 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     terms.sqrt_tau = sqrt_tau;
     terms.boundary_offset_px = options.boundary_offset_px;
     // One residual block per (part, camera): PartPointsCost computes the part's
-    // transform once per evaluation instead of once per point.
+    // transform once per evaluation instead of once per point, and the costs of
+    // one part share it through the cache (it outlives the problem's solve).
+    PartMotionCache motion_cache(chain.num_parts());
     const auto add_part_points = [&](int part, const PreparedCamera& camera,
                                      const PackedCameraImage* packed, bool inverse,
                                      std::vector<Eigen::Vector3d> points,
                                      std::vector<Eigen::Vector3d> colors, int* counter) {
       if (points.empty()) return;
       const int n = static_cast<int>(points.size());
-      problem.AddResidualBlock(new PartPointsCost(chain, part, camera, inverse, std::move(points),
-                                                  std::move(colors), terms, packed),
-                               nullptr, PathParameterBlocks(chain, part, state->data()));
+      auto* cost = new PartPointsCost(chain, part, camera, inverse, std::move(points),
+                                      std::move(colors), terms, packed);
+      cost->set_motion_cache(&motion_cache);
+      problem.AddResidualBlock(cost, nullptr, PathParameterBlocks(chain, part, state->data()));
       *counter += n * ((options.use_silhouette ? 1 : 0) + (options.use_color ? 1 : 0));
     };
 

@@ -44,18 +44,36 @@ PartPointsCost::PartPointsCost(const KinematicChain& chain, int part, const Prep
 
 bool PartPointsCost::Evaluate(double const* const* parameters, double* residuals,
                               double** jacobians) const {
+  // Residuals only: the chain with constant one-slot jets, whose values are
+  // computed by the same operations as those of the wider jets, so the
+  // residuals equal those of a Jacobian evaluation bit for bit.
+  if (jacobians == nullptr) return EvaluateWithJets<1>(parameters, residuals, nullptr);
   if (path_dof_ <= 6) return EvaluateWithJets<6>(parameters, residuals, jacobians);
   if (path_dof_ <= 10) return EvaluateWithJets<10>(parameters, residuals, jacobians);
   if (path_dof_ <= 16) return EvaluateWithJets<16>(parameters, residuals, jacobians);
   return EvaluateWithJets<kMaxPathDof>(parameters, residuals, jacobians);
 }
 
-bool PartPointsCost::Linearize(double const* const* parameters, double* cost, double* jtj,
-                               double* jtr) const {
-  if (path_dof_ <= 6) return LinearizeWithJets<6>(parameters, cost, jtj, jtr);
-  if (path_dof_ <= 10) return LinearizeWithJets<10>(parameters, cost, jtj, jtr);
-  if (path_dof_ <= 16) return LinearizeWithJets<16>(parameters, cost, jtj, jtr);
-  return LinearizeWithJets<kMaxPathDof>(parameters, cost, jtj, jtr);
+PartMotionTwists PartPointsCost::MotionTwists(double const* const* parameters) const {
+  const auto compute = [&]() {
+    if (path_dof_ <= 6) return ComputeMotionTwists<6>(parameters);
+    if (path_dof_ <= 10) return ComputeMotionTwists<10>(parameters);
+    if (path_dof_ <= 16) return ComputeMotionTwists<16>(parameters);
+    return ComputeMotionTwists<kMaxPathDof>(parameters);
+  };
+  if (motion_cache_ == nullptr) return compute();
+  std::vector<double> key;
+  key.reserve(path_dof_);
+  for (size_t b = 0; b < parameter_block_sizes().size(); ++b) {
+    for (int j = 0; j < parameter_block_sizes()[b]; ++j) key.push_back(parameters[b][j]);
+  }
+  PartMotionCache::Entry& entry = motion_cache_->entries_[2 * part_ + (inverse_ ? 1 : 0)];
+  std::lock_guard<std::mutex> lock(entry.mutex);
+  if (entry.key != key) {
+    entry.motion = compute();
+    entry.key = std::move(key);
+  }
+  return entry.motion;
 }
 
 // The part's motion x = R p + t (or its inverse) and its derivatives with respect
@@ -71,8 +89,8 @@ struct PartPointsCost::PathMotion {
 };
 
 template <int N>
-PartPointsCost::PathMotion<N> PartPointsCost::ComputePathMotion(
-    double const* const* parameters) const {
+PartPointsCost::PathMotion<N> PartPointsCost::ComputePathMotion(double const* const* parameters,
+                                                                bool derivatives) const {
   using Jet = ceres::Jet<double, N>;
   const int num_blocks = static_cast<int>(chain_->BlockPath(part_).size());
   PathMotion<N> motion;
@@ -83,7 +101,9 @@ PartPointsCost::PathMotion<N> PartPointsCost::ComputePathMotion(
   for (int i = 0; i < num_blocks; ++i) {
     const int size = parameter_block_sizes()[i];
     motion.column_offset[i] = slot;
-    for (int j = 0; j < size; ++j) storage[i][j] = Jet(parameters[i][j], slot++);
+    for (int j = 0; j < size; ++j, ++slot) {
+      storage[i][j] = derivatives ? Jet(parameters[i][j], slot) : Jet(parameters[i][j]);
+    }
     block_values[i] = storage[i].data();
   }
   motion.num_dof = slot;
@@ -95,11 +115,13 @@ PartPointsCost::PathMotion<N> PartPointsCost::ComputePathMotion(
     QuaternionRotatePoint(m.q, unit, column);
     for (int r = 0; r < 3; ++r) {
       motion.rotation(r, c) = column[r].a;
+      if (!derivatives) continue;
       for (int k = 0; k < slot; ++k) motion.d_rotation[k](r, c) = column[r].v[k];
     }
   }
   for (int r = 0; r < 3; ++r) {
     motion.translation[r] = m.t[r].a;
+    if (!derivatives) continue;
     for (int k = 0; k < slot; ++k) motion.d_translation[k][r] = m.t[r].v[k];
   }
   return motion;
@@ -109,7 +131,7 @@ template <int N>
 bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* residuals,
                                       double** jacobians) const {
   const int num_blocks = static_cast<int>(chain_->BlockPath(part_).size());
-  const PathMotion<N> motion = ComputePathMotion<N>(parameters);
+  const PathMotion<N> motion = ComputePathMotion<N>(parameters, jacobians != nullptr);
   const Eigen::Matrix3d& rotation = motion.rotation;
   const Eigen::Vector3d& translation = motion.translation;
   const std::array<Eigen::Matrix3d, N>& d_rotation = motion.d_rotation;
@@ -215,22 +237,30 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
 }
 
 template <int N>
-bool PartPointsCost::LinearizeWithJets(double const* const* parameters, double* cost, double* jtj,
-                                       double* jtr) const {
-  const PathMotion<N> motion = ComputePathMotion<N>(parameters);
-  const int n = motion.num_dof;
+PartMotionTwists PartPointsCost::ComputeMotionTwists(double const* const* parameters) const {
+  const PathMotion<N> motion = ComputePathMotion<N>(parameters, /*derivatives=*/true);
+  PartMotionTwists out;
+  out.rotation = motion.rotation;
+  out.translation = motion.translation;
+  out.num_dof = motion.num_dof;
   // The twist of each DOF: dx/d(theta_k) = omega_k x x + v_k for x = R p + t, with
   // [omega_k]_x = dR_k R^T (skew, as R stays orthogonal; its skew part is taken
   // to drop rounding) and v_k = dt_k - omega_k x t.
-  Eigen::Matrix<double, 6, N> twists;
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < motion.num_dof; ++k) {
     const Eigen::Matrix3d omega_hat = motion.d_rotation[k] * motion.rotation.transpose();
     const Eigen::Vector3d omega(0.5 * (omega_hat(2, 1) - omega_hat(1, 2)),
                                 0.5 * (omega_hat(0, 2) - omega_hat(2, 0)),
                                 0.5 * (omega_hat(1, 0) - omega_hat(0, 1)));
-    twists.template block<3, 1>(0, k) = omega;
-    twists.template block<3, 1>(3, k) = motion.d_translation[k] - omega.cross(motion.translation);
+    out.twists.block<3, 1>(0, k) = omega;
+    out.twists.block<3, 1>(3, k) = motion.d_translation[k] - omega.cross(motion.translation);
   }
+  return out;
+}
+
+bool PartPointsCost::Linearize(double const* const* parameters, double* cost, double* jtj,
+                               double* jtr) const {
+  const PartMotionTwists motion = MotionTwists(parameters);
+  const int n = motion.num_dof;
 
   const Camera& camera = camera_->camera;
   const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
@@ -305,7 +335,7 @@ bool PartPointsCost::LinearizeWithJets(double const* const* parameters, double* 
     beta.noalias() += e.transpose() * Eigen::Vector2d(b0, b1);
   }
   *cost = 0.5 * sum_squares;
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> g = twists.leftCols(n);
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> g = motion.twists.leftCols(n);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> h(jtj, n, n);
   h.noalias() = g.transpose() * s * g;
   Eigen::Map<Eigen::VectorXd>(jtr, n).noalias() = g.transpose() * beta;

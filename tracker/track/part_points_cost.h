@@ -32,6 +32,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <mutex>
 #include <vector>
 
 #include "tracker/sfs/camera_frame.h"
@@ -48,6 +49,34 @@ struct PartPointsCostTerms {
   double boundary_offset_px = 0.5;
 };
 
+// A part's motion x = R p + t (or its inverse) at the path's parameters, with
+// the twist (omega_k, v_k) of each path DOF k: dx/d(theta_k) = omega_k x x + v_k.
+struct PartMotionTwists {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 32> twists;  // columns 0..num_dof-1: (omega; v)
+  int num_dof = 0;
+};
+
+// Shares PartMotionTwists among the costs of one problem: a part's motion depends
+// only on its path's parameters, not on the camera, so its 8 forward and 8
+// backward costs need the chain's derivative pass once per evaluation, not 16
+// times. Thread-safe; a cost recomputes when the parameters differ from the
+// cached ones, so the values are the same with or without it.
+class PartMotionCache {
+ public:
+  explicit PartMotionCache(int num_parts) : entries_(2 * static_cast<size_t>(num_parts)) {}
+
+ private:
+  friend class PartPointsCost;
+  struct Entry {
+    std::mutex mutex;
+    std::vector<double> key;  // the path's parameters the motion is for
+    PartMotionTwists motion;
+  };
+  std::vector<Entry> entries_;  // part * 2 + inverse
+};
+
 class PartPointsCost : public ceres::CostFunction, public LinearizableCost {
  public:
   // Paths with more than kMaxPathDof DOFs are rejected (CHECK); the default body's
@@ -62,6 +91,9 @@ class PartPointsCost : public ceres::CostFunction, public LinearizableCost {
   PartPointsCost(const KinematicChain& chain, int part, const PreparedCamera& camera, bool inverse,
                  std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> colors,
                  const PartPointsCostTerms& terms, const PackedCameraImage* packed = nullptr);
+  // Linearize() takes the part's motion from (and stores it into) the cache,
+  // which must outlive the cost; null computes it every time.
+  void set_motion_cache(PartMotionCache* cache) { motion_cache_ = cache; }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -77,13 +109,14 @@ class PartPointsCost : public ceres::CostFunction, public LinearizableCost {
   template <int N>
   struct PathMotion;
   template <int N>
-  PathMotion<N> ComputePathMotion(double const* const* parameters) const;
+  // Without derivatives only rotation and translation are filled (N may be 1).
+  PathMotion<N> ComputePathMotion(double const* const* parameters, bool derivatives) const;
   template <int N>
   bool EvaluateWithJets(double const* const* parameters, double* residuals,
                         double** jacobians) const;
   template <int N>
-  bool LinearizeWithJets(double const* const* parameters, double* cost, double* jtj,
-                         double* jtr) const;
+  PartMotionTwists ComputeMotionTwists(double const* const* parameters) const;
+  PartMotionTwists MotionTwists(double const* const* parameters) const;
 
   const KinematicChain* chain_;
   int part_;
@@ -95,6 +128,7 @@ class PartPointsCost : public ceres::CostFunction, public LinearizableCost {
   PartPointsCostTerms terms_;
   int residuals_per_point_ = 0;
   int path_dof_ = 0;
+  PartMotionCache* motion_cache_ = nullptr;
 };
 
 }  // namespace sfsat
