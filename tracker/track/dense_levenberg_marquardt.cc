@@ -310,11 +310,15 @@ StatusOr<DenseLmSummary> SolveDenseLevenbergMarquardt(ceres::Problem* problem,
     }
     // The candidate is linearized at once, not just evaluated: most steps are
     // accepted, and an accepted step then needs no second pass over the points.
+    // Except when the linear model predicts less decrease than the function
+    // tolerance (twice, for margin): that step most likely ends the run, where
+    // the derivatives would be wasted. Either way the steps are the same.
+    const bool linearize_now = options.linearize_candidates &&
+                               model_decrease > 2.0 * options.function_tolerance * lin.cost;
     Linearization candidate;
     if (step_ok) {
       write_state(x + step);
-      step_ok = options.linearize_candidates ? evaluator.Linearize(&candidate)
-                                             : evaluator.Cost(&candidate.cost);
+      step_ok = linearize_now ? evaluator.Linearize(&candidate) : evaluator.Cost(&candidate.cost);
     }
     if (step_ok) {
       const double cost_change = lin.cost - candidate.cost;
@@ -332,7 +336,7 @@ StatusOr<DenseLmSummary> SolveDenseLevenbergMarquardt(ceres::Problem* problem,
       const double rho = cost_change / model_decrease;
       if (rho > options.min_relative_decrease) {
         x += step;
-        if (options.linearize_candidates) {
+        if (linearize_now) {
           lin = std::move(candidate);
         } else if (!evaluator.Linearize(&lin)) {
           return Status::Error(

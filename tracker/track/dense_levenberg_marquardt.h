@@ -63,7 +63,9 @@ struct DenseLmOptions {
   // Linearize each candidate step at once (true), or first evaluate its cost
   // only and linearize it once accepted (false, as Ceres). Same steps either way;
   // true saves a pass over the points per accepted step and costs the
-  // derivatives of each rejected one.
+  // derivatives of each rejected one. Even when true, a step whose predicted
+  // decrease is below twice the function tolerance (the likely last one) is only
+  // evaluated.
   bool linearize_candidates = true;
   // Threads for the evaluations (residual blocks split between them; the sums
   // are added in a fixed order, so the result does not depend on scheduling but
