@@ -57,6 +57,12 @@ class LinearizableLine : public ceres::SizedCostFunction<1, 1>, public Lineariza
   double scale_;
 };
 
+void AddRosenbrock(ceres::Problem* problem, double* p) {
+  problem->AddResidualBlock(
+      new ceres::AutoDiffCostFunction<RosenbrockResidual, 2, 2>(new RosenbrockResidual), nullptr,
+      p);
+}
+
 ceres::Solver::Summary SolveWithCeres(ceres::Problem* problem) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
@@ -104,9 +110,7 @@ TEST(DenseLevenbergMarquardtTest, FitsAnExponentialCurveLikeCeres) {
 TEST(DenseLevenbergMarquardtTest, FindsTheRosenbrockMinimum) {
   double p[2] = {-1.2, 1.0};
   ceres::Problem problem;
-  problem.AddResidualBlock(
-      new ceres::AutoDiffCostFunction<RosenbrockResidual, 2, 2>(new RosenbrockResidual), nullptr,
-      p);
+  AddRosenbrock(&problem, p);
   DenseLmOptions options;
   options.max_iterations = 200;
   options.function_tolerance = 1e-14;
@@ -122,9 +126,7 @@ TEST(DenseLevenbergMarquardtTest, FindsTheRosenbrockMinimum) {
 TEST(DenseLevenbergMarquardtTest, StopsAtTheIterationCap) {
   double p[2] = {-1.2, 1.0};
   ceres::Problem problem;
-  problem.AddResidualBlock(
-      new ceres::AutoDiffCostFunction<RosenbrockResidual, 2, 2>(new RosenbrockResidual), nullptr,
-      p);
+  AddRosenbrock(&problem, p);
   DenseLmOptions options;
   options.max_iterations = 8;
   const StatusOr<DenseLmSummary> summary = SolveDenseLevenbergMarquardt(&problem, options);
@@ -195,9 +197,7 @@ TEST(DenseLevenbergMarquardtTest, RejectsLossFunctionsAndManifolds) {
 TEST(DenseLevenbergMarquardtTest, RejectsBadOptions) {
   double p[2] = {0, 0};
   ceres::Problem problem;
-  problem.AddResidualBlock(
-      new ceres::AutoDiffCostFunction<RosenbrockResidual, 2, 2>(new RosenbrockResidual), nullptr,
-      p);
+  AddRosenbrock(&problem, p);
   DenseLmOptions options;
   options.num_threads = 0;
   StatusOr<DenseLmSummary> summary = SolveDenseLevenbergMarquardt(&problem, options);

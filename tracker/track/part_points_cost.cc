@@ -13,6 +13,19 @@ namespace {
 // ProjectPointInCamera's default: points nearer the camera plane are "behind".
 constexpr double kMinDepthM = 1e-6;
 
+// Distance and/or color with their derivatives along u and v, as the terms need.
+void SampleTerms(const BicubicSampler& sampler, const BicubicSampler::Stencil& stencil,
+                 const PartPointsCostTerms& terms, double* d, double* dd_du, double* dd_dv,
+                 double c[3], double dc_du[3], double dc_dv[3]) {
+  if (terms.use_silhouette && terms.use_color) {
+    sampler.SampleDistanceAndColor(stencil, d, dd_du, dd_dv, c, dc_du, dc_dv);
+  } else if (terms.use_silhouette) {
+    sampler.SampleDistance(stencil, d, dd_du, dd_dv);
+  } else {
+    sampler.SampleColor(stencil, c, dc_du, dc_dv);
+  }
+}
+
 }  // namespace
 
 PartPointsCost::PartPointsCost(const KinematicChain& chain, int part, const PreparedCamera& camera,
@@ -198,13 +211,7 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
     const BicubicSampler::Stencil stencil = sampler.MakeStencil(u, v);
     double d = 0, dd_dv = 0, dd_du = 0;
     double c[3], dc_dv[3], dc_du[3];
-    if (both_terms) {
-      sampler.SampleDistanceAndColor(stencil, &d, &dd_du, &dd_dv, c, dc_du, dc_dv);
-    } else if (terms_.use_silhouette) {
-      sampler.SampleDistance(stencil, &d, &dd_du, &dd_dv);
-    } else {
-      sampler.SampleColor(stencil, c, dc_du, dc_dv);
-    }
+    SampleTerms(sampler, stencil, terms_, &d, &dd_du, &dd_dv, c, dc_du, dc_dv);
     if (terms_.use_silhouette) {
       const double excess = d - terms_.boundary_offset_px;
       const bool outside = excess > 0.0;
@@ -266,7 +273,6 @@ bool PartPointsCost::Linearize(double const* const* parameters, double* cost, do
   const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
   const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
   const BicubicSampler sampler(*camera_, packed_);
-  const bool both_terms = terms_.use_silhouette && terms_.use_color;
   using Jet3 = ceres::Jet<double, 3>;
 
   // Sums over the points in twist coordinates: S = sum E^T A E, beta = sum E^T b.
@@ -294,13 +300,7 @@ bool PartPointsCost::Linearize(double const* const* parameters, double* cost, do
     const BicubicSampler::Stencil stencil = sampler.MakeStencil(uv_jet[0].a, uv_jet[1].a);
     double d = 0, dd_dv = 0, dd_du = 0;
     double c[3], dc_dv[3], dc_du[3];
-    if (both_terms) {
-      sampler.SampleDistanceAndColor(stencil, &d, &dd_du, &dd_dv, c, dc_du, dc_dv);
-    } else if (terms_.use_silhouette) {
-      sampler.SampleDistance(stencil, &d, &dd_du, &dd_dv);
-    } else {
-      sampler.SampleColor(stencil, c, dc_du, dc_dv);
-    }
+    SampleTerms(sampler, stencil, terms_, &d, &dd_du, &dd_dv, c, dc_du, dc_dv);
     // A = sum over the point's residual rows of g g^T, b = sum of g r, with g the
     // row's gradient along (u, v).
     double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0;

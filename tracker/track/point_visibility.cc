@@ -98,37 +98,34 @@ bool PointDepthBuffer::IsVisible(const Eigen::Vector3d& p_in_world,
   return depth <= DepthAt(col, row) + depth_tolerance_m;
 }
 
-std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
-                                            const std::vector<Eigen::Vector3d>& points_in_world,
-                                            const PointVisibilityOptions& options) {
+std::vector<uint8_t> PointDepthBuffer::Visibility(
+    const Camera& camera, const std::vector<Eigen::Vector3d>& points_in_world,
+    const PointDepthBuffer* occluders, const PointVisibilityOptions& options) {
   // Each point is projected once, for its splat and for its own test.
-  const std::vector<PointDepthBuffer::Splat> splats =
-      PointDepthBuffer::ProjectAll(camera, points_in_world);
+  const std::vector<Splat> splats = ProjectAll(camera, points_in_world);
   const PointDepthBuffer buffer(camera, splats, options.splat_radius_px);
-  std::vector<uint8_t> visible(points_in_world.size(), 0);
+  std::vector<uint8_t> visible(splats.size(), 0);
   for (size_t i = 0; i < splats.size(); ++i) {
-    const PointDepthBuffer::Splat& s = splats[i];
-    visible[i] =
-        s.valid && s.depth_m <= buffer.DepthAt(s.col, s.row) + options.depth_tolerance_m ? 1 : 0;
+    const Splat& s = splats[i];
+    if (!s.valid) continue;
+    float nearest = buffer.DepthAt(s.col, s.row);
+    if (occluders != nullptr) nearest = std::min(nearest, occluders->DepthAt(s.col, s.row));
+    visible[i] = s.depth_m <= nearest + options.depth_tolerance_m ? 1 : 0;
   }
   return visible;
 }
 
 std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
                                             const std::vector<Eigen::Vector3d>& points_in_world,
+                                            const PointVisibilityOptions& options) {
+  return PointDepthBuffer::Visibility(camera, points_in_world, nullptr, options);
+}
+
+std::vector<uint8_t> ComputePointVisibility(const Camera& camera,
+                                            const std::vector<Eigen::Vector3d>& points_in_world,
                                             const PointDepthBuffer& occluders,
                                             const PointVisibilityOptions& options) {
-  const std::vector<PointDepthBuffer::Splat> splats =
-      PointDepthBuffer::ProjectAll(camera, points_in_world);
-  const PointDepthBuffer buffer(camera, splats, options.splat_radius_px);
-  std::vector<uint8_t> visible(points_in_world.size(), 0);
-  for (size_t i = 0; i < splats.size(); ++i) {
-    const PointDepthBuffer::Splat& s = splats[i];
-    if (!s.valid) continue;
-    const float nearest = std::min(buffer.DepthAt(s.col, s.row), occluders.DepthAt(s.col, s.row));
-    visible[i] = s.depth_m <= nearest + options.depth_tolerance_m ? 1 : 0;
-  }
-  return visible;
+  return PointDepthBuffer::Visibility(camera, points_in_world, &occluders, options);
 }
 
 }  // namespace sfsat

@@ -68,6 +68,12 @@ class PointDepthBuffer {
   PointDepthBuffer(const Camera& camera, const std::vector<Splat>& splats, int splat_radius_px);
   static std::vector<Splat> ProjectAll(const Camera& camera,
                                        const std::vector<Eigen::Vector3d>& points_in_world);
+  // The points (splatted, with their own buffer) visible against it and, when
+  // given, the occluders (the buffer of a union is the pixelwise minimum).
+  static std::vector<uint8_t> Visibility(const Camera& camera,
+                                         const std::vector<Eigen::Vector3d>& points_in_world,
+                                         const PointDepthBuffer* occluders,
+                                         const PointVisibilityOptions& options);
 
   Camera camera_;
   cv::Rect window_;
