@@ -86,12 +86,16 @@ struct TrackerOptions {
   // depends on the pose) on a second thread while frame t is aligned. Results do not
   // depend on it; see docs/tracking.md, Speed.
   bool pipeline_frames = true;
-  // The tracker's default tau is 0.02 (ArticulatedAlignmentOptions' own default is
-  // 0.05): measured on the rendered-recovery test at 640x480, trusting the color
-  // term more brings every joint within 1 degree (0.05: up to 1.05 degrees).
+  // The tracker's default tau is 0.005 (ArticulatedAlignmentOptions' own default is
+  // 0.05). Session 2 measured on the rendered-recovery test at 640x480 that trusting
+  // the color term more brings every joint within 1 degree (0.05: up to 1.05
+  // degrees) and chose 0.02; session 6 measured the sequences (28-DOF oracle model,
+  // worst joint RMS at tau 0.02 / 0.01 / 0.005 / 0.0025): KICK 2.26 / 1.95 / 1.67 /
+  // 1.45 deg, PUNCH 1.61 / 1.59 / 1.59 / -, THROW 3.11 / - / 2.68 / -, KUNGFU 3.31 /
+  // - / 1.75 / - (README, Results).
   ArticulatedAlignmentOptions alignment = [] {
     ArticulatedAlignmentOptions a;
-    a.tau = 0.02;
+    a.tau = 0.005;
     return a;
   }();
   // Image preparation and SFS of each run-time frame (CSPs for the backward term).
