@@ -5,9 +5,10 @@
 // (it sits near a joint or where two parts touch and would pull the wrong part).
 // Nearest neighbours come from a dense grid of small cells searched in growing
 // shells until the nearest point and the ambiguity radius are covered: exact
-// (tests compare against brute force), and about 8x fewer distances than one
-// cell of the whole search radius (it ran once per twist-search candidate, 14 %
-// of tracking's CPU time).
+// (tests compare against brute force). Small cells (2/5 of max_distance_m) replaced
+// cells of the whole search radius, whose 27-cell blocks held ~10x more points:
+// segmentation went from 14 % to 4-7 % of KICK's tracking CPU time (perf, with
+// the twist search segmenting once per candidate).
 #pragma once
 
 #include <Eigen/Core>

@@ -78,8 +78,8 @@ PointDepthBuffer::PointDepthBuffer(const Camera& camera, const std::vector<Splat
     for (int y = std::max(min_row, s.row - splat_radius_px);
          y <= std::min(max_row, s.row + splat_radius_px); ++y) {
       float* line = depth_m_.ptr<float>(y - min_row);
-      // An unconditional store of the minimum: branch-free (the conditional store
-      // mispredicted on every other pixel and was a third of the z-buffer time).
+      // An unconditional store of the minimum: branch-free (perf annotate put most
+      // of this constructor's samples on the conditional store's compare and branch).
       for (int x = x0; x <= x1; ++x) line[x] = std::min(line[x], d);
     }
   }
