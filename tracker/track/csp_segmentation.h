@@ -6,9 +6,10 @@
 // Nearest neighbours come from a dense grid of small cells searched in growing
 // shells until the nearest point and the ambiguity radius are covered: exact
 // (tests compare against brute force). Small cells (2/5 of max_distance_m) replaced
-// cells of the whole search radius, whose 27-cell blocks held ~10x more points:
-// segmentation went from 14 % to 4-7 % of KICK's tracking CPU time (perf, with
-// the twist search segmenting once per candidate).
+// cells of the whole search radius: a CSP on the surface now usually reads a 6 cm
+// cube of cells, where it read a 22.5 cm one. Segmentation went from 14 % to 4-7 %
+// of KICK's tracking CPU time (perf, with the twist search segmenting once per
+// candidate).
 #pragma once
 
 #include <Eigen/Core>
