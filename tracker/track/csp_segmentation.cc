@@ -50,14 +50,11 @@ class PointGrid {
   };
 
   double cell_m() const { return cell_; }
-  // Cell coordinates of a position, clamped to the grid (positions outside it
-  // map to the nearest border cell; the ring search below stays exact because a
-  // clamped cell is still no farther, per axis, than the position's own).
+  // Cell of one of the grid's own points (inside its box by construction).
   Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const {
     Eigen::Vector3i c;
     for (int a = 0; a < 3; ++a) {
-      const double f = std::floor((p[a] - origin_[a]) / cell_);
-      c[a] = static_cast<int>(std::clamp(f, -1.0, static_cast<double>(dims_[a])));
+      c[a] = std::clamp(static_cast<int>(CellCoordinate(p, a)), 0, dims_[a] - 1);
     }
     return c;
   }

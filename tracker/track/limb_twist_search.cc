@@ -151,7 +151,8 @@ LimbOccluders BuildLimbOccluders(const LimbCostFrame& f, const std::vector<int>&
   LimbOccluders occluders;
   occluders.parts = parts;
   occluders.state = state;
-  const std::vector<bool> moving = PartsMovingWith(chain, parts);
+  occluders.part_moves = PartsMovingWith(chain, parts);
+  const std::vector<bool>& moving = occluders.part_moves;
   occluders.block_moves.assign(chain.num_blocks(), false);
   for (int p = 0; p < chain.num_parts(); ++p) {
     if (moving[p]) occluders.block_moves[chain.BlockPath(p).back()] = true;
@@ -204,9 +205,8 @@ StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int
   if (options.use_forward) {
     // The points splatted here: all of them, or with occluders only those of the
     // parts that move with `parts` (the rest are in the occluders' buffers).
-    const std::vector<bool> part_moves = occluders != nullptr
-                                             ? PartsMovingWith(chain, parts)
-                                             : std::vector<bool>(chain.num_parts(), true);
+    const std::vector<bool> part_moves =
+        occluders != nullptr ? occluders->part_moves : std::vector<bool>(chain.num_parts(), true);
     std::vector<Eigen::Vector3d> moved;
     std::vector<int> moved_point;  // model point index of each moved point
     for (size_t i = 0; i < model.points.size(); ++i) {
@@ -226,10 +226,9 @@ StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int
     for (size_t k = 0; k < f.frame->cameras.size(); ++k) {
       const PreparedCamera& camera = f.frame->cameras[k];
       const std::vector<uint8_t> visible =
-          occluders != nullptr
-              ? ComputePointVisibility(camera.camera, moved, occluders->buffers[k],
-                                       options.visibility)
-              : ComputePointVisibility(camera.camera, moved, options.visibility);
+          occluders != nullptr ? ComputePointVisibility(camera.camera, moved, occluders->buffers[k],
+                                                        options.visibility)
+                               : ComputePointVisibility(camera.camera, moved, options.visibility);
       for (size_t j = 0; j < parts.size(); ++j) {
         std::vector<Eigen::Vector3d> points, colors;
         for (int m : scored[j]) {

@@ -121,6 +121,7 @@ struct LimbCostFrame {
 // flags are exactly those of one z-buffer of all the points).
 struct LimbOccluders {
   std::vector<int> parts;
+  std::vector<bool> part_moves;   // per part: moves with the blocks of `parts`
   std::vector<bool> block_moves;  // per block: a block of a moving part
   std::vector<double> state;      // the state they were built at
   std::vector<PointDepthBuffer> buffers;
