@@ -54,7 +54,8 @@ class BicubicSampler {
         distance_(camera.distance_px.empty() ? nullptr : &camera.distance_px),
         color_(camera.color_rgb.empty() ? nullptr : &camera.color_rgb),
         width_(camera.distance_px.empty() ? camera.color_rgb.cols : camera.distance_px.cols),
-        height_(camera.distance_px.empty() ? camera.color_rgb.rows : camera.distance_px.rows) {}
+        height_(camera.distance_px.empty() ? camera.color_rgb.rows : camera.distance_px.rows),
+        use_avx_(packed_ != nullptr && CpuHasAvx()) {}
 
   bool has_distance() const { return distance_ != nullptr; }
   bool has_color() const { return color_ != nullptr; }
@@ -113,6 +114,20 @@ class BicubicSampler {
   // neighbourhood lies in its window. Needs both images.
   void SampleDistanceAndColor(const Stencil& s, double* d, double* dd_du, double* dd_dv,
                               double rgb[3], double drgb_du[3], double drgb_dv[3]) const {
+    if (use_avx_ && packed_->Holds(s.rows[0], s.rows[3], s.cols[0], s.cols[3])) {
+      double f[4], fu[4], fv[4];
+      PackedTaps taps = MakePackedTaps(s);
+      SampleChannelsAvx(taps.lines, taps.offsets, s, f, fu, fv);
+      *d = f[0];
+      *dd_du = fu[0];
+      *dd_dv = fv[0];
+      for (int ch = 0; ch < 3; ++ch) {
+        rgb[ch] = f[1 + ch];
+        drgb_du[ch] = fu[1 + ch];
+        drgb_dv[ch] = fv[1 + ch];
+      }
+      return;
+    }
 #if defined(__SSE2__)
     // Two channels per SSE2 register, (distance, r) and (g, b): each lane does the
     // scalar code's multiplies and adds in its order, so the results are the same
@@ -177,6 +192,14 @@ class BicubicSampler {
   // Values only (no derivatives), equal bit for bit to the values of the calls
   // above: for residual-only evaluations. Needs both images.
   void DistanceAndColorValue(const Stencil& s, double* d, double rgb[3]) const {
+    if (use_avx_ && packed_->Holds(s.rows[0], s.rows[3], s.cols[0], s.cols[3])) {
+      double f[4];
+      PackedTaps taps = MakePackedTaps(s);
+      ChannelValuesAvx(taps.lines, taps.offsets, s, f);
+      *d = f[0];
+      for (int ch = 0; ch < 3; ++ch) rgb[ch] = f[1 + ch];
+      return;
+    }
 #if defined(__SSE2__)
     __m128d f01 = _mm_setzero_pd(), f23 = f01;  // as SampleDistanceAndColor
     ForEachRow(s, [&](int i, const float* const distance[4], const float* const color[4]) {
@@ -258,6 +281,32 @@ class BicubicSampler {
   }
 
  private:
+  // The packed image's rows of a stencil's neighbourhood and the offsets (floats)
+  // of its 4 columns in them; each tap is (distance, r, g, b) at line + offset.
+  struct PackedTaps {
+    const float* lines[4];
+    int offsets[4];
+  };
+  PackedTaps MakePackedTaps(const Stencil& s) const {
+    PackedTaps taps;
+    for (int i = 0; i < 4; ++i) {
+      taps.lines[i] = packed_->taps.ptr<float>(s.rows[i] - packed_->window.y);
+      taps.offsets[i] = 4 * (s.cols[i] - packed_->window.x);
+    }
+    return taps;
+  }
+
+  // AVX versions of the packed paths (tracker/track/bicubic_sampler.cc), used when
+  // the CPU has AVX: the four channels in one register, each lane doing the SSE2
+  // code's multiplies and adds in its order (no fused multiply-add), so the
+  // results are the same bit for bit. f, fu, fv: (distance, r, g, b) and their
+  // derivatives along u and v.
+  static bool CpuHasAvx();
+  static void SampleChannelsAvx(const float* const lines[4], const int offsets[4],
+                                const Stencil& s, double f[4], double fu[4], double fv[4]);
+  static void ChannelValuesAvx(const float* const lines[4], const int offsets[4], const Stencil& s,
+                               double f[4]);
+
   // Calls fn(i, distance, color) for the neighbourhood's rows i = 0..3 with
   // pointers to the 4 taps' distance and RGB, from the packed image when the
   // whole neighbourhood lies in its window, else from the separate images.
@@ -292,6 +341,7 @@ class BicubicSampler {
   const cv::Mat* color_;
   int width_;
   int height_;
+  bool use_avx_;
 };
 
 }  // namespace sfsat
