@@ -2,6 +2,7 @@
 // point thinning of the tracker.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "tracker/track/sequence_tracker.h"
@@ -175,6 +176,48 @@ TEST(ThinModelPointsTest, OnePointPerCellAndPartKeepingEveryPart) {
   // 6^3 cells, each holding points of all 3 parts (about 31 per cell and part).
   EXPECT_EQ(thinned.size(), 6u * 6u * 6u * 3u);
   EXPECT_EQ(ThinModelPoints(points, 0.0).size(), points.size());
+}
+
+// Z order of two cells without forming the codes (the most significant differing
+// bit over the axes decides; between axes whose differences share it, the later
+// axis, z over y over x): the oracle for ThinModelPoints' order, whose cell
+// indices are offset by 2^20 to make them non-negative.
+bool ZOrderLess(const std::array<int, 3>& a, const std::array<int, 3>& b) {
+  const auto less_msb = [](unsigned x, unsigned y) { return x < y && x < (x ^ y); };
+  int axis = 0;
+  unsigned best = 0;
+  for (int k = 0; k < 3; ++k) {
+    const unsigned diff =
+        static_cast<unsigned>(a[k] + (1 << 20)) ^ static_cast<unsigned>(b[k] + (1 << 20));
+    if (!less_msb(diff, best)) {
+      axis = k;
+      best = diff;
+    }
+  }
+  return a[axis] < b[axis];
+}
+
+TEST(ThinModelPointsTest, OrderedByPartThenByTheZOrderOfTheCells) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  std::vector<ModelPoint> points(5000);
+  for (size_t i = 0; i < points.size(); ++i) {
+    points[i].position_in_reference_m = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    points[i].part_id = 1 + static_cast<int>(i % 4);
+  }
+  const double spacing = 0.1;
+  const std::vector<ModelPoint> thinned = ThinModelPoints(points, spacing);
+  ASSERT_GT(thinned.size(), 100u);
+  const auto cell = [&](const ModelPoint& p) {
+    const Eigen::Vector3d q = p.position_in_reference_m / spacing;
+    return std::array<int, 3>{int(std::floor(q.x())), int(std::floor(q.y())),
+                              int(std::floor(q.z()))};
+  };
+  for (size_t i = 1; i < thinned.size(); ++i) {
+    ASSERT_LE(thinned[i - 1].part_id, thinned[i].part_id) << i;
+    if (thinned[i - 1].part_id != thinned[i].part_id) continue;
+    EXPECT_TRUE(ZOrderLess(cell(thinned[i - 1]), cell(thinned[i]))) << i;
+  }
 }
 
 }  // namespace

@@ -18,9 +18,10 @@ bool BicubicSampler::CpuHasAvx() {
 // no inline function of a header gets an AVX body the rest of the program could
 // pick up). One tap, (distance, r, g, b) as 4 floats, converts exactly to 4
 // doubles; "avx" without "fma" keeps every multiply and add separate.
-__attribute__((target("avx"))) void BicubicSampler::SampleChannelsAvx(
-    const float* const lines[4], const int offsets[4], const Stencil& s, double f[4],
-    double fu[4], double fv[4]) {
+__attribute__((target("avx"))) void BicubicSampler::SampleChannelsAvx(const float* const lines[4],
+                                                                      const int offsets[4],
+                                                                      const Stencil& s, double f[4],
+                                                                      double fu[4], double fv[4]) {
   __m256d sum = _mm256_setzero_pd(), sum_u = sum, sum_v = sum;
   for (int i = 0; i < 4; ++i) {
     __m256d g = _mm256_setzero_pd(), h = g;

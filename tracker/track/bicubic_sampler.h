@@ -302,8 +302,8 @@ class BicubicSampler {
   // results are the same bit for bit. f, fu, fv: (distance, r, g, b) and their
   // derivatives along u and v.
   static bool CpuHasAvx();
-  static void SampleChannelsAvx(const float* const lines[4], const int offsets[4],
-                                const Stencil& s, double f[4], double fu[4], double fv[4]);
+  static void SampleChannelsAvx(const float* const lines[4], const int offsets[4], const Stencil& s,
+                                double f[4], double fu[4], double fv[4]);
   static void ChannelValuesAvx(const float* const lines[4], const int offsets[4], const Stencil& s,
                                double f[4]);
 

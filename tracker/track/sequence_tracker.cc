@@ -100,10 +100,30 @@ std::vector<ModelPoint> ThinModelPoints(const std::vector<ModelPoint>& points, d
     auto [it, inserted] = cells.try_emplace(key, Best{i, distance});
     if (!inserted && distance < it->second.distance) it->second = Best{i, distance};
   }
+  // Each part's points in the Z order (Morton order) of their cells: points that
+  // follow each other in the alignment's loops are near each other in space, and
+  // so in the images their lookups read (cache reuse). Cell indices are offset by
+  // 2^20 to make them non-negative (21 bits per axis: +-10 km at 1 cm).
+  const auto morton = [](int x, int y, int z) {
+    uint64_t code = 0;
+    const uint64_t c[3] = {static_cast<uint64_t>(x + (1 << 20)),
+                           static_cast<uint64_t>(y + (1 << 20)),
+                           static_cast<uint64_t>(z + (1 << 20))};
+    for (int bit = 0; bit < 21; ++bit) {
+      for (int axis = 0; axis < 3; ++axis) code |= ((c[axis] >> bit) & 1u) << (3 * bit + axis);
+    }
+    return code;
+  };
+  std::vector<std::tuple<int, uint64_t, size_t>> order;
+  order.reserve(cells.size());
+  for (const auto& [key, best] : cells) {
+    const auto& [x, y, z, part] = key;
+    order.emplace_back(part, morton(x, y, z), best.index);
+  }
+  std::sort(order.begin(), order.end());
   std::vector<size_t> kept;
-  kept.reserve(cells.size());
-  for (const auto& [key, best] : cells) kept.push_back(best.index);
-  std::sort(kept.begin(), kept.end());  // keep the model's order
+  kept.reserve(order.size());
+  for (const auto& entry : order) kept.push_back(std::get<2>(entry));
   std::vector<ModelPoint> thinned;
   thinned.reserve(kept.size());
   for (size_t i : kept) thinned.push_back(points[i]);

@@ -212,7 +212,9 @@ class SequenceTracker {
   std::vector<TwistLimb> twist_limbs_;
 };
 
-// Thins model points to about one per spacing (see TrackerOptions).
+// Thins model points to about one per spacing (see TrackerOptions): per cell of a
+// grid of that spacing and part, the point nearest the cell's centre. The result
+// is ordered by part id, then by the Z order (Morton order) of the cells.
 std::vector<ModelPoint> ThinModelPoints(const std::vector<ModelPoint>& points, double spacing_m);
 
 // Part motions and joint / end-site positions of a state, in TrackResult order.
