@@ -100,8 +100,36 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
   }
   const double sqrt_tau = std::sqrt(options.tau);
 
+  // Parts with no free block on their path stay put through every outer
+  // iteration: their points' z-buffer is built once per camera, and each refresh
+  // splats only the points that move, against it. The flags are those of a
+  // z-buffer of all the points (the buffer of a union is the pixelwise minimum).
+  std::vector<bool> part_still(chain.num_parts(), true);
+  for (int p = 0; p < chain.num_parts(); ++p) {
+    for (int b : chain.BlockPath(p)) part_still[p] = part_still[p] && !is_free[b];
+  }
+  std::vector<size_t> moving_points;
+  std::vector<PointDepthBuffer> still_buffers;
+  if (options.use_forward) {
+    std::vector<Eigen::Vector3d> still;
+    const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, *state);
+    for (size_t i = 0; i < model.points.size(); ++i) {
+      if (part_still[point_part[i]]) {
+        still.push_back(transforms[point_part[i]] * model.points[i].position_in_reference_m);
+      } else {
+        moving_points.push_back(i);
+      }
+    }
+    if (!still.empty()) {
+      still_buffers.reserve(frame.cameras.size());
+      for (const PreparedCamera& camera : frame.cameras) {
+        still_buffers.emplace_back(camera.camera, still, options.visibility.splat_radius_px);
+      }
+    }
+  }
+
   ArticulatedAlignmentSummary summary;
-  std::vector<Eigen::Vector3d> moved(model.points.size());
+  std::vector<Eigen::Vector3d> moved(moving_points.size());
   std::vector<uint8_t> previous_visibility;
   for (int outer = 0; outer < options.max_outer_iterations; ++outer) {
     const std::vector<double> before = *state;
@@ -143,20 +171,26 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     };
 
     if (options.use_forward) {
-      for (size_t i = 0; i < model.points.size(); ++i) {
-        moved[i] = transforms[point_part[i]] * model.points[i].position_in_reference_m;
+      for (size_t m = 0; m < moving_points.size(); ++m) {
+        const size_t i = moving_points[m];
+        moved[m] = transforms[point_part[i]] * model.points[i].position_in_reference_m;
       }
       for (size_t k = 0; k < frame.cameras.size(); ++k) {
         const PreparedCamera& camera = frame.cameras[k];
         const std::vector<uint8_t> visible =
-            ComputePointVisibility(camera.camera, moved, options.visibility);
+            still_buffers.empty() ? ComputePointVisibility(camera.camera, moved, options.visibility)
+                                  : ComputePointVisibility(camera.camera, moved, still_buffers[k],
+                                                           options.visibility);
         std::vector<std::vector<Eigen::Vector3d>> points(chain.num_parts()),
             colors(chain.num_parts());
-        for (size_t i = 0; i < model.points.size(); ++i) {
+        // Residual parts move (their own block is free), so they are all in
+        // moving_points, in the model's order.
+        for (size_t m = 0; m < moving_points.size(); ++m) {
+          const size_t i = moving_points[m];
           const int part = point_part[i];
           if (!part_moves[part]) continue;
-          visibility.push_back(visible[i]);
-          if (!visible[i]) continue;
+          visibility.push_back(visible[m]);
+          if (!visible[m]) continue;
           points[part].push_back(model.points[i].position_in_reference_m);
           colors[part].push_back(model.points[i].color_rgb);
         }
