@@ -7,9 +7,11 @@
 // with the spine model (beyond the paper).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <tuple>
 
 #include "core/sequence/ground_truth.h"
 #include "core/sequence/sequence.h"
@@ -139,6 +141,15 @@ RecoveryErrors AlignFrameOneAndScore(const ArticulatedModel& model, const std::s
 // The thresholds: 1 degree per joint and the torso (max_rotation_deg), 5 mm
 // for the torso pivot and the joints, 1 cm for the limb ends.
 void ExpectRecovered(const RecoveryErrors& errors, double max_rotation_deg = 1.0) {
+  // The measured errors, for whoever tunes the tracker's defaults against this test.
+  std::string worst_role;
+  double worst_deg = 0;
+  for (const auto& [role, deg] : errors.joint_rotation_deg) {
+    if (deg > worst_deg) std::tie(worst_role, worst_deg) = std::tie(role, deg);
+  }
+  std::printf("recovery: torso %.3f deg, %.2f mm; worst joint %s %.3f deg\n",
+              errors.torso_rotation_deg, errors.torso_position_m * 1e3, worst_role.c_str(),
+              worst_deg);
   EXPECT_LT(errors.torso_rotation_deg, max_rotation_deg) << "torso";
   EXPECT_LT(errors.torso_position_m, 0.005) << "torso position";
   for (const auto& [role, deg] : errors.joint_rotation_deg) {

@@ -256,16 +256,25 @@ StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int
     const size_t num_reference = reference.observation.cameras.size();
     const bool packed = reference.packed.size() == num_reference;
     for (int part : parts) {
+      // The part's CSPs and their positions in the reference frame, once for all
+      // reference cameras.
+      const Rigid3d reference_from_world = transforms[part].Inverse();
+      std::vector<const BackwardPoint*> own;
+      std::vector<Eigen::Vector3d> in_reference;
+      for (const BackwardPoint& csp : csps) {
+        if (chain.PartIndex(csp.part_id) != part) continue;
+        own.push_back(&csp);
+        in_reference.push_back(reference_from_world * csp.position_in_world_m);
+      }
       for (size_t k = 0; k < num_reference; ++k) {
         std::vector<Eigen::Vector3d> points, colors;
-        for (const BackwardPoint& csp : csps) {
-          if (chain.PartIndex(csp.part_id) != part) continue;
-          const Eigen::Vector3d in_reference = transforms[part].Inverse() * csp.position_in_world_m;
-          if (!reference.depth[k].IsVisible(in_reference, options.visibility.depth_tolerance_m)) {
+        for (size_t c = 0; c < own.size(); ++c) {
+          if (!reference.depth[k].IsVisible(in_reference[c],
+                                            options.visibility.depth_tolerance_m)) {
             continue;
           }
-          points.push_back(csp.position_in_world_m);
-          colors.push_back(csp.color_rgb);
+          points.push_back(own[c]->position_in_world_m);
+          colors.push_back(own[c]->color_rgb);
         }
         if (points.empty()) continue;
         const PartPointsCost cost(chain, part, reference.observation.cameras[k], /*inverse=*/true,
