@@ -22,6 +22,7 @@
 #endif
 
 #include "tracker/sfs/camera_frame.h"
+#include "tracker/sfs/prefetch.h"
 #include "tracker/track/packed_camera_image.h"
 
 namespace sfsat {
@@ -86,6 +87,21 @@ class BicubicSampler {
       s.cols[i] = std::clamp(c0 + i, 0, width_ - 1);
     }
     return s;
+  }
+
+  // Starts loading a stencil's neighbourhood from the packed image into the cache
+  // (no effect on any value): the lookups wait on those loads (perf annotate: half
+  // of the AVX lookup's time on its first load), so the alignment's loops issue
+  // them a few points ahead.
+  void Prefetch(const Stencil& s) const {
+    if (packed_ == nullptr || !packed_->Holds(s.rows[0], s.rows[3], s.cols[0], s.cols[3])) return;
+    for (int i = 0; i < 4; ++i) {
+      // The row's 4 taps: 64 bytes, on one or two cache lines.
+      const float* taps = packed_->taps.ptr<float>(s.rows[i] - packed_->window.y) +
+                          4 * (s.cols[0] - packed_->window.x);
+      PrefetchForRead(taps);
+      PrefetchForRead(taps + 15);
+    }
   }
 
   // Distance (pixels) and its derivatives along u and v.

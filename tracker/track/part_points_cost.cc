@@ -163,39 +163,55 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
   Eigen::Matrix<double, 4, N> d_residual;
   using Jet3 = ceres::Jet<double, 3>;
   const bool both_terms = terms_.use_silhouette && terms_.use_color;
+  if (!want_jacobians) {
+    // Residuals only: no derivatives. The projection divides as ceres::Jet does
+    // (x * (1 / z)), so these residuals equal those of a Jacobian evaluation at
+    // the same parameters bit for bit. In chunks, as Linearize: the stencils
+    // first, prefetching the neighbourhoods, then the lookups.
+    constexpr size_t kChunk = 16;
+    BicubicSampler::Stencil stencils[kChunk];
+    for (size_t chunk = 0; chunk < points_.size(); chunk += kChunk) {
+      const size_t chunk_size = std::min(kChunk, points_.size() - chunk);
+      for (size_t c = 0; c < chunk_size; ++c) {
+        const Eigen::Vector3d mapped = rotation * points_[chunk + c] + translation;
+        const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
+        if (!(in_cam[2] > kMinDepthM)) return false;
+        const double inverse_depth = 1.0 / in_cam[2];
+        const double normalized[3] = {in_cam[0] * inverse_depth, in_cam[1] * inverse_depth, 1.0};
+        double uv[2];
+        ProjectPointInCamera(camera.intrinsics, normalized, uv, kMinDepthM);
+        stencils[c] = sampler.MakeStencil(uv[0], uv[1]);
+        sampler.Prefetch(stencils[c]);
+      }
+      for (size_t c = 0; c < chunk_size; ++c) {
+        const size_t i = chunk + c;
+        const BicubicSampler::Stencil& stencil = stencils[c];
+        double* r = residuals + i * residuals_per_point_;
+        double d = 0, rgb[3];
+        if (both_terms) {
+          sampler.DistanceAndColorValue(stencil, &d, rgb);
+        } else if (terms_.use_silhouette) {
+          d = sampler.DistanceValue(stencil);
+        } else {
+          sampler.ColorValue(stencil, rgb);
+        }
+        int row = 0;
+        if (terms_.use_silhouette) {
+          const double excess = d - terms_.boundary_offset_px;
+          r[row++] = excess > 0.0 ? terms_.sqrt_tau * excess : 0.0;
+        }
+        if (terms_.use_color) {
+          for (int ch = 0; ch < 3; ++ch) r[row + ch] = rgb[ch] - colors_[i][ch];
+        }
+      }
+    }
+    return true;
+  }
   for (size_t i = 0; i < points_.size(); ++i) {
     const Eigen::Vector3d& p = points_[i];
     const Eigen::Vector3d mapped = rotation * p + translation;
     const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
     double* r = residuals + i * residuals_per_point_;
-    if (!want_jacobians) {
-      // Residuals only: no derivatives. The projection divides as ceres::Jet does
-      // (x * (1 / z)), so these residuals equal those of a Jacobian evaluation at
-      // the same parameters bit for bit.
-      if (!(in_cam[2] > kMinDepthM)) return false;
-      const double inverse_depth = 1.0 / in_cam[2];
-      const double normalized[3] = {in_cam[0] * inverse_depth, in_cam[1] * inverse_depth, 1.0};
-      double uv[2];
-      ProjectPointInCamera(camera.intrinsics, normalized, uv, kMinDepthM);
-      const BicubicSampler::Stencil stencil = sampler.MakeStencil(uv[0], uv[1]);
-      double d = 0, c[3];
-      if (both_terms) {
-        sampler.DistanceAndColorValue(stencil, &d, c);
-      } else if (terms_.use_silhouette) {
-        d = sampler.DistanceValue(stencil);
-      } else {
-        sampler.ColorValue(stencil, c);
-      }
-      int row = 0;
-      if (terms_.use_silhouette) {
-        const double excess = d - terms_.boundary_offset_px;
-        r[row++] = excess > 0.0 ? terms_.sqrt_tau * excess : 0.0;
-      }
-      if (terms_.use_color) {
-        for (int ch = 0; ch < 3; ++ch) r[row + ch] = c[ch] - colors_[i][ch];
-      }
-      continue;
-    }
     const Jet3 in_cam_jet[3] = {Jet3(in_cam[0], 0), Jet3(in_cam[1], 1), Jet3(in_cam[2], 2)};
     Jet3 uv_jet[2];
     if (!ProjectPointInCamera(camera.intrinsics, in_cam_jet, uv_jet, kMinDepthM)) return false;
@@ -279,60 +295,73 @@ bool PartPointsCost::Linearize(double const* const* parameters, double* cost, do
   Eigen::Matrix<double, 6, 6> s = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> beta = Eigen::Matrix<double, 6, 1>::Zero();
   double sum_squares = 0;
-  for (size_t i = 0; i < points_.size(); ++i) {
-    const Eigen::Vector3d mapped = motion.rotation * points_[i] + motion.translation;
-    const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
-    const Jet3 in_cam_jet[3] = {Jet3(in_cam[0], 0), Jet3(in_cam[1], 1), Jet3(in_cam[2], 2)};
-    Jet3 uv_jet[2];
-    if (!ProjectPointInCamera(camera.intrinsics, in_cam_jet, uv_jet, kMinDepthM)) return false;
-    Eigen::Matrix<double, 2, 3> d_uv_d_cam;
-    d_uv_d_cam.row(0) = uv_jet[0].v.transpose();
-    d_uv_d_cam.row(1) = uv_jet[1].v.transpose();
-    const Eigen::Matrix<double, 2, 3> d_uv_d_mapped = d_uv_d_cam * cam_rotation;
-    // E = d(u, v)/d(omega, v): d(uv_r) = P_r . (omega x x + v) = omega . (x x P_r) + v . P_r.
-    Eigen::Matrix<double, 2, 6> e;
-    for (int r = 0; r < 2; ++r) {
-      const Eigen::Vector3d p_row = d_uv_d_mapped.row(r).transpose();
-      e.template block<1, 3>(r, 0) = mapped.cross(p_row).transpose();
-      e.template block<1, 3>(r, 3) = p_row.transpose();
-    }
-
-    const BicubicSampler::Stencil stencil = sampler.MakeStencil(uv_jet[0].a, uv_jet[1].a);
-    double d = 0, dd_dv = 0, dd_du = 0;
-    double c[3], dc_dv[3], dc_du[3];
-    SampleTerms(sampler, stencil, terms_, &d, &dd_du, &dd_dv, c, dc_du, dc_dv);
-    // A = sum over the point's residual rows of g g^T, b = sum of g r, with g the
-    // row's gradient along (u, v).
-    double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0;
-    if (terms_.use_silhouette) {
-      const double excess = d - terms_.boundary_offset_px;
-      if (excess > 0.0) {
-        const double r = terms_.sqrt_tau * excess;
-        const double gu = terms_.sqrt_tau * dd_du;
-        const double gv = terms_.sqrt_tau * dd_dv;
-        a00 += gu * gu;
-        a01 += gu * gv;
-        a11 += gv * gv;
-        b0 += gu * r;
-        b1 += gv * r;
-        sum_squares += r * r;
+  // In chunks: first every point's projection and stencil, prefetching its
+  // neighbourhood, then the lookups, which then mostly find it in the cache.
+  constexpr size_t kChunk = 16;
+  BicubicSampler::Stencil stencils[kChunk];
+  Eigen::Matrix<double, 2, 6> projection_rows[kChunk];
+  for (size_t chunk = 0; chunk < points_.size(); chunk += kChunk) {
+    const size_t chunk_size = std::min(kChunk, points_.size() - chunk);
+    for (size_t c = 0; c < chunk_size; ++c) {
+      const Eigen::Vector3d mapped = motion.rotation * points_[chunk + c] + motion.translation;
+      const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
+      const Jet3 in_cam_jet[3] = {Jet3(in_cam[0], 0), Jet3(in_cam[1], 1), Jet3(in_cam[2], 2)};
+      Jet3 uv_jet[2];
+      if (!ProjectPointInCamera(camera.intrinsics, in_cam_jet, uv_jet, kMinDepthM)) return false;
+      Eigen::Matrix<double, 2, 3> d_uv_d_cam;
+      d_uv_d_cam.row(0) = uv_jet[0].v.transpose();
+      d_uv_d_cam.row(1) = uv_jet[1].v.transpose();
+      const Eigen::Matrix<double, 2, 3> d_uv_d_mapped = d_uv_d_cam * cam_rotation;
+      // E = d(u, v)/d(omega, v): d(uv_r) = P_r . (omega x x + v) = omega . (x x P_r) + v . P_r.
+      Eigen::Matrix<double, 2, 6>& e = projection_rows[c];
+      for (int r = 0; r < 2; ++r) {
+        const Eigen::Vector3d p_row = d_uv_d_mapped.row(r).transpose();
+        e.template block<1, 3>(r, 0) = mapped.cross(p_row).transpose();
+        e.template block<1, 3>(r, 3) = p_row.transpose();
       }
+      stencils[c] = sampler.MakeStencil(uv_jet[0].a, uv_jet[1].a);
+      sampler.Prefetch(stencils[c]);
     }
-    if (terms_.use_color) {
-      for (int ch = 0; ch < 3; ++ch) {
-        const double r = c[ch] - colors_[i][ch];
-        a00 += dc_du[ch] * dc_du[ch];
-        a01 += dc_du[ch] * dc_dv[ch];
-        a11 += dc_dv[ch] * dc_dv[ch];
-        b0 += dc_du[ch] * r;
-        b1 += dc_dv[ch] * r;
-        sum_squares += r * r;
+    for (size_t c = 0; c < chunk_size; ++c) {
+      const size_t i = chunk + c;
+      const BicubicSampler::Stencil& stencil = stencils[c];
+      const Eigen::Matrix<double, 2, 6>& e = projection_rows[c];
+      double d = 0, dd_dv = 0, dd_du = 0;
+      double c_rgb[3], dc_dv[3], dc_du[3];
+      SampleTerms(sampler, stencil, terms_, &d, &dd_du, &dd_dv, c_rgb, dc_du, dc_dv);
+      // A = sum over the point's residual rows of g g^T, b = sum of g r, with g the
+      // row's gradient along (u, v).
+      double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0;
+      if (terms_.use_silhouette) {
+        const double excess = d - terms_.boundary_offset_px;
+        if (excess > 0.0) {
+          const double r = terms_.sqrt_tau * excess;
+          const double gu = terms_.sqrt_tau * dd_du;
+          const double gv = terms_.sqrt_tau * dd_dv;
+          a00 += gu * gu;
+          a01 += gu * gv;
+          a11 += gv * gv;
+          b0 += gu * r;
+          b1 += gv * r;
+          sum_squares += r * r;
+        }
       }
+      if (terms_.use_color) {
+        for (int ch = 0; ch < 3; ++ch) {
+          const double r = c_rgb[ch] - colors_[i][ch];
+          a00 += dc_du[ch] * dc_du[ch];
+          a01 += dc_du[ch] * dc_dv[ch];
+          a11 += dc_dv[ch] * dc_dv[ch];
+          b0 += dc_du[ch] * r;
+          b1 += dc_dv[ch] * r;
+          sum_squares += r * r;
+        }
+      }
+      Eigen::Matrix2d a;
+      a << a00, a01, a01, a11;
+      s.noalias() += e.transpose() * (a * e);
+      beta.noalias() += e.transpose() * Eigen::Vector2d(b0, b1);
     }
-    Eigen::Matrix2d a;
-    a << a00, a01, a01, a11;
-    s.noalias() += e.transpose() * (a * e);
-    beta.noalias() += e.transpose() * Eigen::Vector2d(b0, b1);
   }
   *cost = 0.5 * sum_squares;
   const Eigen::Matrix<double, 6, Eigen::Dynamic> g = motion.twists.leftCols(n);
