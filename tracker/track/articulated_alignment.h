@@ -78,8 +78,12 @@ struct ArticulatedAlignmentOptions {
   // Measured (docs/tracking.md, Speed): 1e-9 -> 1e-6 halves the LM iterations on
   // KICK (95 -> 44 per frame) with the rotation RMS (1.02 deg) and MPJPE (1.2 mm)
   // unchanged, and the rendered-recovery test's worst joint 0.860 -> 0.863 deg;
-  // 1e-5 moves that joint to 0.92 deg.
-  double function_tolerance = 1e-6;
+  // 1e-5 moved that joint to 0.92 deg then (tau 0.02). At tau 0.005 (session 7)
+  // 1e-6 -> 1e-5 cuts the LM iterations per frame by 20-25 % (KICK 70 -> 53,
+  // PUNCH 64 -> 50, THROW 69 -> 52, KUNGFU 70 -> 55) with every sequence's worst
+  // joint RMS within 0.02 deg and MPJPE within 0.1 mm, and the recovery test's
+  // worst joint 0.990 -> 0.983 deg: hence 1e-5.
+  double function_tolerance = 1e-5;
   PointVisibilityOptions visibility;
   int num_threads = 1;
   // The LM solver of each run:
