@@ -9,6 +9,7 @@ HullPipelineOptions ToHullPipelineOptions(const HullRunOptions& o) {
   options.hull.outside_image =
       o.outside_unconstrained ? OutsideImagePolicy::kUnconstrained : OutsideImagePolicy::kEmpty;
   if (o.conservative) options.hull.carving = CarvingMode::kConservative;
+  options.prepare.num_threads = o.threads;
   options.hull.num_threads = o.threads;
   options.edges.outside_image = options.hull.outside_image;
   options.edges.boundary_step_px = o.boundary_step_px;

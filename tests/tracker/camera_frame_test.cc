@@ -3,7 +3,10 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
 #include "tests/tracker/sfs_test_scene.h"
 
@@ -128,6 +131,59 @@ TEST(CameraFrameTest, HostileInputsGiveClearErrors) {
   frame = PrepareFrame(rig, {image, image}, {mask, mask}, PrepareOptions());
   ASSERT_TRUE(frame.ok());
   EXPECT_EQ(frame->cameras.size(), 2u);
+}
+
+// PrepareFrame prepares the cameras in parallel: every thread count gives the
+// same matrices, bit for bit, and the error of the first failing camera (in
+// camera order), as one thread does.
+TEST(CameraFrameTest, ThreadCountDoesNotChangeTheFrame) {
+  const int w = 64, h = 48;
+  CameraRig rig;
+  std::vector<cv::Mat> images, masks;
+  for (int i = 0; i < 5; ++i) {
+    Camera c = SmallCamera(w, h);
+    c.name = "cam" + std::to_string(i);
+    rig.cameras.push_back(c);
+    cv::Mat mask(h, w, CV_8UC1, cv::Scalar(0));
+    cv::circle(mask, cv::Point(20 + 4 * i, 24), 8 + i, cv::Scalar(255), -1);
+    cv::Mat image(h, w, CV_8UC3);
+    cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(256));
+    masks.push_back(mask);
+    images.push_back(image);
+  }
+  auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    return a.size() == b.size() && a.type() == b.type() &&
+           std::equal(a.datastart, a.dataend, b.datastart);
+  };
+  PrepareOptions one;
+  one.num_threads = 1;
+  auto reference = PrepareFrame(rig, images, masks, one);
+  ASSERT_TRUE(reference.ok()) << reference.message();
+  for (int threads : {2, 3, 8}) {
+    PrepareOptions options;
+    options.num_threads = threads;
+    auto frame = PrepareFrame(rig, images, masks, options);
+    ASSERT_TRUE(frame.ok()) << frame.message();
+    ASSERT_EQ(frame->cameras.size(), reference->cameras.size());
+    for (size_t i = 0; i < frame->cameras.size(); ++i) {
+      const PreparedCamera& a = frame->cameras[i];
+      const PreparedCamera& b = reference->cameras[i];
+      EXPECT_EQ(a.camera.name, b.camera.name);
+      EXPECT_TRUE(same(a.mask, b.mask)) << threads << " threads, camera " << i;
+      EXPECT_TRUE(same(a.distance_px, b.distance_px)) << threads << " threads, camera " << i;
+      EXPECT_TRUE(same(a.color_rgb, b.color_rgb)) << threads << " threads, camera " << i;
+      EXPECT_EQ(a.silhouette_bounding_box, b.silhouette_bounding_box);
+      EXPECT_EQ(a.num_foreground_pixels, b.num_foreground_pixels);
+    }
+    // Cameras 1 and 3 fail; the error names camera 1.
+    std::vector<cv::Mat> bad_masks = masks;
+    bad_masks[1] = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
+    bad_masks[3] = cv::Mat(h, w, CV_8UC1, cv::Scalar(7));
+    auto failed = PrepareFrame(rig, images, bad_masks, options);
+    ASSERT_FALSE(failed.ok());
+    EXPECT_NE(failed.message().find("camera 'cam1': mask is empty"), std::string::npos)
+        << failed.message();
+  }
 }
 
 }  // namespace

@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
+
+#include "tracker/sfs/parallel_for.h"
 
 namespace sfsat {
 namespace {
@@ -129,13 +132,19 @@ StatusOr<FrameObservation> PrepareFrame(const CameraRig& rig,
     return Status::Error("PrepareFrame: got " + std::to_string(images_bgr.size()) +
                          " color images for " + std::to_string(rig.size()) + " cameras");
   }
-  FrameObservation frame;
-  frame.cameras.reserve(rig.size());
+  // The cameras in parallel; the first failing camera's error (in camera
+  // order) is returned, as a loop over the cameras would.
+  const int n = rig.size();
+  std::vector<std::optional<StatusOr<PreparedCamera>>> prepared(n);
   static const cv::Mat kNoImage;
-  for (int i = 0; i < rig.size(); ++i) {
+  ParallelFor(n, NumWorkers(options.num_threads, n), [&](int64_t i, int) {
     const cv::Mat& image = options.prepare_color ? images_bgr[i] : kNoImage;
-    SFSAT_ASSIGN_OR_RETURN(PreparedCamera camera,
-                           PrepareCamera(rig.cameras[i], image, masks[i], options));
+    prepared[i].emplace(PrepareCamera(rig.cameras[i], image, masks[i], options));
+  });
+  FrameObservation frame;
+  frame.cameras.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    SFSAT_ASSIGN_OR_RETURN(PreparedCamera camera, std::move(*prepared[i]));
     frame.cameras.push_back(std::move(camera));
   }
   frame.prepare_time_s =

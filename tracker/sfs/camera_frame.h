@@ -46,6 +46,9 @@ struct PrepareOptions {
   // Masks must be binary 0 / 255. When true, any non-zero value is taken as
   // foreground instead of being an error (e.g. anti-aliased masks).
   bool binarize_masks = false;
+  // Worker threads over the cameras (<= 0: hardware concurrency). Each camera
+  // is prepared alone, so the result does not depend on it.
+  int num_threads = 2;
 
   Status Check() const;
 };
