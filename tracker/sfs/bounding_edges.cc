@@ -229,11 +229,18 @@ void AppendFreeOutside(const ClipView& cv_, const CameraRay& ray, double lo, dou
   }
 }
 
+// Per-worker buffers of the clipping, kept across rays so that cutting by a
+// view allocates nothing once they have grown.
+struct ClipScratch {
+  std::vector<double> cuts;  // AppendFreeOutside
+  RayIntervals spare;        // ClipByView's result, swapped with `alive`
+};
+
 // Cuts `alive` by one view (clipping method).
 void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
-                const BoundingEdgeOptions& options, std::vector<double>* scratch,
-                RayIntervals* alive) {
-  RayIntervals result;
+                const BoundingEdgeOptions& options, ClipScratch* scratch, RayIntervals* alive) {
+  RayIntervals& result = scratch->spare;
+  result.clear();
   const bool unconstrained = options.outside_image == OutsideImagePolicy::kUnconstrained;
   if (cv_.projector.distorted()) {
     for (const auto& [lo, hi] : *alive) {
@@ -241,7 +248,7 @@ void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen:
           lo, hi, options.sampling_step_m,
           [&](double t) { return cv_.Inside(origin + t * dir, options.outside_image); }, &result);
     }
-    *alive = std::move(result);
+    std::swap(*alive, result);
     return;
   }
   CameraRay ray;
@@ -280,18 +287,18 @@ void ClipByView(const ClipView& cv_, const Eigen::Vector3d& origin, const Eigen:
     const bool image_nonempty = img_hi > img_lo;
     if (unconstrained) {
       if (!image_nonempty) {
-        AppendFreeOutside(cv_, ray, f_lo, f_hi, scratch, &result);
+        AppendFreeOutside(cv_, ray, f_lo, f_hi, &scratch->cuts, &result);
         continue;
       }
-      AppendFreeOutside(cv_, ray, f_lo, std::min(f_hi, img_lo), scratch, &result);
+      AppendFreeOutside(cv_, ray, f_lo, std::min(f_hi, img_lo), &scratch->cuts, &result);
     }
     const double m_lo = std::max(f_lo, box_lo), m_hi = std::min(f_hi, box_hi);
     if (m_hi > m_lo) MarchInterval(cv_, ray, m_lo, m_hi, &result);
     if (unconstrained && image_nonempty) {
-      AppendFreeOutside(cv_, ray, std::max(f_lo, img_hi), f_hi, scratch, &result);
+      AppendFreeOutside(cv_, ray, std::max(f_lo, img_hi), f_hi, &scratch->cuts, &result);
     }
   }
-  *alive = std::move(result);
+  std::swap(*alive, result);
 }
 
 // Ray/box slab intersection; false when the ray misses the box.
@@ -315,7 +322,7 @@ bool RayBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eige
 
 RayIntervals ClipRay(const std::vector<ClipView>& views, int skip_view, const Eigen::Vector3d& o,
                      const Eigen::Vector3d& d, double t_min, double t_max,
-                     const BoundingEdgeOptions& options, std::vector<double>* scratch) {
+                     const BoundingEdgeOptions& options, ClipScratch* scratch) {
   RayIntervals alive;
   if (!(t_max > t_min)) return alive;
   if (options.method == BoundingEdgeMethod::kSampling) {
@@ -370,7 +377,7 @@ RayIntervals ClipRayAgainstViews(const std::vector<SilhouetteView>& views, int s
   std::vector<ClipView> clip_views;
   clip_views.reserve(views.size());
   for (const SilhouetteView& v : views) clip_views.emplace_back(v);
-  std::vector<double> scratch;
+  ClipScratch scratch;
   return ClipRay(clip_views, skip_view, origin_in_world, direction_in_world, t_min_m, t_max_m,
                  options, &scratch);
 }
@@ -437,7 +444,7 @@ StatusOr<BoundingEdgeResult> ComputeBoundingEdges(const std::vector<SilhouetteVi
   std::vector<int> chunk_rays_with_edges(num_chunks, 0);
   const int workers = NumWorkers(options.num_threads, num_chunks);
   struct alignas(64) Scratch {  // per worker, on its own cache line
-    std::vector<double> cuts;
+    ClipScratch clip;
   };
   std::vector<Scratch> scratch(workers);
   ParallelFor(num_chunks, workers, [&](int64_t chunk, int worker) {
@@ -463,7 +470,7 @@ StatusOr<BoundingEdgeResult> ComputeBoundingEdges(const std::vector<SilhouetteVi
       double t0, t1;
       if (!RayBox(*result.bounding_box, origin, dir, &t0, &t1)) continue;
       const RayIntervals intervals =
-          ClipRay(clip_views, ray.view, origin, dir, t0, t1, options, &scratch[worker].cuts);
+          ClipRay(clip_views, ray.view, origin, dir, t0, t1, options, &scratch[worker].clip);
       bool any = false;
       for (const auto& [lo, hi] : intervals) {
         if (hi - lo < options.min_edge_length_m || !(hi > lo)) continue;
