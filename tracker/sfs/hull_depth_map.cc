@@ -65,13 +65,11 @@ void OccupiedFootprintBox(const VoxelGrid& g, const Eigen::Vector3i& first,
 }
 
 // Per-worker arrays of SplatCamera: one block of facing voxels (indices,
-// then footprints as cell ranges and codes).
+// then footprints).
 struct alignas(64) SplatScratch {
   static constexpr int kBlock = 256;
   double x[kBlock], y[kBlock], z[kBlock];
   double u[kBlock], v[kBlock], mu[kBlock], mv[kBlock], near_depth[kBlock], steps[kBlock];
-  int c0[kBlock], c1[kBlock], r0[kBlock], r1[kBlock], code[kBlock];
-  int in_box[kBlock], unbounded[kBlock];
 };
 
 void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
@@ -147,29 +145,21 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
     high_to[a] = static_cast<int>(std::clamp(std::ceil(t + 0.5 + 1e-9) - 1, -1e9, 1e9));
   }
   // Pixel ranges of footprints: truncation is the floor for coordinates >= 0,
-  // and the ranges are clipped to the box (box_c0, box_r0 >= 0). Both are
-  // written without branches, as clamps: they keep the conversions in int
-  // range (and map NaN to the box side) without changing the value where it
-  // is used, for footprints that overlap the box (u - mu <= box_c1 < 1e9 and
-  // u + mu >= box_c0 >= 0, likewise in v).
-  const double first_hi = 1e9;
-  auto first_cell = [first_hi](double x, int box_lo) {  // max(box_lo, ceil(x))
-    const double xc = std::min(std::max(static_cast<double>(box_lo), x), first_hi);
-    const int t = static_cast<int>(xc);
-    return t + static_cast<int>(xc > t);
+  // and the ranges are clipped to the box (box_c0, box_r0 >= 0).
+  auto first_cell = [](double x, int box_lo) {  // max(box_lo, ceil(x))
+    if (x <= box_lo) return box_lo;
+    const int t = static_cast<int>(x);
+    return t + (x > t);
   };
   auto last_cell = [](double x, int box_hi) {  // min(box_hi, floor(x)), x >= 0
-    return static_cast<int>(std::min(std::max(-1.0, x), static_cast<double>(box_hi)));
+    return x >= box_hi ? box_hi : static_cast<int>(x);
   };
-  // Four passes over blocks of surface voxels, so that the footprint
-  // arithmetic runs as loops without branches: gather the facing voxels
-  // (without a branch per voxel: which voxels face the camera follows the
-  // hull's shape, not a pattern a branch predictor could learn), compute
-  // their footprints (a loop the compiler turns into SIMD code), then their
-  // cell ranges, depth codes and whether one leaves the map without a bound,
-  // then write them. The map without a bound is the same whichever voxel
-  // finds it (Unbounded clears what was written), so it is checked once per
-  // block.
+  // Three passes over blocks of surface voxels, so that the footprint
+  // arithmetic runs as a loop without branches (which the compiler turns into
+  // SIMD code): gather the facing voxels (without a branch per voxel: which
+  // voxels face the camera follows the hull's shape, not a pattern a branch
+  // predictor could learn), compute their footprints and depth codes, then
+  // write them.
   constexpr size_t kBlock = SplatScratch::kBlock;
   SplatScratch& sc = *scratch;
   uint16_t* const codes = map->depth_code.data();
@@ -196,10 +186,7 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
     }
     // Footprints (see the header comment): centre (u, v), half-widths in
     // cells (mu, mv: the affine half-widths plus half a cell and the margin),
-    // the nearest depth in code steps above the origin; then the pixel cells
-    // [c - 1/2, c + 1/2) overlapping [u - mu, u + mu] (same in v) within the
-    // map's box, whether there are any, the depth code and whether the voxel
-    // leaves the map without a bound.
+    // the nearest depth in code steps above the origin.
     for (size_t k = 0; k < num_facing; ++k) {
       const double vx = sc.x[k], vy = sc.y[k], vz = sc.z[k];
       const double qx = q0x + (steps(0, 0) * vx + steps(0, 1) * vy + steps(0, 2) * vz);
@@ -207,54 +194,43 @@ void SplatCamera(const VisualHull& hull, const std::vector<uint8_t>& empty_bits,
       const double qz = q0z + (steps(2, 0) * vx + steps(2, 1) * vy + steps(2, 2) * vz);
       const double inv_z = 1.0 / qz;
       const double xn = qx * inv_z, yn = qy * inv_z;
-      const double u = fx * xn + cx, vv = fy * yn + cy;
-      const double mu =
+      sc.u[k] = fx * xn + cx;
+      sc.v[k] = fy * yn + cy;
+      sc.mu[k] =
           hfx * inv_z *
               (std::abs(r00 - xn * r20) + std::abs(r01 - xn * r21) + std::abs(r02 - xn * r22)) +
           margin;
-      const double mv =
+      sc.mv[k] =
           hfy * inv_z *
               (std::abs(r10 - yn * r20) + std::abs(r11 - yn * r21) + std::abs(r12 - yn * r22)) +
           margin;
       const double near_depth = qz - depth_half;
       const double steps_above_origin = (near_depth - origin) * inv_step;
-      sc.u[k] = u;
-      sc.v[k] = vv;
-      sc.mu[k] = mu;
-      sc.mv[k] = mv;
       sc.near_depth[k] = near_depth;
       sc.steps[k] = steps_above_origin;
     }
     for (size_t k = 0; k < num_facing; ++k) {
+      if (!(sc.near_depth[k] > kMinDepthM)) {
+        Unbounded(map);  // a voxel reaches the camera: rays start inside the hull
+        return;
+      }
       const double u = sc.u[k], vv = sc.v[k], mu = sc.mu[k], mv = sc.mv[k];
-      const double near_depth = sc.near_depth[k], steps_above_origin = sc.steps[k];
-      const int in_box =
-          (u + mu >= box_c0) & (u - mu <= box_c1) & (vv + mv >= box_r0) & (vv - mv <= box_r1);
-      sc.in_box[k] = in_box;
-      sc.c0[k] = first_cell(u - mu, box_c0);
-      sc.c1[k] = last_cell(u + mu, box_c1);
-      sc.r0[k] = first_cell(vv - mv, box_r0);
-      sc.r1[k] = last_cell(vv + mv, box_r1);
-      // A voxel reaching the camera (rays start inside the hull), or a depth
-      // outside the codes' range (cannot happen; never a wrong bound).
-      const int out_of_range = static_cast<int>(!(steps_above_origin >= 0)) |
-                               static_cast<int>(steps_above_origin > kCodeRange + 1);
-      sc.unbounded[k] = static_cast<int>(!(near_depth > kMinDepthM)) | (in_box & out_of_range);
+      // Pixel cells [c - 1/2, c + 1/2) overlapping [u - hu, u + hu] (same in
+      // v), within the map's box.
+      if (!(u + mu >= box_c0 && u - mu <= box_c1 && vv + mv >= box_r0 && vv - mv <= box_r1)) {
+        continue;
+      }
+      const int c0 = first_cell(u - mu, box_c0), c1 = last_cell(u + mu, box_c1);
+      const int row0 = first_cell(vv - mv, box_r0), row1 = last_cell(vv + mv, box_r1);
       // The code one step below the nearest depth's (rounding cannot lift the
       // decoded depth above it: the step is ~1e11 times the rounding error).
-      const double clamped_steps = std::min(std::max(0.0, steps_above_origin), kCodeRange + 1);
-      sc.code[k] = std::max(0, static_cast<int>(clamped_steps) - 1);
-    }
-    int any_unbounded = 0;
-    for (size_t k = 0; k < num_facing; ++k) any_unbounded |= sc.unbounded[k];
-    if (any_unbounded) {
-      Unbounded(map);
-      return;
-    }
-    for (size_t k = 0; k < num_facing; ++k) {
-      if (!sc.in_box[k]) continue;
-      const int c0 = sc.c0[k], c1 = sc.c1[k], row0 = sc.r0[k], row1 = sc.r1[k];
-      const uint16_t code = static_cast<uint16_t>(sc.code[k]);
+      const double steps_above_origin = sc.steps[k];
+      if (!(steps_above_origin >= 0) || steps_above_origin > kCodeRange + 1) {
+        Unbounded(map);  // outside the codes' range (cannot happen; never a wrong bound)
+        return;
+      }
+      const uint16_t code =
+          static_cast<uint16_t>(std::max(0, static_cast<int>(steps_above_origin) - 1));
       uint16_t* const first_row =
           codes + static_cast<size_t>(row0 - map->box_y) * stride + (c0 - map->box_x);
       const int num_cols = c1 - c0 + 1, num_rows = row1 - row0 + 1;
