@@ -31,7 +31,8 @@ class TwistSearchTest : public ::testing::Test {
   // Tracks frame 0 from the reference state with the left arm turned by twist_deg
   // about its line; the largest part rotation error (deg; the truth is the
   // reference state, the frame being the model's own) goes to *max_part_error_deg.
-  TrackFrameRecord TrackFromTwistedArm(bool search, double twist_deg, double* max_part_error_deg) {
+  TrackFrameRecord TrackFromTwistedArm(bool search, double twist_deg, double* max_part_error_deg,
+                                       int num_threads = 2) {
     const auto loaded = testing_fixtures::LoadOracleModelAndChain(dir_);
     if (!loaded) return {};
     const ArticulatedModel* model = &loaded->model;
@@ -45,6 +46,7 @@ class TwistSearchTest : public ::testing::Test {
     TrackerOptions options;
     options.collision_remedy = false;  // not a collision: the twist search alone
     options.twist_search.enabled = search;
+    options.num_threads = num_threads;
     options.initial_state =
         TwistLimbState(*left, std::vector<double>(chain->num_dof(), 0.0), twist_deg * M_PI / 180.0);
     return testing_fixtures::TrackFirstFrame(*model, options, dir_, max_part_error_deg);
@@ -65,6 +67,18 @@ TEST_F(TwistSearchTest, TheSearchRecoversTheTwist) {
   const TrackFrameRecord record = TrackFromTwistedArm(true, kTwistDeg, &error_deg);
   EXPECT_EQ(record.status, TrackFrameStatus::kReinitialised);
   EXPECT_LT(error_deg, 2.0);
+}
+
+// The candidates are scored on the tracker's threads: the outcome is the same
+// with one.
+TEST_F(TwistSearchTest, TheOutcomeDoesNotDependOnTheThreads) {
+  double error_deg = 0, error_one_thread_deg = 0;
+  const TrackFrameRecord record = TrackFromTwistedArm(true, kTwistDeg, &error_deg, 2);
+  const TrackFrameRecord one = TrackFromTwistedArm(true, kTwistDeg, &error_one_thread_deg, 1);
+  EXPECT_EQ(record.status, TrackFrameStatus::kReinitialised);
+  EXPECT_EQ(one.status, record.status);
+  ASSERT_FALSE(record.state.empty());
+  EXPECT_EQ(one.state, record.state);
 }
 
 // The shared occluders of the search change no score: for the left arm turned

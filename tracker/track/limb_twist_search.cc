@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
+#include "tracker/sfs/parallel_for.h"
 #include "tracker/track/alignment_costs.h"
 #include "tracker/track/part_points_cost.h"
 #include "tracker/track/point_visibility.h"
@@ -306,26 +308,37 @@ StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& 
     outcome.bend_deg = bend * 180.0 / M_PI;
     // Every scored state below differs from *state only in the limb's blocks.
     const LimbOccluders occluders = BuildLimbOccluders(frame, limb.parts, *state);
-    const StatusOr<double> aligned_cost = LimbAlignmentCost(frame, limb.parts, *state, &occluders);
-    if (!aligned_cost.ok()) continue;  // the limb out of view: nothing to compare
-    outcome.aligned_cost = *aligned_cost;
     // The candidates are straightened (the end kept on the limb's line), so that
     // they differ only in the rotation about that line and compare among
-    // themselves; the 0 degree one is the baseline a rotation must beat.
+    // themselves; the 0 degree one is the baseline a rotation must beat. Scored
+    // in parallel, item 0 being the aligned limb and item 1 + step the candidate
+    // of each step, then compared in step order.
+    std::vector<double> angles(options.steps);
+    std::vector<std::vector<double>> candidates(options.steps);
+    for (int step = 0; step < options.steps; ++step) {
+      // The angle wrapped to (-180, 180] degrees.
+      angles[step] = 2.0 * M_PI * step / options.steps;
+      if (angles[step] > M_PI) angles[step] -= 2.0 * M_PI;
+      candidates[step] = TwistLimbState(limb, *state, angles[step], /*straighten=*/true);
+    }
+    std::vector<std::optional<StatusOr<double>>> costs(options.steps + 1);
+    ParallelFor(options.steps + 1, NumWorkers(frame.num_threads, options.steps + 1),
+                [&](int64_t item, int /*worker*/) {
+                  costs[item] = LimbAlignmentCost(
+                      frame, limb.parts, item == 0 ? *state : candidates[item - 1], &occluders);
+                });
+    if (!costs[0]->ok()) continue;  // the limb out of view: nothing to compare
+    outcome.aligned_cost = **costs[0];
     std::vector<double> best;
     double best_cost = std::numeric_limits<double>::infinity();
     for (int step = 0; step < options.steps; ++step) {
-      // The angle wrapped to (-180, 180] degrees.
-      double angle = 2.0 * M_PI * step / options.steps;
-      if (angle > M_PI) angle -= 2.0 * M_PI;
-      std::vector<double> candidate = TwistLimbState(limb, *state, angle, /*straighten=*/true);
-      const StatusOr<double> cost = LimbAlignmentCost(frame, limb.parts, candidate, &occluders);
+      const StatusOr<double>& cost = *costs[step + 1];
       if (!cost.ok()) continue;  // the limb out of view in that candidate
       if (*cost < best_cost) {
         best_cost = *cost;
         outcome.candidate_cost = *cost;
-        outcome.best_angle_deg = angle * 180.0 / M_PI;
-        best = step == 0 ? std::vector<double>() : std::move(candidate);
+        outcome.best_angle_deg = angles[step] * 180.0 / M_PI;
+        best = step == 0 ? std::vector<double>() : candidates[step];
       }
     }
     if (!best.empty()) {

@@ -111,6 +111,9 @@ struct LimbCostFrame {
                                            const std::vector<int>& parts)>
       segment;
   const ArticulatedAlignmentOptions* alignment = nullptr;
+  // Threads that score a limb's candidates (SearchLimbTwists); the outcome does
+  // not depend on it. segment must then be safe to call concurrently.
+  int num_threads = 1;
 };
 
 // The forward z-buffers, one per run-time camera, of the model points that do

@@ -371,6 +371,7 @@ StatusOr<bool> SequenceTracker::SearchTwists(const FrameData& frame,
     return SegmentCsps(frame, at, &parts);
   };
   cost_frame.alignment = &options_.alignment;
+  cost_frame.num_threads = options_.num_threads;
   const LimbRealign realign = [&](const std::vector<int>& blocks, std::vector<double>* trial) {
     const StatusOr<ArticulatedAlignmentSummary> stage =
         Align(frame, previous_state, {blocks}, trial);
