@@ -78,8 +78,8 @@ struct TrackerOptions {
   // from the post-torso state (kIndependent), which lets them run in parallel
   // (tracker/track/alignment_stages.h; docs/tracking.md, Speed).
   LimbStageOrder limb_stages = LimbStageOrder::kIndependent;
-  // Threads of the tracker's own parallelism (independent limb stages). Results
-  // do not depend on it. Ceres (alignment.num_threads) and SFS (sfs.num_threads)
+  // Threads of the tracker's own parallelism (independent limb stages, the twist
+  // search's candidates). Results do not depend on it. Ceres (alignment.num_threads) and SFS (sfs.num_threads)
   // have their own.
   int num_threads = 2;
   // Read and prepare frame t+1 (images, masks, SFS, CSPs, packing: nothing that

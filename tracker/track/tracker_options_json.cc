@@ -231,6 +231,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.sfs.hull.num_threads = js["num_threads"];
   o.sfs.edges.num_threads = o.sfs.hull.num_threads;
   o.sfs.csps.num_threads = o.sfs.hull.num_threads;
+  o.sfs.prepare.num_threads = o.sfs.hull.num_threads;
   o.backward_max_csps = j["backward_max_csps"];
   o.backward_max_edges = j["backward_max_edges"];
   o.segmentation.max_distance_m = j["segmentation"]["max_distance_m"];
