@@ -55,18 +55,6 @@ PartPointsCost::PartPointsCost(const KinematicChain& chain, int part, const Prep
   set_num_residuals(residuals_per_point_ * static_cast<int>(points_.size()));
 }
 
-bool PartPointsCost::Evaluate(double const* const* parameters, double* residuals,
-                              double** jacobians) const {
-  // Residuals only: the chain with constant one-slot jets, whose values are
-  // computed by the same operations as those of the wider jets, so the
-  // residuals equal those of a Jacobian evaluation bit for bit.
-  if (jacobians == nullptr) return EvaluateWithJets<1>(parameters, residuals, nullptr);
-  if (path_dof_ <= 6) return EvaluateWithJets<6>(parameters, residuals, jacobians);
-  if (path_dof_ <= 10) return EvaluateWithJets<10>(parameters, residuals, jacobians);
-  if (path_dof_ <= 16) return EvaluateWithJets<16>(parameters, residuals, jacobians);
-  return EvaluateWithJets<kMaxPathDof>(parameters, residuals, jacobians);
-}
-
 PartMotionTwists PartPointsCost::MotionTwists(double const* const* parameters) const {
   const auto compute = [&]() {
     if (path_dof_ <= 6) return ComputeMotionTwists<6>(parameters);
@@ -140,11 +128,78 @@ PartPointsCost::PathMotion<N> PartPointsCost::ComputePathMotion(double const* co
   return motion;
 }
 
+bool PartPointsCost::Evaluate(double const* const* parameters, double* residuals,
+                              double** jacobians) const {
+  // Residuals only: the chain with constant one-slot jets, whose values are
+  // computed by the same operations as those of the wider jets, so the
+  // residuals equal those of a Jacobian evaluation bit for bit.
+  if (jacobians == nullptr) {
+    const PathMotion<1> motion = ComputePathMotion<1>(parameters, /*derivatives=*/false);
+    return EvaluateResiduals(motion.rotation, motion.translation, residuals);
+  }
+  if (path_dof_ <= 6) return EvaluateWithJets<6>(parameters, residuals, jacobians);
+  if (path_dof_ <= 10) return EvaluateWithJets<10>(parameters, residuals, jacobians);
+  if (path_dof_ <= 16) return EvaluateWithJets<16>(parameters, residuals, jacobians);
+  return EvaluateWithJets<kMaxPathDof>(parameters, residuals, jacobians);
+}
+
+bool PartPointsCost::EvaluateResiduals(const Eigen::Matrix3d& rotation,
+                                       const Eigen::Vector3d& translation,
+                                       double* residuals) const {
+  const Camera& camera = camera_->camera;
+  const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
+  const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
+  const BicubicSampler sampler(*camera_, packed_);
+  const bool both_terms = terms_.use_silhouette && terms_.use_color;
+  // Residuals only: no derivatives. The projection divides as ceres::Jet does
+  // (x * (1 / z)), so these residuals equal those of a Jacobian evaluation at
+  // the same parameters bit for bit. In chunks, as Linearize: the stencils
+  // first, prefetching the neighbourhoods, then the lookups.
+  constexpr size_t kChunk = 16;
+  BicubicSampler::Stencil stencils[kChunk];
+  for (size_t chunk = 0; chunk < points_.size(); chunk += kChunk) {
+    const size_t chunk_size = std::min(kChunk, points_.size() - chunk);
+    for (size_t c = 0; c < chunk_size; ++c) {
+      const Eigen::Vector3d mapped = rotation * points_[chunk + c] + translation;
+      const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
+      if (!(in_cam[2] > kMinDepthM)) return false;
+      const double inverse_depth = 1.0 / in_cam[2];
+      const double normalized[3] = {in_cam[0] * inverse_depth, in_cam[1] * inverse_depth, 1.0};
+      double uv[2];
+      ProjectPointInCamera(camera.intrinsics, normalized, uv, kMinDepthM);
+      stencils[c] = sampler.MakeStencil(uv[0], uv[1]);
+      sampler.Prefetch(stencils[c]);
+    }
+    for (size_t c = 0; c < chunk_size; ++c) {
+      const size_t i = chunk + c;
+      const BicubicSampler::Stencil& stencil = stencils[c];
+      double* r = residuals + i * residuals_per_point_;
+      double d = 0, rgb[3] = {0, 0, 0};
+      if (both_terms) {
+        sampler.DistanceAndColorValue(stencil, &d, rgb);
+      } else if (terms_.use_silhouette) {
+        d = sampler.DistanceValue(stencil);
+      } else {
+        sampler.ColorValue(stencil, rgb);
+      }
+      int row = 0;
+      if (terms_.use_silhouette) {
+        const double excess = d - terms_.boundary_offset_px;
+        r[row++] = excess > 0.0 ? terms_.sqrt_tau * excess : 0.0;
+      }
+      if (terms_.use_color) {
+        for (int ch = 0; ch < 3; ++ch) r[row + ch] = rgb[ch] - colors_[i][ch];
+      }
+    }
+  }
+  return true;
+}
+
 template <int N>
 bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* residuals,
                                       double** jacobians) const {
   const int num_blocks = static_cast<int>(chain_->BlockPath(part_).size());
-  const PathMotion<N> motion = ComputePathMotion<N>(parameters, jacobians != nullptr);
+  const PathMotion<N> motion = ComputePathMotion<N>(parameters, /*derivatives=*/true);
   const Eigen::Matrix3d& rotation = motion.rotation;
   const Eigen::Vector3d& translation = motion.translation;
   const std::array<Eigen::Matrix3d, N>& d_rotation = motion.d_rotation;
@@ -155,58 +210,12 @@ bool PartPointsCost::EvaluateWithJets(double const* const* parameters, double* r
   const Camera& camera = camera_->camera;
   const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
   const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
-  const bool want_jacobians = jacobians != nullptr;
   const BicubicSampler sampler(*camera_, packed_);
 
   Eigen::Matrix<double, 3, N> d_mapped;
   Eigen::Matrix<double, 2, N> d_uv;
   Eigen::Matrix<double, 4, N> d_residual;
   using Jet3 = ceres::Jet<double, 3>;
-  const bool both_terms = terms_.use_silhouette && terms_.use_color;
-  if (!want_jacobians) {
-    // Residuals only: no derivatives. The projection divides as ceres::Jet does
-    // (x * (1 / z)), so these residuals equal those of a Jacobian evaluation at
-    // the same parameters bit for bit. In chunks, as Linearize: the stencils
-    // first, prefetching the neighbourhoods, then the lookups.
-    constexpr size_t kChunk = 16;
-    BicubicSampler::Stencil stencils[kChunk];
-    for (size_t chunk = 0; chunk < points_.size(); chunk += kChunk) {
-      const size_t chunk_size = std::min(kChunk, points_.size() - chunk);
-      for (size_t c = 0; c < chunk_size; ++c) {
-        const Eigen::Vector3d mapped = rotation * points_[chunk + c] + translation;
-        const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
-        if (!(in_cam[2] > kMinDepthM)) return false;
-        const double inverse_depth = 1.0 / in_cam[2];
-        const double normalized[3] = {in_cam[0] * inverse_depth, in_cam[1] * inverse_depth, 1.0};
-        double uv[2];
-        ProjectPointInCamera(camera.intrinsics, normalized, uv, kMinDepthM);
-        stencils[c] = sampler.MakeStencil(uv[0], uv[1]);
-        sampler.Prefetch(stencils[c]);
-      }
-      for (size_t c = 0; c < chunk_size; ++c) {
-        const size_t i = chunk + c;
-        const BicubicSampler::Stencil& stencil = stencils[c];
-        double* r = residuals + i * residuals_per_point_;
-        double d = 0, rgb[3];
-        if (both_terms) {
-          sampler.DistanceAndColorValue(stencil, &d, rgb);
-        } else if (terms_.use_silhouette) {
-          d = sampler.DistanceValue(stencil);
-        } else {
-          sampler.ColorValue(stencil, rgb);
-        }
-        int row = 0;
-        if (terms_.use_silhouette) {
-          const double excess = d - terms_.boundary_offset_px;
-          r[row++] = excess > 0.0 ? terms_.sqrt_tau * excess : 0.0;
-        }
-        if (terms_.use_color) {
-          for (int ch = 0; ch < 3; ++ch) r[row + ch] = rgb[ch] - colors_[i][ch];
-        }
-      }
-    }
-    return true;
-  }
   for (size_t i = 0; i < points_.size(); ++i) {
     const Eigen::Vector3d& p = points_[i];
     const Eigen::Vector3d mapped = rotation * p + translation;

@@ -111,9 +111,13 @@ class PartPointsCost : public ceres::CostFunction, public LinearizableCost {
   template <int N>
   // Without derivatives only rotation and translation are filled (N may be 1).
   PathMotion<N> ComputePathMotion(double const* const* parameters, bool derivatives) const;
+  // Residuals and Jacobians, the chain's derivatives in N-slot jets.
   template <int N>
   bool EvaluateWithJets(double const* const* parameters, double* residuals,
                         double** jacobians) const;
+  // Residuals only, for the part's motion x = rotation p + translation.
+  bool EvaluateResiduals(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation,
+                         double* residuals) const;
   template <int N>
   PartMotionTwists ComputeMotionTwists(double const* const* parameters) const;
   PartMotionTwists MotionTwists(double const* const* parameters) const;
