@@ -79,8 +79,8 @@ struct TrackerOptions {
   // (tracker/track/alignment_stages.h; docs/tracking.md, Speed).
   LimbStageOrder limb_stages = LimbStageOrder::kIndependent;
   // Threads of the tracker's own parallelism (independent limb stages, the twist
-  // search's candidates). Results do not depend on it. Ceres (alignment.num_threads) and SFS (sfs.num_threads)
-  // have their own.
+  // search's candidates). Results do not depend on it. Ceres
+  // (alignment.num_threads) and SFS (sfs.num_threads) have their own.
   int num_threads = 2;
   // Read and prepare frame t+1 (images, masks, SFS, CSPs, packing: nothing that
   // depends on the pose) on a second thread while frame t is aligned. Results do not
