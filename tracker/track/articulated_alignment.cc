@@ -59,6 +59,23 @@ StatusOr<ReferenceViews> PrepareReferenceViews(const ArticulatedModel& model,
   return views;
 }
 
+std::vector<PointDepthBuffer> StillPartsDepthBuffers(
+    const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
+    const std::vector<double>& state, const std::vector<bool>& moving, int splat_radius_px) {
+  std::vector<PointDepthBuffer> buffers;
+  const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, state);
+  std::vector<Eigen::Vector3d> still;
+  for (const ModelPoint& p : model.points) {
+    const int part = chain.PartIndex(p.part_id);
+    if (!moving[part]) still.push_back(transforms[part] * p.position_in_reference_m);
+  }
+  buffers.reserve(frame.cameras.size());
+  for (const PreparedCamera& camera : frame.cameras) {
+    buffers.emplace_back(camera.camera, still, splat_radius_px);
+  }
+  return buffers;
+}
+
 StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
     const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
     const ReferenceViews* reference, const std::vector<BackwardPoint>& csps,
@@ -101,30 +118,21 @@ StatusOr<ArticulatedAlignmentSummary> AlignArticulated(
   const double sqrt_tau = std::sqrt(options.tau);
 
   // Parts with no free block on their path stay put through every outer
-  // iteration: their points' z-buffer is built once per camera, and each refresh
-  // splats only the points that move, against it. The flags are those of a
-  // z-buffer of all the points (the buffer of a union is the pixelwise minimum).
-  std::vector<bool> part_still(chain.num_parts(), true);
+  // iteration: their points' z-buffers are built once, and each refresh splats
+  // only the points that move against them.
+  std::vector<bool> path_moves(chain.num_parts(), false);  // a free block on the part's path
   for (int p = 0; p < chain.num_parts(); ++p) {
-    for (int b : chain.BlockPath(p)) part_still[p] = part_still[p] && !is_free[b];
+    for (int b : chain.BlockPath(p)) path_moves[p] = path_moves[p] || is_free[b];
   }
   std::vector<size_t> moving_points;
   std::vector<PointDepthBuffer> still_buffers;
   if (options.use_forward) {
-    std::vector<Eigen::Vector3d> still;
-    const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, *state);
     for (size_t i = 0; i < model.points.size(); ++i) {
-      if (part_still[point_part[i]]) {
-        still.push_back(transforms[point_part[i]] * model.points[i].position_in_reference_m);
-      } else {
-        moving_points.push_back(i);
-      }
+      if (path_moves[point_part[i]]) moving_points.push_back(i);
     }
-    if (!still.empty()) {
-      still_buffers.reserve(frame.cameras.size());
-      for (const PreparedCamera& camera : frame.cameras) {
-        still_buffers.emplace_back(camera.camera, still, options.visibility.splat_radius_px);
-      }
+    if (moving_points.size() < model.points.size()) {
+      still_buffers = StillPartsDepthBuffers(chain, model, frame, *state, path_moves,
+                                             options.visibility.splat_radius_px);
     }
   }
 

@@ -119,6 +119,15 @@ struct ArticulatedAlignmentSummary {
   double solve_time_s = 0;
 };
 
+// Per camera of frame, the z-buffer of the model points of the parts with
+// moving[part] false, placed by the state's part motions: the occluders that stay
+// put while the other parts move. A refresh then splats only the moving points
+// against them (ComputePointVisibility with occluders), with exactly the flags of
+// one z-buffer of all the points.
+std::vector<PointDepthBuffer> StillPartsDepthBuffers(
+    const KinematicChain& chain, const ArticulatedModel& model, const FrameObservation& frame,
+    const std::vector<double>& state, const std::vector<bool>& moving, int splat_radius_px);
+
 // Aligns the model to one frame, starting from and updating *state (chain.num_dof()
 // values). frame: the run-time cameras (forward term). reference, csps: the model's
 // prepared reference views and the frame's CSPs (backward term; reference may be

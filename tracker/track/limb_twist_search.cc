@@ -159,15 +159,8 @@ LimbOccluders BuildLimbOccluders(const LimbCostFrame& f, const std::vector<int>&
   for (int p = 0; p < chain.num_parts(); ++p) {
     if (moving[p]) occluders.block_moves[chain.BlockPath(p).back()] = true;
   }
-  const std::vector<Rigid3d> transforms = PartTransformsRigid3d(chain, state);
-  std::vector<Eigen::Vector3d> still;
-  for (const ModelPoint& p : f.model->points) {
-    const int part = chain.PartIndex(p.part_id);
-    if (!moving[part]) still.push_back(transforms[part] * p.position_in_reference_m);
-  }
-  for (const PreparedCamera& camera : f.frame->cameras) {
-    occluders.buffers.emplace_back(camera.camera, still, f.alignment->visibility.splat_radius_px);
-  }
+  occluders.buffers = StillPartsDepthBuffers(chain, *f.model, *f.frame, state, moving,
+                                             f.alignment->visibility.splat_radius_px);
   return occluders;
 }
 
@@ -338,7 +331,7 @@ StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& 
         best_cost = *cost;
         outcome.candidate_cost = *cost;
         outcome.best_angle_deg = angles[step] * 180.0 / M_PI;
-        best = step == 0 ? std::vector<double>() : candidates[step];
+        best = step == 0 ? std::vector<double>() : std::move(candidates[step]);
       }
     }
     if (!best.empty()) {

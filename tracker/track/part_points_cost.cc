@@ -26,6 +26,23 @@ void SampleTerms(const BicubicSampler& sampler, const BicubicSampler::Stencil& s
   }
 }
 
+// Distance and/or color values only (no derivatives), as the terms need.
+void SampleValues(const BicubicSampler& sampler, const BicubicSampler::Stencil& stencil,
+                  const PartPointsCostTerms& terms, double* d, double c[3]) {
+  if (terms.use_silhouette && terms.use_color) {
+    sampler.DistanceAndColorValue(stencil, d, c);
+  } else if (terms.use_silhouette) {
+    *d = sampler.DistanceValue(stencil);
+  } else {
+    sampler.ColorValue(stencil, c);
+  }
+}
+
+// Points per chunk of the evaluation loops: each chunk's projections and
+// stencils first, prefetching the neighbourhoods (BicubicSampler::Prefetch),
+// then its lookups, which then mostly find them in the cache.
+constexpr size_t kLookupChunk = 16;
+
 }  // namespace
 
 PartPointsCost::PartPointsCost(const KinematicChain& chain, int part, const PreparedCamera& camera,
@@ -150,15 +167,12 @@ bool PartPointsCost::EvaluateResiduals(const Eigen::Matrix3d& rotation,
   const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
   const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
   const BicubicSampler sampler(*camera_, packed_);
-  const bool both_terms = terms_.use_silhouette && terms_.use_color;
   // Residuals only: no derivatives. The projection divides as ceres::Jet does
   // (x * (1 / z)), so these residuals equal those of a Jacobian evaluation at
-  // the same parameters bit for bit. In chunks, as Linearize: the stencils
-  // first, prefetching the neighbourhoods, then the lookups.
-  constexpr size_t kChunk = 16;
-  BicubicSampler::Stencil stencils[kChunk];
-  for (size_t chunk = 0; chunk < points_.size(); chunk += kChunk) {
-    const size_t chunk_size = std::min(kChunk, points_.size() - chunk);
+  // the same parameters bit for bit. In chunks (kLookupChunk).
+  BicubicSampler::Stencil stencils[kLookupChunk];
+  for (size_t chunk = 0; chunk < points_.size(); chunk += kLookupChunk) {
+    const size_t chunk_size = std::min(kLookupChunk, points_.size() - chunk);
     for (size_t c = 0; c < chunk_size; ++c) {
       const Eigen::Vector3d mapped = rotation * points_[chunk + c] + translation;
       const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
@@ -175,13 +189,7 @@ bool PartPointsCost::EvaluateResiduals(const Eigen::Matrix3d& rotation,
       const BicubicSampler::Stencil& stencil = stencils[c];
       double* r = residuals + i * residuals_per_point_;
       double d = 0, rgb[3] = {0, 0, 0};
-      if (both_terms) {
-        sampler.DistanceAndColorValue(stencil, &d, rgb);
-      } else if (terms_.use_silhouette) {
-        d = sampler.DistanceValue(stencil);
-      } else {
-        sampler.ColorValue(stencil, rgb);
-      }
+      SampleValues(sampler, stencil, terms_, &d, rgb);
       int row = 0;
       if (terms_.use_silhouette) {
         const double excess = d - terms_.boundary_offset_px;
@@ -304,13 +312,12 @@ bool PartPointsCost::Linearize(double const* const* parameters, double* cost, do
   Eigen::Matrix<double, 6, 6> s = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> beta = Eigen::Matrix<double, 6, 1>::Zero();
   double sum_squares = 0;
-  // In chunks: first every point's projection and stencil, prefetching its
-  // neighbourhood, then the lookups, which then mostly find it in the cache.
-  constexpr size_t kChunk = 16;
-  BicubicSampler::Stencil stencils[kChunk];
-  Eigen::Matrix<double, 2, 6> projection_rows[kChunk];
-  for (size_t chunk = 0; chunk < points_.size(); chunk += kChunk) {
-    const size_t chunk_size = std::min(kChunk, points_.size() - chunk);
+  // In chunks (kLookupChunk): the projections, their derivatives and stencils,
+  // then the lookups.
+  BicubicSampler::Stencil stencils[kLookupChunk];
+  Eigen::Matrix<double, 2, 6> projection_rows[kLookupChunk];
+  for (size_t chunk = 0; chunk < points_.size(); chunk += kLookupChunk) {
+    const size_t chunk_size = std::min(kLookupChunk, points_.size() - chunk);
     for (size_t c = 0; c < chunk_size; ++c) {
       const Eigen::Vector3d mapped = motion.rotation * points_[chunk + c] + motion.translation;
       const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
