@@ -12,9 +12,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "core/camera/rig.h"
+#include "core/image/image_io.h"
 #include "renderer/avatar/procedural_avatar.h"
 #include "renderer/render/frame_renderer.h"
 #include "tracker/sfs/bounding_edges.h"
@@ -84,6 +87,38 @@ void BM_PrepareFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PrepareFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+// Reading the frame's 16 PNGs (8 color images, 8 masks), written as `sfsat
+// render` writes them (cv::imwrite's defaults), from the page cache on one
+// thread: arg 0 through cv::imread, arg 1 through ReadPngUnchanged
+// (core/image/png_decoder.h).
+void BM_ReadFramePngs(benchmark::State& state) {
+  const BenchFrame& f = Frame();
+  const std::string dir = std::filesystem::temp_directory_path().string() + "/sfs_benchmark_pngs";
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> paths;
+  for (size_t k = 0; k < f.images.size(); ++k) {
+    paths.push_back(dir + "/image" + std::to_string(k) + ".png");
+    cv::imwrite(paths.back(), f.images[k]);
+    paths.push_back(dir + "/mask" + std::to_string(k) + ".png");
+    cv::imwrite(paths.back(), f.masks[k]);
+  }
+  const bool fast = state.range(0) == 1;
+  for (auto _ : state) {
+    for (const std::string& path : paths) {
+      cv::Mat image =
+          fast ? OrDie(ReadPngUnchanged(path), "read") : cv::imread(path, cv::IMREAD_UNCHANGED);
+      benchmark::DoNotOptimize(image.data);
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_ReadFramePngs)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void BM_CarveHull(benchmark::State& state) {
   const BenchFrame& f = Frame();

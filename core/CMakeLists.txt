@@ -1,5 +1,6 @@
 sfsat_add_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
-                 nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp Threads::Threads)
+                 nlohmann_json::nlohmann_json yaml-cpp::yaml-cpp PkgConfig::LIBDEFLATE
+                 Threads::Threads)
 # calib3d is optional and used only by tests (camera_test compares the projection with
 # cv::projectPoints); lean OpenCV installs lack it and those tests skip.
 if(TARGET opencv_calib3d)

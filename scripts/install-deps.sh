@@ -12,6 +12,7 @@ packages=(
   libtinygltf-dev libstb-dev nlohmann-json3-dev
   libyaml-cpp-dev
   libcli11-dev
+  libdeflate-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "core/image/png_decoder.h"
 
 namespace sfsat {
 
@@ -60,9 +63,18 @@ Status CheckSize(const std::string& path, const cv::Mat& image, cv::Size expecte
 StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return Status::Error(path + ": missing file");
+  std::ifstream file(path, std::ios::binary);
+  std::vector<uint8_t> bytes(std::filesystem::file_size(path, ec));
+  if (ec || !file.read(reinterpret_cast<char*>(bytes.data()),
+                       static_cast<std::streamsize>(bytes.size()))) {
+    return Status::Error(path + ": cannot read the file");
+  }
+  SFSAT_ASSIGN_OR_RETURN(std::optional<cv::Mat> fast, DecodePngFast(bytes, path));
+  if (fast) return std::move(*fast);
+  // A layout the fast decoder leaves to OpenCV (png_decoder.h).
   cv::Mat image;
   try {
-    image = cv::imread(path, cv::IMREAD_UNCHANGED);
+    image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     return Status::Error(path + ": cannot decode PNG: " + e.msg);
   }

@@ -21,8 +21,11 @@ cv::Mat DepthMetresToMillimetres(const cv::Mat& depth_m);
 // CV_16UC1 mm -> CV_32FC1 metres (0 stays 0 = none).
 cv::Mat DepthMillimetresToMetres(const cv::Mat& depth_mm);
 
-// Reads a PNG as stored (any depth and channel count); errors name the file
-// (missing, truncated or corrupt).
+// Reads a PNG as stored (any depth and channel count), as cv::imread with
+// cv::IMREAD_UNCHANGED returns it: the common layouts through DecodePngFast
+// (core/image/png_decoder.h), the others through OpenCV. Errors name the file
+// (missing, truncated or corrupt) and start "<path>: cannot decode PNG" when the
+// content is bad.
 StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path);
 
 Status WriteDepthPng(const std::string& path, const cv::Mat& depth_mm);  // CV_16UC1
