@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "tracker/sfs/distance_transform.h"
 #include "tracker/sfs/parallel_for.h"
 
 namespace sfsat {
@@ -78,12 +79,7 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
       prepared.distance_px =
           cv::Mat(height, width, CV_32FC1, cv::Scalar(std::hypot(double(width), double(height))));
     } else {
-      // distanceTransform measures the distance to the nearest zero pixel, so
-      // feed it the complement: silhouette pixels are the zeros.
-      cv::Mat complement;
-      cv::compare(prepared.mask, 0, complement, cv::CMP_EQ);
-      cv::distanceTransform(complement, prepared.distance_px, cv::DIST_L2, cv::DIST_MASK_PRECISE,
-                            CV_32F);
+      DistanceToForeground(prepared.mask, &prepared.distance_px);
     }
     auto grid =
         std::make_shared<DistanceGrid>(prepared.distance_px.ptr<float>(), 0, height, 0, width);
