@@ -1,9 +1,14 @@
 #include "tracker/sfs/distance_transform.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace sfsat {
 namespace {
@@ -22,44 +27,74 @@ bool Hidden(int64_t a, int64_t fa, int64_t b, int64_t fb, int64_t c, int64_t fc)
   return num_bc * den_ab <= num_ab * den_bc;
 }
 
+// Pass 1's sweep down: the distance to the nearest foreground pixel at or
+// above, from the row above's (null for the first row).
+void DownwardRow(const uint8_t* __restrict mask, const int32_t* __restrict above, int width,
+                 int32_t* __restrict g) {
+  if (above == nullptr) {
+    for (int x = 0; x < width; ++x) g[x] = mask[x] != 0 ? 0 : kNoForeground;
+    return;
+  }
+  for (int x = 0; x < width; ++x) {
+    const int32_t from_above = std::min(above[x] + 1, kNoForeground);
+    g[x] = mask[x] != 0 ? 0 : from_above;
+  }
+}
+
+// Pass 1's sweep up: the nearer of that and the row below's plus one.
+void UpwardRow(const int32_t* __restrict below, int width, int32_t* __restrict g) {
+  for (int x = 0; x < width; ++x) g[x] = std::min(g[x], below[x] + 1);
+}
+
+// out[i] = sqrtf(squared[i]): IEEE square roots, correctly rounded either way,
+// four at a time where SSE2 is there (the scalar loop was a third of the time).
+void SquareRoots(const int32_t* squared, int n, float* out) {
+  int i = 0;
+#ifdef __SSE2__
+  for (; i + 4 <= n; i += 4) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(squared + i));
+    _mm_storeu_ps(out + i, _mm_sqrt_ps(_mm_cvtepi32_ps(v)));
+  }
+#endif
+  for (; i < n; ++i) out[i] = std::sqrt(static_cast<float>(squared[i]));
+}
+
 }  // namespace
 
 void DistanceToForeground(const cv::Mat& mask, cv::Mat* distance_px) {
-  CV_Assert(mask.type() == CV_8UC1);
+  CV_Assert(mask.type() == CV_8UC1 && mask.cols < 32768 && mask.rows < 32768);
   const int width = mask.cols, height = mask.rows;
   distance_px->create(height, width, CV_32FC1);
 
   // Pass 1, per column: the vertical distance (rows) to the nearest foreground
-  // pixel, as squared distances f; row by row so that the loops run along
-  // memory and vectorise.
-  std::vector<int32_t> vertical(static_cast<size_t>(width) * height);
-  std::vector<uint8_t> column_has_foreground(width, 0);
+  // pixel, kNoForeground for none; row by row, so that the loops run along
+  // memory and vectorise. The buffers are kept per thread, not reallocated per
+  // image.
+  thread_local std::vector<int32_t> vertical;
+  thread_local std::vector<int32_t> squared;  // < 2^31 for the sizes allowed
+  vertical.resize(static_cast<size_t>(width) * height);
+  squared.resize(width);
   for (int y = 0; y < height; ++y) {
-    const uint8_t* m = mask.ptr<uint8_t>(y);
     int32_t* g = &vertical[static_cast<size_t>(y) * width];
-    const int32_t* above = y > 0 ? g - width : nullptr;
-    for (int x = 0; x < width; ++x) {
-      const int32_t from_above = above != nullptr ? above[x] + 1 : kNoForeground;
-      g[x] = m[x] != 0 ? 0 : std::min(from_above, kNoForeground);
-      column_has_foreground[x] |= m[x] != 0;
-    }
+    DownwardRow(mask.ptr<uint8_t>(y), y > 0 ? g - width : nullptr, width, g);
   }
   for (int y = height - 2; y >= 0; --y) {
     int32_t* g = &vertical[static_cast<size_t>(y) * width];
-    const int32_t* below = g + width;
-    for (int x = 0; x < width; ++x) g[x] = std::min(g[x], below[x] + 1);
+    UpwardRow(g + width, width, g);
   }
-  std::vector<int> columns;  // the parabola sites: columns holding foreground
+  // The parabola sites: the columns holding foreground, whose top row's
+  // distance is then finite.
+  std::vector<int> columns;
   for (int x = 0; x < width; ++x) {
-    if (column_has_foreground[x]) columns.push_back(x);
+    if (vertical[x] < kNoForeground) columns.push_back(x);
   }
   if (columns.empty()) {
     distance_px->setTo(std::numeric_limits<float>::infinity());
     return;
   }
 
-  // Pass 2, per row: d^2(x) = min over sites q of (x - q)^2 + f(q), from the
-  // lower envelope of the sites' parabolas.
+  // Pass 2, per row: d^2(x) = min over sites q of (x - q)^2 + f(q) with
+  // f(q) = vertical(q)^2, from the lower envelope of the sites' parabolas.
   std::vector<int64_t> site(columns.size()), site_f(columns.size());
   for (int y = 0; y < height; ++y) {
     const int32_t* g = &vertical[static_cast<size_t>(y) * width];
@@ -71,7 +106,6 @@ void DistanceToForeground(const cv::Mat& mask, cv::Mat* distance_px) {
       site_f[n] = fq;
       ++n;
     }
-    float* out = distance_px->ptr<float>(y);
     size_t k = 0;
     for (int x = 0; x < width; ++x) {
       // Each envelope site is lowest on one interval, in order: move on while
@@ -87,8 +121,9 @@ void DistanceToForeground(const cv::Mat& mask, cv::Mat* distance_px) {
         best = next;
         ++k;
       }
-      out[x] = std::sqrt(static_cast<float>(best));
+      squared[x] = static_cast<int32_t>(best);
     }
+    SquareRoots(squared.data(), width, distance_px->ptr<float>(y));
   }
 }
 
