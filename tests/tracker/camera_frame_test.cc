@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
@@ -51,6 +52,31 @@ TEST(CameraFrameTest, DistanceTransformMatchesBruteForce) {
   double rgb[3];
   cam->Color(7.5, 8.25, rgb);
   EXPECT_NEAR(rgb[2], 1.0, 1e-6);
+}
+
+// The color image is RGB in [0, 1]: exactly OpenCV's BGR2RGB then convertTo
+// with scale 1 / 255, and then its Gaussian blur.
+TEST(CameraFrameTest, ColorIsOpenCvsConversionBitForBit) {
+  const int w = 37, h = 23;
+  cv::Mat image(h, w, CV_8UC3);
+  cv::randu(image, 0, 256);
+  const cv::Mat mask(h, w, CV_8UC1, cv::Scalar(255));
+  cv::Mat rgb, expected;
+  cv::cvtColor(image, rgb, cv::COLOR_BGR2RGB);
+  rgb.convertTo(expected, CV_32FC3, 1.0 / 255.0);
+  PrepareOptions sharp;
+  sharp.color_blur_sigma_px = 0;
+  auto cam = PrepareCamera(SmallCamera(w, h), image, mask, sharp);
+  ASSERT_TRUE(cam.ok()) << cam.message();
+  ASSERT_EQ(cam->color_rgb.type(), CV_32FC3);
+  EXPECT_EQ(std::memcmp(cam->color_rgb.data, expected.data, expected.total() * expected.elemSize()),
+            0);
+  cam = PrepareCamera(SmallCamera(w, h), image, mask, PrepareOptions());
+  ASSERT_TRUE(cam.ok()) << cam.message();
+  const double sigma = PrepareOptions().color_blur_sigma_px;
+  cv::GaussianBlur(expected, expected, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+  EXPECT_EQ(std::memcmp(cam->color_rgb.data, expected.data, expected.total() * expected.elemSize()),
+            0);
 }
 
 TEST(CameraFrameTest, InterpolatorsGiveDerivatives) {

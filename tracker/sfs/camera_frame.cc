@@ -17,6 +17,24 @@ std::string SizeString(int width, int height) {
   return std::to_string(width) + "x" + std::to_string(height);
 }
 
+// CV_8UC3 BGR -> CV_32FC3 RGB in [0, 1] in one pass: the same values as
+// cv::cvtColor(BGR2RGB) then convertTo(CV_32F, 1 / 255.0), which multiplies
+// by the scale rounded to float (a test compares them), without the
+// intermediate image.
+void BgrToRgbUnit(const cv::Mat& bgr, cv::Mat* rgb) {
+  rgb->create(bgr.size(), CV_32FC3);
+  const float scale = static_cast<float>(1.0 / 255.0);
+  for (int r = 0; r < bgr.rows; ++r) {
+    const uint8_t* __restrict in = bgr.ptr<uint8_t>(r);
+    float* __restrict out = rgb->ptr<float>(r);
+    for (int c = 0; c < bgr.cols; ++c) {
+      out[3 * c] = static_cast<float>(in[3 * c + 2]) * scale;
+      out[3 * c + 1] = static_cast<float>(in[3 * c + 1]) * scale;
+      out[3 * c + 2] = static_cast<float>(in[3 * c]) * scale;
+    }
+  }
+}
+
 }  // namespace
 
 Status PrepareOptions::Check() const {
@@ -98,9 +116,7 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
       return Status::Error(who + ": color image is " + SizeString(image_bgr.cols, image_bgr.rows) +
                            " but the calibration says " + SizeString(width, height));
     }
-    cv::Mat rgb;
-    cv::cvtColor(image_bgr, rgb, cv::COLOR_BGR2RGB);
-    rgb.convertTo(prepared.color_rgb, CV_32FC3, 1.0 / 255.0);
+    BgrToRgbUnit(image_bgr, &prepared.color_rgb);
     if (options.color_blur_sigma_px > 0) {
       cv::GaussianBlur(prepared.color_rgb, prepared.color_rgb, cv::Size(0, 0),
                        options.color_blur_sigma_px, options.color_blur_sigma_px,
