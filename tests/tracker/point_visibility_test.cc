@@ -111,6 +111,38 @@ TEST(PointVisibilityTest, MatchesBruteForceZBuffer) {
   }
 }
 
+// The buffer itself: every pixel of its window holds the nearest depth (as a
+// float) of the splats covering it, +inf where none does, for each radius; the
+// splats of the points on the window's border reach its edges.
+TEST(PointVisibilityTest, BufferEqualsBruteForceDepths) {
+  const Camera camera = TestCamera();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(0, camera.intrinsics.width - 1),
+      v(0, camera.intrinsics.height - 1), depth(2.0, 4.0);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 400; ++i) points.push_back(PointAtPixel(camera, u(rng), v(rng), depth(rng)));
+  for (int radius : {0, 1, 2, 3}) {
+    SCOPED_TRACE("radius " + std::to_string(radius));
+    const PointDepthBuffer buffer(camera, points, radius);
+    std::vector<Projected> projected;
+    for (const Eigen::Vector3d& p : points) projected.push_back(ProjectForOracle(camera, p));
+    int covered = 0;
+    for (int row = 0; row < camera.intrinsics.height; ++row) {
+      for (int col = 0; col < camera.intrinsics.width; ++col) {
+        float nearest = std::numeric_limits<float>::infinity();
+        for (const Projected& q : projected) {
+          if (q.valid && std::abs(q.col - col) <= radius && std::abs(q.row - row) <= radius) {
+            nearest = std::min(nearest, static_cast<float>(q.depth));
+          }
+        }
+        covered += std::isfinite(nearest) ? 1 : 0;
+        ASSERT_EQ(buffer.DepthAt(col, row), nearest) << "pixel " << col << ", " << row;
+      }
+    }
+    EXPECT_GT(covered, 300);
+  }
+}
+
 // Testing some points against a buffer of the others gives, for them, exactly
 // the flags of one z-buffer of all the points.
 TEST(PointVisibilityTest, OccluderBufferEqualsOneBufferOfTheUnion) {

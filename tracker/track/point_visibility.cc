@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#ifdef __SSE2__
+#include <xmmintrin.h>
+#endif
+
 namespace sfsat {
 namespace {
 
@@ -70,6 +74,7 @@ PointDepthBuffer::PointDepthBuffer(const Camera& camera, const std::vector<Splat
   window_ = cv::Rect(min_col, min_row, max_col - min_col + 1, max_row - min_row + 1);
   depth_m_.create(window_.height, window_.width, CV_32FC1);
   depth_m_.setTo(cv::Scalar(std::numeric_limits<float>::infinity()));
+  const int window_width = window_.width;
   for (const Splat& s : splats) {
     if (!s.valid) continue;
     const float d = static_cast<float>(s.depth_m);
@@ -78,6 +83,16 @@ PointDepthBuffer::PointDepthBuffer(const Camera& camera, const std::vector<Splat
     for (int y = std::max(min_row, s.row - splat_radius_px);
          y <= std::min(max_row, s.row + splat_radius_px); ++y) {
       float* line = depth_m_.ptr<float>(y - min_row);
+#ifdef __SSE2__
+      // The default radius 1: a row of the splat is 3 pixels, done as one 4-wide
+      // minimum whose fourth lane takes min(pixel, +inf), i.e. stores the pixel
+      // back unchanged, where the row has room for it. The same values as below.
+      if (x1 - x0 == 2 && x0 + 4 <= window_width) {
+        const __m128 splat = _mm_set_ps(std::numeric_limits<float>::infinity(), d, d, d);
+        _mm_storeu_ps(line + x0, _mm_min_ps(_mm_loadu_ps(line + x0), splat));
+        continue;
+      }
+#endif
       // An unconditional store of the minimum: branch-free (perf annotate put most
       // of this constructor's samples on the conditional store's compare and branch).
       for (int x = x0; x <= x1; ++x) line[x] = std::min(line[x], d);
