@@ -188,35 +188,44 @@ TEST_P(PartPointsCostTest, PackedImageGivesTheSameResidualsAndJacobians) {
 // Linearize() equals J^T J, J^T r and 1/2 |r|^2 formed from Evaluate()'s
 // residuals and Jacobians, for every part (paths of 6, 9 and 10 DOFs) and each
 // term alone.
+// Also with lens distortion, whose projection derivatives take another path
+// (Jets) than the distortion-free one (written out).
 TEST_P(PartPointsCostTest, LinearizeEqualsNormalEquationsOfTheJacobian) {
   const bool inverse = GetParam();
-  for (const auto& [use_silhouette, use_color] :
-       {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
-    PartPointsCostTerms terms;
-    terms.sqrt_tau = sqrt_tau_;
-    terms.use_silhouette = use_silhouette;
-    terms.use_color = use_color;
-    for (int part = 0; part < chain_.num_parts(); ++part) {
-      const std::vector<double*> blocks = PathParameterBlocks(chain_, part, state_.data());
-      PartPointsCost cost(chain_, part, camera_, inverse, points_, colors_, terms);
-      std::vector<double> r;
-      Eigen::MatrixXd j;
-      EvaluateDense(cost, blocks, &r, &j);
-      const Eigen::Map<const Eigen::VectorXd> residuals(r.data(), r.size());
-      const Eigen::MatrixXd expected_jtj = j.transpose() * j;
-      const Eigen::VectorXd expected_jtr = j.transpose() * residuals;
-      const int n = static_cast<int>(j.cols());
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jtj(n, n);
-      Eigen::VectorXd jtr(n);
-      double half_squares = -1;
-      ASSERT_TRUE(cost.Linearize(blocks.data(), &half_squares, jtj.data(), jtr.data()));
-      const std::string where = "part " + std::to_string(part) + " silhouette " +
-                                std::to_string(use_silhouette) + " color " +
-                                std::to_string(use_color);
-      ASSERT_GT(expected_jtj.norm(), 1e-3) << where;
-      EXPECT_NEAR(half_squares, 0.5 * residuals.squaredNorm(), 1e-12 * (1 + half_squares)) << where;
-      EXPECT_LT((jtj - expected_jtj).norm(), 1e-9 * expected_jtj.norm()) << where;
-      EXPECT_LT((jtr - expected_jtr).norm(), 1e-9 * (1e-9 + expected_jtr.norm())) << where;
+  PreparedCamera distorted = camera_;
+  distorted.camera.intrinsics.k1 = -0.12;
+  distorted.camera.intrinsics.k2 = 0.03;
+  distorted.camera.intrinsics.p1 = 0.002;
+  for (const PreparedCamera* camera : {&camera_, &distorted}) {
+    for (const auto& [use_silhouette, use_color] :
+         {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
+      PartPointsCostTerms terms;
+      terms.sqrt_tau = sqrt_tau_;
+      terms.use_silhouette = use_silhouette;
+      terms.use_color = use_color;
+      for (int part = 0; part < chain_.num_parts(); ++part) {
+        const std::vector<double*> blocks = PathParameterBlocks(chain_, part, state_.data());
+        PartPointsCost cost(chain_, part, *camera, inverse, points_, colors_, terms);
+        std::vector<double> r;
+        Eigen::MatrixXd j;
+        EvaluateDense(cost, blocks, &r, &j);
+        const Eigen::Map<const Eigen::VectorXd> residuals(r.data(), r.size());
+        const Eigen::MatrixXd expected_jtj = j.transpose() * j;
+        const Eigen::VectorXd expected_jtr = j.transpose() * residuals;
+        const int n = static_cast<int>(j.cols());
+        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jtj(n, n);
+        Eigen::VectorXd jtr(n);
+        double half_squares = -1;
+        ASSERT_TRUE(cost.Linearize(blocks.data(), &half_squares, jtj.data(), jtr.data()));
+        const std::string where =
+            std::string(camera == &camera_ ? "" : "distorted ") + "part " + std::to_string(part) +
+            " silhouette " + std::to_string(use_silhouette) + " color " + std::to_string(use_color);
+        ASSERT_GT(expected_jtj.norm(), 1e-3) << where;
+        EXPECT_NEAR(half_squares, 0.5 * residuals.squaredNorm(), 1e-12 * (1 + half_squares))
+            << where;
+        EXPECT_LT((jtj - expected_jtj).norm(), 1e-9 * expected_jtj.norm()) << where;
+        EXPECT_LT((jtr - expected_jtr).norm(), 1e-9 * (1e-9 + expected_jtr.norm())) << where;
+      }
     }
   }
 }

@@ -38,6 +38,36 @@ void SampleValues(const BicubicSampler& sampler, const BicubicSampler::Stencil& 
   }
 }
 
+// The pixel of a camera-frame point and its derivatives d(u, v)/d(x, y, z);
+// false when the point is not in front (kMinDepthM). Without distortion the
+// derivatives are written out: the operations, in order, of ProjectPointInCamera
+// on ceres::Jet<double, 3> (Jet division: 1 / z, then x * (1 / z), then the
+// derivative (e_x - (x / z) e_z) / z; the products with the intrinsics), so the
+// values are those of the Jet evaluation bit for bit, at a fraction of its cost.
+bool ProjectWithDerivatives(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& in_cam,
+                            double uv[2], Eigen::Matrix<double, 2, 3>* d_uv_d_cam) {
+  if (intrinsics.HasDistortion()) {
+    using Jet3 = ceres::Jet<double, 3>;
+    const Jet3 in_cam_jet[3] = {Jet3(in_cam[0], 0), Jet3(in_cam[1], 1), Jet3(in_cam[2], 2)};
+    Jet3 uv_jet[2];
+    if (!ProjectPointInCamera(intrinsics, in_cam_jet, uv_jet, kMinDepthM)) return false;
+    for (int r = 0; r < 2; ++r) {
+      uv[r] = uv_jet[r].a;
+      d_uv_d_cam->row(r) = uv_jet[r].v.transpose();
+    }
+    return true;
+  }
+  if (!(in_cam[2] > kMinDepthM)) return false;
+  const double inverse_depth = 1.0 / in_cam[2];
+  const double x = in_cam[0] * inverse_depth;
+  const double y = in_cam[1] * inverse_depth;
+  uv[0] = intrinsics.fx * x + intrinsics.cx;
+  uv[1] = intrinsics.fy * y + intrinsics.cy;
+  *d_uv_d_cam << intrinsics.fx * inverse_depth, 0.0, intrinsics.fx * (-x * inverse_depth), 0.0,
+      intrinsics.fy * inverse_depth, intrinsics.fy * (-y * inverse_depth);
+  return true;
+}
+
 // Points per chunk of the evaluation loops: each chunk's projections and
 // stencils first, prefetching the neighbourhoods (BicubicSampler::Prefetch),
 // then its lookups, which then mostly find them in the cache.
@@ -306,7 +336,6 @@ bool PartPointsCost::Linearize(double const* const* parameters, double* cost, do
   const Eigen::Matrix3d cam_rotation = camera.cam_from_world.rotation.toRotationMatrix();
   const Eigen::Vector3d& cam_translation = camera.cam_from_world.translation;
   const BicubicSampler sampler(*camera_, packed_);
-  using Jet3 = ceres::Jet<double, 3>;
 
   // Sums over the points in twist coordinates: S = sum E^T A E, beta = sum E^T b.
   Eigen::Matrix<double, 6, 6> s = Eigen::Matrix<double, 6, 6>::Zero();
@@ -321,12 +350,9 @@ bool PartPointsCost::Linearize(double const* const* parameters, double* cost, do
     for (size_t c = 0; c < chunk_size; ++c) {
       const Eigen::Vector3d mapped = motion.rotation * points_[chunk + c] + motion.translation;
       const Eigen::Vector3d in_cam = cam_rotation * mapped + cam_translation;
-      const Jet3 in_cam_jet[3] = {Jet3(in_cam[0], 0), Jet3(in_cam[1], 1), Jet3(in_cam[2], 2)};
-      Jet3 uv_jet[2];
-      if (!ProjectPointInCamera(camera.intrinsics, in_cam_jet, uv_jet, kMinDepthM)) return false;
+      double uv[2];
       Eigen::Matrix<double, 2, 3> d_uv_d_cam;
-      d_uv_d_cam.row(0) = uv_jet[0].v.transpose();
-      d_uv_d_cam.row(1) = uv_jet[1].v.transpose();
+      if (!ProjectWithDerivatives(camera.intrinsics, in_cam, uv, &d_uv_d_cam)) return false;
       const Eigen::Matrix<double, 2, 3> d_uv_d_mapped = d_uv_d_cam * cam_rotation;
       // E = d(u, v)/d(omega, v): d(uv_r) = P_r . (omega x x + v) = omega . (x x P_r) + v . P_r.
       Eigen::Matrix<double, 2, 6>& e = projection_rows[c];
@@ -335,7 +361,7 @@ bool PartPointsCost::Linearize(double const* const* parameters, double* cost, do
         e.template block<1, 3>(r, 0) = mapped.cross(p_row).transpose();
         e.template block<1, 3>(r, 3) = p_row.transpose();
       }
-      stencils[c] = sampler.MakeStencil(uv_jet[0].a, uv_jet[1].a);
+      stencils[c] = sampler.MakeStencil(uv[0], uv[1]);
       sampler.Prefetch(stencils[c]);
     }
     for (size_t c = 0; c < chunk_size; ++c) {
