@@ -46,6 +46,11 @@ void UpwardRow(const int32_t* __restrict below, int width, int32_t* __restrict g
   for (int x = 0; x < width; ++x) g[x] = std::min(g[x], below[x] + 1);
 }
 
+// ceil(num / den) for den > 0.
+int64_t CeilDiv(int64_t num, int64_t den) {
+  return num >= 0 ? (num + den - 1) / den : -((-num) / den);
+}
+
 // out[i] = sqrtf(squared[i]): IEEE square roots, correctly rounded either way,
 // four at a time where SSE2 is there (the scalar loop was a third of the time).
 void SquareRoots(const int32_t* squared, int n, float* out) {
@@ -106,22 +111,22 @@ void DistanceToForeground(const cv::Mat& mask, cv::Mat* distance_px) {
       site_f[n] = fq;
       ++n;
     }
-    size_t k = 0;
-    for (int x = 0; x < width; ++x) {
-      // Each envelope site is lowest on one interval, in order: move on while
-      // the next one is at least as low at x.
-      const auto value = [&](size_t i) {
-        const int64_t dx = x - site[i];
-        return dx * dx + site_f[i];
-      };
-      int64_t best = value(k);
-      while (k + 1 < n) {
-        const int64_t next = value(k + 1);
-        if (next > best) break;
-        best = next;
-        ++k;
+    // Site k is lowest from the first pixel at or right of its intersection with
+    // site k - 1 up to that of site k + 1 (the intersections increase along the
+    // envelope): fill each site's pixels in one tight loop.
+    int begin = 0;
+    for (size_t k = 0; k < n; ++k) {
+      int end = width;
+      if (k + 1 < n) {
+        const int64_t num =
+            (site_f[k + 1] + site[k + 1] * site[k + 1]) - (site_f[k] + site[k] * site[k]);
+        const int64_t den = 2 * (site[k + 1] - site[k]);
+        end = static_cast<int>(std::clamp<int64_t>(CeilDiv(num, den), begin, width));
       }
-      squared[x] = static_cast<int32_t>(best);
+      const int32_t q = static_cast<int32_t>(site[k]);
+      const int32_t fq = static_cast<int32_t>(site_f[k]);
+      for (int x = begin; x < end; ++x) squared[x] = (x - q) * (x - q) + fq;
+      begin = end;
     }
     SquareRoots(squared.data(), width, distance_px->ptr<float>(y));
   }
