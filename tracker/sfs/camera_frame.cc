@@ -71,6 +71,11 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
   } else {
     for (int r = 0; r < mask.rows; ++r) {
       const uint8_t* row = mask.ptr<uint8_t>(r);
+      // A branch-free test of the row first (it vectorises); the pixel is
+      // looked for only in a row that holds one.
+      uint8_t bad = 0;
+      for (int c = 0; c < mask.cols; ++c) bad |= static_cast<uint8_t>(row[c] != 0 && row[c] != 255);
+      if (!bad) continue;
       for (int c = 0; c < mask.cols; ++c) {
         if (row[c] != 0 && row[c] != 255) {
           return Status::Error(who + ": mask must hold only 0 and 255, found " +
