@@ -82,6 +82,18 @@ StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path) {
   return image;
 }
 
+bool IsBinaryMask(const cv::Mat& mask) {
+  CV_Assert(mask.type() == CV_8UC1);
+  for (int r = 0; r < mask.rows; ++r) {
+    const uint8_t* row = mask.ptr<uint8_t>(r);
+    // No early exit inside the row, so that the loop vectorises.
+    uint8_t bad = 0;
+    for (int c = 0; c < mask.cols; ++c) bad |= static_cast<uint8_t>(row[c] != 0 && row[c] != 255);
+    if (bad) return false;
+  }
+  return true;
+}
+
 Status WriteDepthPng(const std::string& path, const cv::Mat& depth_mm) {
   if (depth_mm.type() != CV_16UC1)
     return Status::Error(path + ": depth must be CV_16UC1 millimetres");

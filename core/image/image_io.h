@@ -28,6 +28,9 @@ cv::Mat DepthMillimetresToMetres(const cv::Mat& depth_mm);
 // content is bad.
 StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path);
 
+// True when every pixel of a CV_8UC1 mask is 0 or 255 (branch-free per row).
+bool IsBinaryMask(const cv::Mat& mask);
+
 Status WriteDepthPng(const std::string& path, const cv::Mat& depth_mm);  // CV_16UC1
 // Errors name the file: missing, undecodable (truncated), wrong type, or a size
 // other than expected_size (when it is not empty).

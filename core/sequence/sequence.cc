@@ -239,16 +239,6 @@ Status WritePng(const std::string& path, const cv::Mat& image) {
   return Status::Ok();
 }
 
-bool IsBinaryMask(const cv::Mat& mask) {
-  for (int r = 0; r < mask.rows; ++r) {
-    const uint8_t* row = mask.ptr<uint8_t>(r);
-    for (int c = 0; c < mask.cols; ++c) {
-      if (row[c] != 0 && row[c] != 255) return false;
-    }
-  }
-  return true;
-}
-
 std::string SizeString(const cv::Mat& m) {
   return std::to_string(m.cols) + "x" + std::to_string(m.rows);
 }

@@ -88,6 +88,19 @@ TEST(ImageIoTest, HostileInputs) {
   EXPECT_NE(WriteLabelPng(dir + "/x.png", big).message().find("CV_8UC1"), std::string::npos);
 }
 
+TEST(ImageIoTest, BinaryMaskCheck) {
+  cv::Mat mask(7, 33, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(3, 2, 20, 4)).setTo(255);
+  EXPECT_TRUE(IsBinaryMask(mask));
+  for (const cv::Point p : {cv::Point(0, 0), cv::Point(32, 6), cv::Point(17, 3)}) {
+    for (int value : {1, 128, 254}) {
+      cv::Mat bad = mask.clone();
+      bad.at<uint8_t>(p) = static_cast<uint8_t>(value);
+      EXPECT_FALSE(IsBinaryMask(bad)) << p << " " << value;
+    }
+  }
+}
+
 TEST(ImageIoTest, ContactSheetLayout) {
   std::vector<cv::Mat> tiles = {
       cv::Mat(20, 30, CV_8UC3, cv::Scalar(0, 0, 255)), cv::Mat(10, 30, CV_8UC1, cv::Scalar(128)),

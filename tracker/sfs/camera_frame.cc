@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "core/image/image_io.h"
 #include "tracker/sfs/distance_transform.h"
 #include "tracker/sfs/parallel_for.h"
 
@@ -69,13 +70,10 @@ StatusOr<PreparedCamera> PrepareCamera(const Camera& camera, const cv::Mat& imag
   if (options.binarize_masks) {
     cv::compare(mask, 0, prepared.mask, cv::CMP_GT);
   } else {
-    for (int r = 0; r < mask.rows; ++r) {
+    // The offending pixel is looked for only in a mask that holds one.
+    const bool binary = IsBinaryMask(mask);
+    for (int r = 0; !binary && r < mask.rows; ++r) {
       const uint8_t* row = mask.ptr<uint8_t>(r);
-      // A branch-free test of the row first (it vectorises); the pixel is
-      // looked for only in a row that holds one.
-      uint8_t bad = 0;
-      for (int c = 0; c < mask.cols; ++c) bad |= static_cast<uint8_t>(row[c] != 0 && row[c] != 255);
-      if (!bad) continue;
       for (int c = 0; c < mask.cols; ++c) {
         if (row[c] != 0 && row[c] != 255) {
           return Status::Error(who + ": mask must hold only 0 and 255, found " +
