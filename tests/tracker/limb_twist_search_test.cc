@@ -158,6 +158,9 @@ TEST(LimbTwistSearchTest, OptionsCheckNamesTheField) {
   o = LimbTwistSearchOptions();
   o.steps = 1;
   EXPECT_NE(o.Check().message().find("steps"), std::string::npos);
+  o = LimbTwistSearchOptions();
+  o.score_stride = 0;
+  EXPECT_NE(o.Check().message().find("score_stride"), std::string::npos);
 }
 
 }  // namespace

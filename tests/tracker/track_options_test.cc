@@ -131,14 +131,18 @@ TEST(TrackerOptionsJsonTest, SpeedKeysAreRead) {
 TEST(TrackerOptionsJsonTest, TwistSearchKeysAreReadAndChecked) {
   TrackerOptions o;
   EXPECT_TRUE(o.twist_search.enabled);  // beyond the paper, on by default (measured)
-  ASSERT_TRUE(
-      TrackerOptionsFromJson({{"twist_search", {{"enabled", false}, {"steps", 12}}}}, &o).ok());
+  ASSERT_TRUE(TrackerOptionsFromJson(
+                  {{"twist_search", {{"enabled", false}, {"steps", 12}, {"score_stride", 2}}}}, &o)
+                  .ok());
   EXPECT_FALSE(o.twist_search.enabled);
   EXPECT_EQ(o.twist_search.steps, 12);
+  EXPECT_EQ(o.twist_search.score_stride, 2);
   EXPECT_DOUBLE_EQ(o.twist_search.max_bend_deg, LimbTwistSearchOptions().max_bend_deg);
   const json back = TrackerOptionsToJson(o);
   EXPECT_EQ(back["twist_search"]["enabled"], false);
   EXPECT_EQ(back["twist_search"]["steps"], 12);
+  EXPECT_EQ(back["twist_search"]["score_stride"], 2);
+  EXPECT_EQ(TrackerOptionsToJson(TrackerOptions())["twist_search"]["score_stride"], 4);
 
   const auto error = [](const json& j) {
     TrackerOptions t;
@@ -151,6 +155,9 @@ TEST(TrackerOptionsJsonTest, TwistSearchKeysAreReadAndChecked) {
       std::string::npos);
   EXPECT_NE(error({{"twist_search", {{"steps", 1}}}})
                 .find("twist_search: steps: expected an integer in [2, 72]"),
+            std::string::npos);
+  EXPECT_NE(error({{"twist_search", {{"score_stride", 0}}}})
+                .find("twist_search: score_stride: expected an integer in [1, 64]"),
             std::string::npos);
   EXPECT_NE(error({{"twist_search", {{"max_bend_deg", 200.0}}}})
                 .find("twist_search: max_bend_deg: expected an angle in [0, 180]"),

@@ -138,5 +138,84 @@ TEST_F(TwistSearchTest, SharedOccludersGiveTheSameScores) {
   EXPECT_NE(refused.message().find("occluders"), std::string::npos) << refused.message();
 }
 
+// Scoring on a subsample (LimbTwistSearchOptions::score_stride) changes the
+// scores but not the choice: for the left arm turned by kTwistDeg, the
+// straightened candidates' best at stride 1 and at the default stride is the
+// same, and it is the one that turns the arm back. The backward term is asked
+// for the CSPs at the same stride.
+TEST_F(TwistSearchTest, SubsampledScoresPickTheSameCandidate) {
+  auto loaded = testing_fixtures::LoadOracleModelAndChain(dir_);
+  ASSERT_TRUE(loaded);
+  loaded->model.points = ThinModelPoints(loaded->model.points, 0.02);  // as the tracker
+  const std::vector<TwistLimb> limbs = FindTwistLimbs(loaded->model, loaded->chain);
+  const auto left = std::find_if(limbs.begin(), limbs.end(),
+                                 [](const TwistLimb& l) { return l.role == "left_shoulder"; });
+  ASSERT_NE(left, limbs.end());
+  auto reader = SequenceReader::Open(dir_);
+  ASSERT_TRUE(reader.ok()) << reader.message();
+  std::vector<cv::Mat> images, masks;
+  for (int k = 0; k < reader->calibration().size(); ++k) {
+    auto image = reader->ReadImage(k, 0);
+    auto mask = reader->ReadMask(k, 0);
+    ASSERT_TRUE(image.ok() && mask.ok());
+    images.push_back(*image);
+    masks.push_back(*mask);
+  }
+  PrepareOptions prepare;
+  prepare.prepare_color = true;
+  prepare.prepare_distance = true;
+  auto frame = PrepareFrame(reader->calibration(), images, masks, prepare);
+  ASSERT_TRUE(frame.ok()) << frame.message();
+  ArticulatedAlignmentOptions alignment;
+  // The backward term on, with no reference views to score against: only the
+  // stride the segmentation is asked for is checked.
+  alignment.use_backward = true;
+  std::vector<int> asked_strides;
+  LimbCostFrame cost_frame;
+  cost_frame.chain = &loaded->chain;
+  cost_frame.model = &loaded->model;
+  cost_frame.frame = &*frame;
+  cost_frame.alignment = &alignment;
+  ReferenceViews no_reference;
+  cost_frame.reference = &no_reference;
+  cost_frame.segment = [&](const std::vector<double>&, const std::vector<int>&, int csp_stride) {
+    asked_strides.push_back(csp_stride);
+    return std::vector<BackwardPoint>();
+  };
+  const int stride = LimbTwistSearchOptions().score_stride;
+  ASSERT_GT(stride, 1);
+  const std::vector<double> twisted = TwistLimbState(
+      *left, std::vector<double>(loaded->chain.num_dof(), 0.0), kTwistDeg * M_PI / 180.0);
+  const LimbOccluders occluders = BuildLimbOccluders(cost_frame, left->parts, twisted);
+  constexpr int kSteps = 8;
+  int best_full = -1, best_subsampled = -1;
+  double lowest_full = 1e300, lowest_subsampled = 1e300;
+  int differing = 0;
+  for (int step = 0; step < kSteps; ++step) {
+    const double angle = 2.0 * M_PI * step / kSteps;
+    const std::vector<double> candidate =
+        TwistLimbState(*left, twisted, angle, /*straighten=*/true);
+    const StatusOr<double> full =
+        LimbAlignmentCost(cost_frame, left->parts, candidate, &occluders, 1);
+    const StatusOr<double> subsampled =
+        LimbAlignmentCost(cost_frame, left->parts, candidate, &occluders, stride);
+    ASSERT_TRUE(full.ok()) << full.message();
+    ASSERT_TRUE(subsampled.ok()) << subsampled.message();
+    if (*full != *subsampled) ++differing;
+    if (*full < lowest_full) lowest_full = *full, best_full = step;
+    if (*subsampled < lowest_subsampled) lowest_subsampled = *subsampled, best_subsampled = step;
+  }
+  EXPECT_EQ(differing, kSteps) << "the stride scored the same points";
+  EXPECT_EQ(best_subsampled, best_full);
+  // -kTwistDeg, i.e. 360 - kTwistDeg degrees: the arm turned back.
+  EXPECT_EQ(best_full, static_cast<int>(std::lround((360.0 - kTwistDeg) / (360.0 / kSteps))));
+  ASSERT_EQ(asked_strides.size(), 2u * kSteps);
+  for (int step = 0; step < kSteps; ++step) {
+    EXPECT_EQ(asked_strides[2 * step], 1);
+    EXPECT_EQ(asked_strides[2 * step + 1], stride);
+  }
+  EXPECT_FALSE(LimbAlignmentCost(cost_frame, left->parts, twisted, &occluders, 0).ok());
+}
+
 }  // namespace
 }  // namespace sfsat

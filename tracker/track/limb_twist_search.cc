@@ -44,6 +44,9 @@ Status LimbTwistSearchOptions::Check() const {
     return Status::Error("max_bend_deg: expected an angle in [0, 180] degrees");
   }
   if (steps < 2 || steps > 72) return Status::Error("steps: expected an integer in [2, 72]");
+  if (score_stride < 1 || score_stride > 64) {
+    return Status::Error("score_stride: expected an integer in [1, 64]");
+  }
   return Status::Ok();
 }
 
@@ -166,7 +169,8 @@ LimbOccluders BuildLimbOccluders(const LimbCostFrame& f, const std::vector<int>&
 
 StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int>& parts,
                                    const std::vector<double>& input_state,
-                                   const LimbOccluders* occluders) {
+                                   const LimbOccluders* occluders, int point_stride) {
+  if (point_stride < 1) return Status::Error("LimbAlignmentCost: point_stride must be >= 1");
   if (occluders != nullptr) {
     bool same = occluders->parts == parts && occluders->state.size() == input_state.size() &&
                 occluders->buffers.size() == f.frame->cameras.size();
@@ -210,12 +214,16 @@ StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int
       moved_point.push_back(static_cast<int>(i));
       moved.push_back(transforms[part] * model.points[i].position_in_reference_m);
     }
-    // Per scored part, the indices into `moved` of its points.
+    // Per scored part, the indices into `moved` of its points (every
+    // point_stride-th); all of `moved` is splatted for their visibility.
     std::vector<std::vector<int>> scored(parts.size());
+    std::vector<int> seen(parts.size(), 0);
     for (size_t m = 0; m < moved.size(); ++m) {
       const int part = chain.PartIndex(model.points[moved_point[m]].part_id);
       for (size_t j = 0; j < parts.size(); ++j) {
-        if (parts[j] == part) scored[j].push_back(static_cast<int>(m));
+        if (parts[j] == part && seen[j]++ % point_stride == 0) {
+          scored[j].push_back(static_cast<int>(m));
+        }
       }
     }
     for (size_t k = 0; k < f.frame->cameras.size(); ++k) {
@@ -246,7 +254,7 @@ StatusOr<double> LimbAlignmentCost(const LimbCostFrame& f, const std::vector<int
     }
   }
   if (options.use_backward && f.reference != nullptr && f.segment) {
-    const std::vector<BackwardPoint> csps = f.segment(state, parts);
+    const std::vector<BackwardPoint> csps = f.segment(state, parts, point_stride);
     const ReferenceViews& reference = *f.reference;
     const size_t num_reference = reference.observation.cameras.size();
     const bool packed = reference.packed.size() == num_reference;
@@ -304,8 +312,9 @@ StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& 
     // The candidates are straightened (the end kept on the limb's line), so that
     // they differ only in the rotation about that line and compare among
     // themselves; the 0 degree one is the baseline a rotation must beat. Scored
-    // in parallel, item 0 being the aligned limb and item 1 + step the candidate
-    // of each step, then compared in step order.
+    // in parallel on the subsample, then compared in step order. The aligned
+    // limb is scored (on all points) only if a candidate is re-aligned: on KICK
+    // none is, and that score was 1/9 of the search.
     std::vector<double> angles(options.steps);
     std::vector<std::vector<double>> candidates(options.steps);
     for (int step = 0; step < options.steps; ++step) {
@@ -314,33 +323,40 @@ StatusOr<std::vector<TwistSearchOutcome>> SearchLimbTwists(const LimbCostFrame& 
       if (angles[step] > M_PI) angles[step] -= 2.0 * M_PI;
       candidates[step] = TwistLimbState(limb, *state, angles[step], /*straighten=*/true);
     }
-    std::vector<std::optional<StatusOr<double>>> costs(options.steps + 1);
-    ParallelFor(options.steps + 1, NumWorkers(frame.num_threads, options.steps + 1),
-                [&](int64_t item, int /*worker*/) {
-                  costs[item] = LimbAlignmentCost(
-                      frame, limb.parts, item == 0 ? *state : candidates[item - 1], &occluders);
+    std::vector<std::optional<StatusOr<double>>> costs(options.steps);
+    ParallelFor(options.steps, NumWorkers(frame.num_threads, options.steps),
+                [&](int64_t step, int /*worker*/) {
+                  costs[step] = LimbAlignmentCost(frame, limb.parts, candidates[step], &occluders,
+                                                  options.score_stride);
                 });
-    if (!costs[0]->ok()) continue;  // the limb out of view: nothing to compare
-    outcome.aligned_cost = **costs[0];
-    std::vector<double> best;
+    int best_step = -1;
     double best_cost = std::numeric_limits<double>::infinity();
     for (int step = 0; step < options.steps; ++step) {
-      const StatusOr<double>& cost = *costs[step + 1];
+      const StatusOr<double>& cost = *costs[step];
       if (!cost.ok()) continue;  // the limb out of view in that candidate
       if (*cost < best_cost) {
         best_cost = *cost;
-        outcome.candidate_cost = *cost;
-        outcome.best_angle_deg = angles[step] * 180.0 / M_PI;
-        best = step == 0 ? std::vector<double>() : std::move(candidates[step]);
+        best_step = step;
       }
     }
-    if (!best.empty()) {
+    if (best_step < 0) continue;  // the limb out of view: nothing to compare
+    outcome.unrotated_cost = costs[0]->ok() ? **costs[0] : 0.0;
+    outcome.candidate_cost = best_cost;
+    outcome.best_angle_deg = angles[best_step] * 180.0 / M_PI;
+    outcome.realigned = best_step != 0;
+    if (outcome.realigned) {
+      const StatusOr<double> aligned_cost =
+          LimbAlignmentCost(frame, limb.parts, *state, &occluders);
+      std::vector<double> best = std::move(candidates[best_step]);
       const Status realigned = realign(limb.blocks, &best);
       const StatusOr<double> realigned_cost =
           realigned.ok() ? LimbAlignmentCost(frame, limb.parts, best, &occluders)
                          : StatusOr<double>(realigned);
+      outcome.aligned_cost = aligned_cost.ok() ? *aligned_cost : 0.0;
       outcome.realigned_cost = realigned_cost.ok() ? *realigned_cost : 0.0;
-      if (realigned_cost.ok() && *realigned_cost < outcome.aligned_cost) {
+      // The aligned limb out of view on all points while a candidate is in view
+      // on the subsample: the re-aligned one has nothing to beat, and is not taken.
+      if (aligned_cost.ok() && realigned_cost.ok() && *realigned_cost < *aligned_cost) {
         *state = std::move(best);
         outcome.accepted = true;
       }

@@ -18,9 +18,10 @@
 // that line by 0, 360 / steps, ... degrees. Straight and sharing the line, they
 // differ only in which side faces which camera, which is what the color terms
 // decide, so they compare among themselves by the limb's mean alignment cost
-// (below). When a rotated one beats the unrotated one, it is re-aligned (the
-// limb's hierarchical stage) and kept if it then scores lower than the aligned
-// limb did.
+// (below), on a subsample of the limb's points (score_stride). When a rotated one
+// beats the unrotated one, it is re-aligned (the limb's hierarchical stage) and
+// kept if it then scores lower, on all points, than the aligned limb does; only
+// then is the aligned limb scored.
 //
 // The score (LimbAlignmentCost): the forward and backward residuals of the
 // limb's parts exactly as the alignment builds them (tracker/track/part_points_cost.h;
@@ -57,6 +58,16 @@ struct LimbTwistSearchOptions {
   // Candidate rotations about the limb's line, 360 / steps degrees apart (the
   // first is 0 degrees).
   int steps = 8;
+  // The candidates are scored on every score_stride-th model point of each limb
+  // part and every score_stride-th CSP within reach of the limb
+  // (LimbAlignmentCost's point_stride); visibility still splats all the limb's
+  // points, and the accept decision (re-aligned against aligned) uses all
+  // points. 1 scores on all points. At 4 the search's share of KICK's CPU
+  // samples fell from 11.3 to 6.6 %, KICK, PUNCH and KUNGFU track bit-identically
+  // to 1 and THROW within 0.01 deg RMS; at 8 the KUNGFU winners changed (10
+  // re-alignments, none kept, against 8 and 5 kept). docs/tracking.md, "Cheaper
+  // twist search (session 8)".
+  int score_stride = 4;
 
   Status Check() const;
 };
@@ -106,9 +117,11 @@ struct LimbCostFrame {
   // the given parts (part indices) only (may be null: no backward term). Each
   // scored state is segmented anew: which CSPs belong to the limb depends on
   // where the limb is, and a fixed segmentation favours the state it was made at
-  // (measured on KUNGFU frame 51).
+  // (measured on KUNGFU frame 51). With csp_stride k > 1, only every k-th of the
+  // CSPs it would consider (in their order) is segmented; each keeps the label
+  // it gets at stride 1.
   std::function<std::vector<BackwardPoint>(const std::vector<double>& state,
-                                           const std::vector<int>& parts)>
+                                           const std::vector<int>& parts, int csp_stride)>
       segment;
   const ArticulatedAlignmentOptions* alignment = nullptr;
   // Threads that score a limb's candidates (SearchLimbTwists); the outcome does
@@ -136,19 +149,28 @@ LimbOccluders BuildLimbOccluders(const LimbCostFrame& frame, const std::vector<i
 // when none of their points is visible. occluders (may be null) from
 // BuildLimbOccluders for the same parts at a state that differs from this one
 // only in the moving blocks (an error otherwise); the result is the same with
-// and without them.
+// and without them. With point_stride k > 1 only every k-th model point of each
+// part (in model order) enters the forward term, and the backward term
+// segments and scores only every k-th CSP the segmentation would consider
+// (LimbCostFrame::segment's csp_stride); visibility is still that of all the
+// points, so the scored residuals are a subset of those at stride 1.
 StatusOr<double> LimbAlignmentCost(const LimbCostFrame& frame, const std::vector<int>& parts,
                                    const std::vector<double>& state,
-                                   const LimbOccluders* occluders = nullptr);
+                                   const LimbOccluders* occluders = nullptr, int point_stride = 1);
 
 struct TwistSearchOutcome {
   std::string role;           // the limb's
   double bend_deg = 0;        // at the aligned state (LimbBendAngleRad)
   double best_angle_deg = 0;  // the best candidate's rotation (0: none scored lower)
-  double aligned_cost = 0;    // LimbAlignmentCost of the aligned limb
-  double candidate_cost = 0;  // of the best candidate before / after re-alignment
-  double realigned_cost = 0;  // (0 when it was not re-aligned or that failed)
-  bool accepted = false;      // the state now holds the re-aligned candidate
+  // LimbAlignmentCost of the unrotated and of the best candidate, at score_stride.
+  double unrotated_cost = 0;  // (0 when it is out of view)
+  double candidate_cost = 0;
+  bool realigned = false;  // the best candidate was re-aligned (a rotated one won)
+  // On all points, when it was re-aligned: the aligned limb's cost and the
+  // re-aligned candidate's (0 when that failed).
+  double aligned_cost = 0;
+  double realigned_cost = 0;
+  bool accepted = false;  // the state now holds the re-aligned candidate
 };
 
 // Re-aligns the limb's blocks from *state (the tracker's limb stage).

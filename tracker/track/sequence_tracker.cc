@@ -259,7 +259,8 @@ StatusOr<SequenceTracker::FrameData> SequenceTracker::PrepareFrameData(
 
 std::vector<BackwardPoint> SequenceTracker::SegmentCsps(const FrameData& frame,
                                                         const std::vector<double>& state,
-                                                        const std::vector<int>* only_parts) const {
+                                                        const std::vector<int>* only_parts,
+                                                        int csp_stride) const {
   std::vector<BackwardPoint> csps;
   if (!options_.alignment.use_backward) return csps;
   const std::vector<ColoredSurfacePoint>& points = frame.sfs.csps.points;
@@ -289,10 +290,12 @@ std::vector<BackwardPoint> SequenceTracker::SegmentCsps(const FrameData& frame,
   }
   std::vector<size_t> candidates;
   std::vector<Eigen::Vector3d> candidate_positions;
+  int64_t within_reach = 0;
   for (double next = 0; next < points.size(); next += step) {
     const size_t i = static_cast<size_t>(next);
     const Eigen::Vector3d& p = points[i].position_in_world;
     if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+    if (within_reach++ % csp_stride != 0) continue;
     candidates.push_back(i);
     candidate_positions.push_back(p);
   }
@@ -367,9 +370,8 @@ StatusOr<bool> SequenceTracker::SearchTwists(const FrameData& frame,
   cost_frame.frame = &frame.sfs.observation;
   cost_frame.frame_packed = &frame.packed;
   cost_frame.reference = reference_ ? &*reference_ : nullptr;
-  cost_frame.segment = [&](const std::vector<double>& at, const std::vector<int>& parts) {
-    return SegmentCsps(frame, at, &parts);
-  };
+  cost_frame.segment = [&](const std::vector<double>& at, const std::vector<int>& parts,
+                           int csp_stride) { return SegmentCsps(frame, at, &parts, csp_stride); };
   cost_frame.alignment = &options_.alignment;
   cost_frame.num_threads = options_.num_threads;
   const LimbRealign realign = [&](const std::vector<int>& blocks, std::vector<double>* trial) {

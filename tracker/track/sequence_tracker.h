@@ -189,9 +189,11 @@ class SequenceTracker {
   // The frame's CSPs segmented into parts at the state (the backward term's input;
   // empty when it is off). With only_parts (part indices), just the CSPs labelled
   // with one of them: the same points, in the same order, as filtering the full
-  // result, found faster by segmenting only the CSPs within reach of those parts.
+  // result, found faster by segmenting only the CSPs within reach of those parts;
+  // with csp_stride k > 1 only every k-th of those (a subset of the same labels).
   std::vector<BackwardPoint> SegmentCsps(const FrameData& frame, const std::vector<double>& state,
-                                         const std::vector<int>* only_parts = nullptr) const;
+                                         const std::vector<int>* only_parts = nullptr,
+                                         int csp_stride = 1) const;
   // The twist search on the aligned *state (TrackerOptions::twist_search); returns
   // whether it changed a limb. Its re-alignments' iterations go to *record.
   StatusOr<bool> SearchTwists(const FrameData& frame, const std::vector<double>& previous_state,

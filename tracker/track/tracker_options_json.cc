@@ -166,7 +166,8 @@ json TrackerOptionsToJson(const TrackerOptions& o) {
       {"twist_search",
        {{"enabled", o.twist_search.enabled},
         {"max_bend_deg", o.twist_search.max_bend_deg},
-        {"steps", o.twist_search.steps}}},
+        {"steps", o.twist_search.steps},
+        {"score_stride", o.twist_search.score_stride}}},
       {"priors",
        {{"joint_limits", o.priors.joint_limits},
         {"hinge_limits_deg", hinge_limits},
@@ -252,6 +253,7 @@ Status TrackerOptionsFromJson(const json& given, TrackerOptions* options) {
   o.twist_search.enabled = jt["enabled"];
   o.twist_search.max_bend_deg = jt["max_bend_deg"];
   o.twist_search.steps = jt["steps"];
+  o.twist_search.score_stride = jt["score_stride"];
   const json& jp = j["priors"];
   o.priors.joint_limits = jp["joint_limits"];
   o.priors.hinge_limits_deg.clear();
