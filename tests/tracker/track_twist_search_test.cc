@@ -28,6 +28,21 @@ class TwistSearchTest : public ::testing::Test {
     const Status rendered = testing_fixtures::RenderReferencePoseFrame("track_twist_search", dir_);
     ASSERT_TRUE(rendered.ok()) << rendered.message();
   }
+  // Frame 0 of the rendered sequence, prepared with distance and color.
+  StatusOr<FrameObservation> PrepareFrameZero() const {
+    SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(dir_));
+    std::vector<cv::Mat> images, masks;
+    for (int k = 0; k < reader.calibration().size(); ++k) {
+      SFSAT_ASSIGN_OR_RETURN(cv::Mat image, reader.ReadImage(k, 0));
+      SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, reader.ReadMask(k, 0));
+      images.push_back(image);
+      masks.push_back(mask);
+    }
+    PrepareOptions prepare;
+    prepare.prepare_color = true;
+    prepare.prepare_distance = true;
+    return PrepareFrame(reader.calibration(), images, masks, prepare);
+  }
   // Tracks frame 0 from the reference state with the left arm turned by twist_deg
   // about its line; the largest part rotation error (deg; the truth is the
   // reference state, the frame being the model's own) goes to *max_part_error_deg.
@@ -91,20 +106,7 @@ TEST_F(TwistSearchTest, SharedOccludersGiveTheSameScores) {
   const std::vector<TwistLimb> limbs = FindTwistLimbs(loaded->model, loaded->chain);
   ASSERT_FALSE(limbs.empty());
   const TwistLimb& limb = limbs.front();
-  auto reader = SequenceReader::Open(dir_);
-  ASSERT_TRUE(reader.ok()) << reader.message();
-  std::vector<cv::Mat> images, masks;
-  for (int k = 0; k < reader->calibration().size(); ++k) {
-    auto image = reader->ReadImage(k, 0);
-    auto mask = reader->ReadMask(k, 0);
-    ASSERT_TRUE(image.ok() && mask.ok());
-    images.push_back(*image);
-    masks.push_back(*mask);
-  }
-  PrepareOptions prepare;
-  prepare.prepare_color = true;
-  prepare.prepare_distance = true;
-  auto frame = PrepareFrame(reader->calibration(), images, masks, prepare);
+  const StatusOr<FrameObservation> frame = PrepareFrameZero();
   ASSERT_TRUE(frame.ok()) << frame.message();
   ArticulatedAlignmentOptions alignment;
   alignment.use_backward = false;
@@ -151,20 +153,7 @@ TEST_F(TwistSearchTest, SubsampledScoresPickTheSameCandidate) {
   const auto left = std::find_if(limbs.begin(), limbs.end(),
                                  [](const TwistLimb& l) { return l.role == "left_shoulder"; });
   ASSERT_NE(left, limbs.end());
-  auto reader = SequenceReader::Open(dir_);
-  ASSERT_TRUE(reader.ok()) << reader.message();
-  std::vector<cv::Mat> images, masks;
-  for (int k = 0; k < reader->calibration().size(); ++k) {
-    auto image = reader->ReadImage(k, 0);
-    auto mask = reader->ReadMask(k, 0);
-    ASSERT_TRUE(image.ok() && mask.ok());
-    images.push_back(*image);
-    masks.push_back(*mask);
-  }
-  PrepareOptions prepare;
-  prepare.prepare_color = true;
-  prepare.prepare_distance = true;
-  auto frame = PrepareFrame(reader->calibration(), images, masks, prepare);
+  const StatusOr<FrameObservation> frame = PrepareFrameZero();
   ASSERT_TRUE(frame.ok()) << frame.message();
   ArticulatedAlignmentOptions alignment;
   // The backward term on, with no reference views to score against: only the

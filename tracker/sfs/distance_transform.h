@@ -22,8 +22,8 @@
 
 namespace sfsat {
 
-// mask: CV_8UC1, non-zero = foreground, smaller than 32768 x 32768. *distance_px is (re)allocated to the
-// mask's size, CV_32FC1.
+// mask: CV_8UC1, non-zero = foreground, smaller than 32768 x 32768. *distance_px is (re)allocated
+// to the mask's size, CV_32FC1.
 void DistanceToForeground(const cv::Mat& mask, cv::Mat* distance_px);
 
 }  // namespace sfsat
