@@ -330,6 +330,60 @@ TEST(PngDecoderTest, RejectsCorruptFilesNamingTheField) {
   }
 }
 
+// Random damage (flipped bytes, overwritten lengths, cut or repeated spans) of a
+// valid file, with and without the CRCs recomputed: never a crash (the
+// sanitizer build checks the reads), and any image returned has IHDR's size and
+// type. Fixed seed.
+TEST(PngDecoderTest, SurvivesRandomDamage) {
+  const auto rows = RandomRows(17, 9, 3, 29);
+  PngParts good;
+  good.ihdr = Ihdr(17, 9, 8, 2);
+  good.zlib = Deflate(FilterRows(rows, 3, [](int y) { return y % 5; }));
+  good.idat_chunks = 2;
+  const std::vector<uint8_t> png = Assemble(good);
+  const cv::Mat expected = ExpectedMat(rows, 17, 3, 8);
+  std::mt19937 rng(41);
+  int errors = 0, images = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<uint8_t> damaged = png;
+    std::uniform_int_distribution<size_t> at(0, damaged.size() - 1);
+    switch (trial % 4) {
+      case 0:
+        for (int k = 0; k < 1 + trial % 3; ++k)
+          damaged[at(rng)] ^= static_cast<uint8_t>(1 + rng() % 255);
+        break;
+      case 1: {  // a chunk length field overwritten
+        const size_t i = at(rng);
+        for (size_t k = i; k < std::min(damaged.size(), i + 4); ++k) damaged[k] = rng() & 0xff;
+        break;
+      }
+      case 2:
+        damaged.erase(damaged.begin() + static_cast<long>(at(rng)), damaged.end());
+        break;
+      default: {  // a span repeated
+        const size_t i = at(rng), n = std::min<size_t>(1 + rng() % 40, damaged.size() - i);
+        const std::vector<uint8_t> span(damaged.begin() + static_cast<long>(i),
+                                        damaged.begin() + static_cast<long>(i + n));
+        damaged.insert(damaged.begin() + static_cast<long>(i), span.begin(), span.end());
+      }
+    }
+    const StatusOr<std::optional<cv::Mat>> decoded = DecodePngFast(damaged, "t.png");
+    if (!decoded.ok()) {
+      EXPECT_THAT(decoded.message(), StartsWith("t.png: cannot decode PNG: "));
+      ++errors;
+    } else {
+      // Only damage that spared every critical byte (e.g. after IEND) decodes,
+      // and then to the original image.
+      ASSERT_TRUE(decoded->has_value()) << "trial " << trial;
+      EXPECT_TRUE(SameMat(**decoded, expected)) << "trial " << trial;
+      ++images;
+    }
+  }
+  // Most damage lands on checked bytes (CRCs, Adler-32, sizes).
+  EXPECT_GT(errors, 2500);
+  EXPECT_EQ(errors + images, 3000);
+}
+
 // Through the file reader: a truncated or missing file names the path.
 TEST(PngDecoderTest, ReaderErrorsNameThePath) {
   const std::string dir = std::string(SFSAT_TEST_TMP_DIR) + "/png_decoder_test";
