@@ -16,15 +16,23 @@ namespace {
 // Column distances at or above this are "no foreground in the column".
 constexpr int32_t kNoForeground = std::numeric_limits<int32_t>::max() / 4;
 
+// The intersection of the parabolas (x - p)^2 + fp and (x - q)^2 + fq of sites
+// p < q, as the fraction num / den (den > 0): with F(x) = f(x) + x^2 it is at
+// (F(q) - F(p)) / (2 (q - p)).
+struct Intersection {
+  int64_t num, den;
+};
+Intersection IntersectionOf(int64_t p, int64_t fp, int64_t q, int64_t fq) {
+  return {(fq + q * q) - (fp + p * p), 2 * (q - p)};
+}
+
 // Whether the parabolas of sites a < b < c leave b out of the lower envelope:
-// b's intersection with c lies at or left of its intersection with a. With
-// F(x) = f(x) + x^2 the intersection of sites p < q is at
-// s(p, q) = (F(q) - F(p)) / (2 (q - p)); the fractions are compared exactly by
-// cross-multiplying (both denominators positive).
+// b's intersection with c lies at or left of its intersection with a, the
+// fractions compared exactly by cross-multiplying.
 bool Hidden(int64_t a, int64_t fa, int64_t b, int64_t fb, int64_t c, int64_t fc) {
-  const int64_t num_ab = (fb + b * b) - (fa + a * a), den_ab = 2 * (b - a);
-  const int64_t num_bc = (fc + c * c) - (fb + b * b), den_bc = 2 * (c - b);
-  return num_bc * den_ab <= num_ab * den_bc;
+  const Intersection ab = IntersectionOf(a, fa, b, fb);
+  const Intersection bc = IntersectionOf(b, fb, c, fc);
+  return bc.num * ab.den <= ab.num * bc.den;
 }
 
 // Pass 1's sweep down: the distance to the nearest foreground pixel at or
@@ -118,10 +126,8 @@ void DistanceToForeground(const cv::Mat& mask, cv::Mat* distance_px) {
     for (size_t k = 0; k < n; ++k) {
       int end = width;
       if (k + 1 < n) {
-        const int64_t num =
-            (site_f[k + 1] + site[k + 1] * site[k + 1]) - (site_f[k] + site[k] * site[k]);
-        const int64_t den = 2 * (site[k + 1] - site[k]);
-        end = static_cast<int>(std::clamp<int64_t>(CeilDiv(num, den), begin, width));
+        const Intersection next = IntersectionOf(site[k], site_f[k], site[k + 1], site_f[k + 1]);
+        end = static_cast<int>(std::clamp<int64_t>(CeilDiv(next.num, next.den), begin, width));
       }
       const int32_t q = static_cast<int32_t>(site[k]);
       const int32_t fq = static_cast<int32_t>(site_f[k]);
