@@ -3,7 +3,7 @@
 # commands and their outputs. It may link every library.
 sfsat_add_library(pipeline DIRS apps/pipeline
   DEPS sfsat_core sfsat_ground_truth sfsat_renderer sfsat_scenarios sfsat_sfs sfsat_align
-       sfsat_track sfsat_metrics sfsat_reports yaml-cpp::yaml-cpp)
+       sfsat_track sfsat_model sfsat_metrics sfsat_reports yaml-cpp::yaml-cpp)
 target_compile_definitions(sfsat_pipeline PRIVATE SFSAT_GIT_COMMIT="${SFSAT_GIT_COMMIT}")
 
 # One CLI binary of thin commands (apps/*.cc, apps/commands/*.cc); commands register

@@ -8,6 +8,6 @@ foreach(src ${bench_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE sfsat_core sfsat_ground_truth sfsat_renderer
                                         sfsat_scenarios sfsat_sfs sfsat_align sfsat_track
-                                        sfsat_metrics sfsat_reports
+                                        sfsat_model sfsat_metrics sfsat_reports
                                         benchmark::benchmark sfsat_benchmark_main)
 endforeach()

@@ -38,6 +38,9 @@ sfsat_add_tests(metrics LIBS sfsat_metrics sfsat_align)
 sfsat_add_tests(reports LIBS sfsat_reports sfsat_align)
 sfsat_add_tests(integration LIBS sfsat_renderer sfsat_track sfsat_metrics)
 sfsat_add_tests(pipeline LIBS sfsat_pipeline)
+# The modeling stage; its rendered tests render avatars, the output round trip
+# reads back with the metrics' reader.
+sfsat_add_tests(model LIBS sfsat_model sfsat_renderer sfsat_scenarios sfsat_metrics)
 
 add_subdirectory(layering)
 
@@ -183,3 +186,42 @@ set_tests_properties(cli.eval_track_kick_small PROPERTIES FIXTURES_REQUIRED cli_
                      TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "MPJPE mean / median / max +[0-9]\\.[0-9] /"
                      FAIL_REGULAR_EXPRESSION "lost frames +[1-9];joint rotation RMS +([3-9]|[1-9][0-9])")
+
+# Body shape by rigid SFS across time, end to end on a small turntable (8 cameras at
+# 320x240, 12 frames): the model shape run, its scoring against gt/ (rotation RMS under
+# 0.5 degrees), and bad input named in the error.
+add_test(NAME cli.render_turntable_shape_small
+         COMMAND sfsat render ci/turntable_small -o ${cli_dir}/turntable_shape_small --cameras 8
+                 --size 320x240 --frames 12 --quiet)
+set_tests_properties(cli.render_turntable_shape_small PROPERTIES
+                     FIXTURES_SETUP cli_turntable_shape_small TIMEOUT 300)
+add_test(NAME cli.model_shape_small
+         COMMAND sfsat model shape ${cli_dir}/turntable_shape_small -o ${cli_dir}/shape_small
+                 --voxel-mm 10)
+set_tests_properties(cli.model_shape_small PROPERTIES FIXTURES_REQUIRED cli_turntable_shape_small
+                     FIXTURES_SETUP cli_shape_small TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "model shape: wrote"
+                     FAIL_REGULAR_EXPRESSION "warning:")
+add_test(NAME cli.eval_shape_small
+         COMMAND sfsat eval shape ${cli_dir}/shape_small ${cli_dir}/turntable_shape_small
+                 -o ${cli_dir}/shape_small_eval)
+set_tests_properties(cli.eval_shape_small PROPERTIES FIXTURES_REQUIRED cli_shape_small TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "rotation RMS / max +0\\.[0-4][0-9]* /")
+add_test(NAME cli.model_shape_rejects_zero_voxel_size
+         COMMAND sfsat model shape ${cli_dir}/turntable_shape_small -o ${cli_dir}/none
+                 --voxel-mm 0)
+set_tests_properties(cli.model_shape_rejects_zero_voxel_size PROPERTIES
+                     FIXTURES_REQUIRED cli_turntable_shape_small
+                     PASS_REGULAR_EXPRESSION "--voxel-mm: expected a voxel size > 0, got 0")
+add_test(NAME cli.model_shape_rejects_one_frame
+         COMMAND sfsat model shape ${cli_dir}/turntable_shape_small -o ${cli_dir}/none
+                 --frames 3:3)
+set_tests_properties(cli.model_shape_rejects_one_frame PROPERTIES
+                     FIXTURES_REQUIRED cli_turntable_shape_small
+                     PASS_REGULAR_EXPRESSION "needs at least 2 frames")
+add_test(NAME cli.model_shape_rejects_frames_out_of_range
+         COMMAND sfsat model shape ${cli_dir}/turntable_shape_small -o ${cli_dir}/none
+                 --frames 0:40)
+set_tests_properties(cli.model_shape_rejects_frames_out_of_range PROPERTIES
+                     FIXTURES_REQUIRED cli_turntable_shape_small
+                     PASS_REGULAR_EXPRESSION "frame 12 is out of range \\(the sequence has 12 frames\\)")

@@ -1,13 +1,14 @@
 // sfsat model oracle SEQUENCE --frame N -o MODEL: the oracle articulated model
 // (metrics/oracle/oracle_model.h), built from the sequence's ground truth, written
-// in the model format of docs/model_format.md. Later model builders (the paper's
-// modeling pipeline) become further subcommands of `model`.
+// in the model format of docs/model_format.md. The paper's modeling pipeline adds
+// further subcommands: `shape` (apps/commands/model_shape_command.h).
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/command_registry.h"
+#include "apps/commands/model_shape_command.h"
 #include "core/model/articulated_model_io.h"
 #include "metrics/oracle/oracle_model.h"
 
@@ -60,11 +61,19 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
                    "Split the torso at these torso joints, bottom up (e.g. spine,chest): each "
                    "segment turns on a 3-DOF ball joint (beyond the paper's rigid torso)")
       ->delimiter(',');
-  *action = [o]() { return RunOracle(*o); };
+  CLI::App* shape = cmd.add_subcommand(
+      "shape", "Body shape from a turntable sequence: rigid SFS across time (Part II §2.3)");
+  auto shape_action = std::make_shared<CommandAction>();
+  SetUpModelShape(*shape, shape_action.get());
+  *action = [o, shape, shape_action]() {
+    return shape->parsed() ? (*shape_action)() : RunOracle(*o);
+  };
 }
 
 }  // namespace
 }  // namespace sfsat
 
-SFSAT_REGISTER_COMMAND(model, "Build an articulated model (oracle: from ground truth)",
+SFSAT_REGISTER_COMMAND(model,
+                       "Build an articulated model (oracle: from ground truth; shape: the body "
+                       "shape from a turntable)",
                        sfsat::SetUp);

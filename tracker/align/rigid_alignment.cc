@@ -6,9 +6,9 @@
 #include <optional>
 #include <string>
 
-#include "core/util/parallel_for.h"
 #include "tracker/align/alignment_costs.h"
 #include "tracker/align/kinematic_chain.h"
+#include "tracker/align/reverse_visibility.h"
 #include "tracker/sfs/hull_visibility.h"
 
 namespace sfsat {
@@ -18,7 +18,8 @@ namespace {
 // frame (the target).
 struct RigidTerm {
   const std::vector<ColoredSurfacePoint>* points = nullptr;  // in the source frame
-  const VoxelGrid* source_hull = nullptr;
+  const VisualHull* source_hull = nullptr;
+  const OccupancyBricks* source_bricks = nullptr;
   const FrameObservation* target = nullptr;
   const std::vector<PackedCameraImage>* target_packed = nullptr;
   bool inverse = false;  // backward: the source is frame b, moved by b_from_a^-1
@@ -30,39 +31,35 @@ class RigidResidualBuilder : public AlignmentResidualBuilder {
  public:
   RigidResidualBuilder(const KinematicChain& chain, const RigidAlignmentOptions& options,
                        std::vector<RigidTerm> terms)
-      : chain_(chain), options_(options), terms_(std::move(terms)) {}
+      : chain_(chain), options_(options), terms_(std::move(terms)) {
+    for (const RigidTerm& term : terms_) {
+      std::vector<Eigen::Vector3d> positions;
+      positions.reserve(term.points->size());
+      for (const ColoredSurfacePoint& p : *term.points) positions.push_back(p.position_in_world);
+      positions_.push_back(std::move(positions));
+      target_cameras_.push_back(FrameCameras(*term.target));
+    }
+  }
 
   Status AddPointResiduals(const std::vector<double>& state, AlignmentProblem* problem,
                            std::vector<uint8_t>* visibility) override {
     const Rigid3d b_from_a = PartTransformsRigid3d(chain_, state)[0];
-    for (const RigidTerm& term : terms_) {
-      AddTerm(term, term.inverse ? b_from_a.Inverse() : b_from_a, problem, visibility);
+    for (size_t t = 0; t < terms_.size(); ++t) {
+      AddTerm(t, terms_[t].inverse ? b_from_a.Inverse() : b_from_a, problem, visibility);
     }
     return Status::Ok();
   }
 
  private:
   // Visibility flags: target camera, then source point.
-  void AddTerm(const RigidTerm& term, const Rigid3d& target_from_source, AlignmentProblem* problem,
+  void AddTerm(size_t t, const Rigid3d& target_from_source, AlignmentProblem* problem,
                std::vector<uint8_t>* visibility) const {
+    const RigidTerm& term = terms_[t];
     const std::vector<ColoredSurfacePoint>& points = *term.points;
-    const size_t num_cameras = term.target->cameras.size();
-    std::vector<std::vector<uint8_t>> visible(num_cameras, std::vector<uint8_t>(points.size(), 0));
-    ParallelFor(
-        static_cast<int64_t>(num_cameras),
-        NumWorkers(options_.num_threads, static_cast<int64_t>(num_cameras)),
-        [&](int64_t k, int /*worker*/) {
-          const Camera& camera = term.target->cameras[k].camera;
-          const Eigen::Vector3d centre = camera.CenterInWorld();
-          for (size_t i = 0; i < points.size(); ++i) {
-            const Eigen::Vector3d& p = points[i].position_in_world;
-            const std::optional<Eigen::Vector2d> uv = camera.Project(target_from_source * p);
-            visible[k][i] = uv && camera.InImage(*uv) &&
-                            VisibleAfterMotion(*term.source_hull, target_from_source, p, centre,
-                                               options_.visibility_start_offset_voxels);
-          }
-        });
-    for (size_t k = 0; k < num_cameras; ++k) {
+    const std::vector<std::vector<uint8_t>> visible = HullVisibilityFlags(
+        *term.source_hull, *term.source_bricks, MovedCameras(target_cameras_[t], target_from_source),
+        positions_[t], options_.visibility_start_offset_voxels, options_.num_threads);
+    for (size_t k = 0; k < visible.size(); ++k) {
       std::vector<Eigen::Vector3d> seen, colors;
       for (size_t i = 0; i < points.size(); ++i) {
         visibility->push_back(visible[k][i]);
@@ -78,6 +75,8 @@ class RigidResidualBuilder : public AlignmentResidualBuilder {
   const KinematicChain& chain_;
   const RigidAlignmentOptions& options_;
   std::vector<RigidTerm> terms_;
+  std::vector<std::vector<Eigen::Vector3d>> positions_;  // per term: its points' positions
+  std::vector<std::vector<Camera>> target_cameras_;      // per term: the target's cameras
 };
 
 // What a term needs of its frames: CSPs and a hull on the source side, the
@@ -87,7 +86,7 @@ Status CheckTermFrames(const RigidAlignmentFrame& source, const RigidAlignmentFr
   if (source.csps == nullptr || source.csps->empty()) {
     return Status::Error(name + ": the source frame has no CSPs");
   }
-  if (source.hull == nullptr || source.hull->num_voxels() == 0) {
+  if (source.hull == nullptr || source.hull->grid.num_voxels() == 0) {
     return Status::Error(name + ": the source frame has no hull (its points' visibility)");
   }
   if (target.observation == nullptr || target.observation->cameras.empty()) {
@@ -104,6 +103,14 @@ Status CheckTermFrames(const RigidAlignmentFrame& source, const RigidAlignmentFr
     }
   }
   return Status::Ok();
+}
+
+// The occupancy bricks of a frame's hull: its own, or packed into *storage.
+const OccupancyBricks* BricksOf(const RigidAlignmentFrame& frame, int num_threads,
+                                OccupancyBricks* storage) {
+  if (frame.bricks != nullptr) return frame.bricks;
+  *storage = PackOccupancy(frame.hull->grid, num_threads);
+  return storage;
 }
 
 // The packed images of a frame: its own, or packed into *storage.
@@ -127,11 +134,13 @@ Status RigidAlignmentOptions::Check() const {
 }
 
 RigidAlignmentFrame RigidAlignmentFrameOf(const HullResult& result,
-                                          const std::vector<PackedCameraImage>* packed) {
+                                          const std::vector<PackedCameraImage>* packed,
+                                          const OccupancyBricks* bricks) {
   RigidAlignmentFrame frame;
   frame.observation = &result.observation;
   frame.packed = packed;
-  frame.hull = &result.hull.grid;
+  frame.hull = &result.hull;
+  frame.bricks = bricks;
   frame.csps = &result.csps.points;
   return frame;
 }
@@ -172,12 +181,15 @@ StatusOr<RigidAlignmentSummary> AlignRigid(const RigidAlignmentFrame& a,
                                shift[0],      shift[1],      shift[2]};
 
   std::vector<PackedCameraImage> packed_a, packed_b;
+  OccupancyBricks bricks_a, bricks_b;
   std::vector<RigidTerm> terms;
   if (options.use_forward) {
-    terms.push_back({a.csps, a.hull, b.observation, PackedOf(b, &packed_b), false});
+    terms.push_back({a.csps, a.hull, BricksOf(a, options.num_threads, &bricks_a), b.observation,
+                     PackedOf(b, &packed_b), false});
   }
   if (options.use_backward) {
-    terms.push_back({b.csps, b.hull, a.observation, PackedOf(a, &packed_a), true});
+    terms.push_back({b.csps, b.hull, BricksOf(b, options.num_threads, &bricks_b), a.observation,
+                     PackedOf(a, &packed_a), true});
   }
   RigidResidualBuilder builder(chain, options, std::move(terms));
   StatusOr<RigidAlignmentSummary> summary =

@@ -17,8 +17,9 @@
 // the camera. A point x_a of frame a moved into frame b is visible in camera k of b
 // when it projects into that camera's image and is visible at time a from the
 // virtual camera centre b_from_a^-1 C^k = R^T (C^k - t), tested against frame a's
-// own visual hull (the march of tracker/sfs/hull_visibility.h, started
-// visibility_start_offset_voxels out). The backward term tests frame b's points
+// own visual hull (tracker/align/reverse_visibility.h: the march of
+// tracker/sfs/hull_visibility.h started visibility_start_offset_voxels out, mostly
+// decided by per-camera hull depth maps). The backward term tests frame b's points
 // against frame b's hull from the centres b_from_a C^k of frame a's cameras. The
 // flags are recomputed at each outer iteration and held fixed within an LM run.
 //
@@ -37,6 +38,7 @@
 #include "tracker/sfs/camera_frame.h"
 #include "tracker/sfs/colored_surface_points.h"
 #include "tracker/sfs/frame_hull.h"
+#include "tracker/sfs/occupancy_bricks.h"
 #include "tracker/sfs/visual_hull.h"
 
 namespace sfsat {
@@ -47,10 +49,11 @@ struct RigidAlignmentOptions {
   bool use_silhouette = true;  // distance-to-silhouette residuals
   bool use_color = true;       // color residuals
   // Weight of the squared silhouette distance (pixels^2) against the squared
-  // color difference (RGB [0, 1]). Larger trusts outlines more than texture; the
-  // silhouette term alone is ambiguous under motions that keep the points inside
-  // the other frame's silhouettes, which the color term resolves on texture.
-  double tau = 0.05;
+  // color difference (RGB [0, 1]), as the articulated aligner's. Larger trusts
+  // outlines more than texture; the silhouette term alone is ambiguous under
+  // motions that keep the points inside the other frame's silhouettes, which the
+  // color term resolves on texture.
+  double tau = 0.005;
   // See tracker/align/alignment_costs.h.
   double boundary_offset_px = kDefaultBoundaryOffsetPx;
   // Visibility is recomputed this many times at most; each time one LM run.
@@ -76,6 +79,35 @@ struct RigidAlignmentOptions {
   AlignmentSolver solver = AlignmentSolver::kDenseLm;
 
   Status Check() const;
+
+  // The configuration keys (core/io/option_fields.h).
+  template <typename Visitor>
+  static void VisitFields(Visitor& v) {
+    using O = RigidAlignmentOptions;
+    v.Field("use_forward", &O::use_forward, "", "the forward term: frame a's CSPs into frame b");
+    v.Field("use_backward", &O::use_backward, "",
+            "the backward term: frame b's CSPs into frame a");
+    v.Field("use_silhouette", &O::use_silhouette, "", "distance-to-silhouette residuals");
+    v.Field("use_color", &O::use_color, "", "color residuals");
+    v.Field("tau", &O::tau, "RGB²/px²",
+            "weight of the squared silhouette distance against the squared color difference");
+    v.Field("boundary_offset_px", &O::boundary_offset_px, "px",
+            "the silhouette edge lies this far past the last foreground pixel centre");
+    v.Field("max_outer_iterations", &O::max_outer_iterations, "",
+            "visibility refreshes, each followed by one LM run");
+    v.Field("max_lm_iterations", &O::max_lm_iterations, "", "LM iterations per run");
+    v.Field("outer_step_tolerance", &O::outer_step_tolerance, "rad or m",
+            "stop refreshing when no state entry moved more than this");
+    v.Field("outer_visibility_change", &O::outer_visibility_change, "",
+            "stop refreshing when the last LM run converged and at most this fraction of the "
+            "visibility flags changed");
+    v.Field("function_tolerance", &O::function_tolerance, "",
+            "LM stops when an iteration lowers the cost by less than this fraction");
+    v.Field("visibility_start_offset_voxels", &O::visibility_start_offset_voxels, "voxels",
+            "the visibility march starts this far from the point towards the camera");
+    v.Field("num_threads", &O::num_threads, "", "threads of the evaluations and visibility");
+    v.Field("solver", &O::solver, "", "the LM solver (as the articulated aligner's)");
+  }
 };
 
 using RigidAlignmentSummary = AlignmentSummary;
@@ -87,15 +119,19 @@ struct RigidAlignmentFrame {
   // PackFrameImages(*observation), or null to pack them in the call (the results
   // are the same).
   const std::vector<PackedCameraImage>* packed = nullptr;
-  // The frame's own visual hull: the visibility of its points.
-  const VoxelGrid* hull = nullptr;
+  // The frame's own visual hull (with its surface voxels): the visibility of its
+  // points.
+  const VisualHull* hull = nullptr;
+  // PackOccupancy(hull->grid), or null to pack it in the call (the same results).
+  const OccupancyBricks* bricks = nullptr;
   // The frame's CSPs (positions in the frame's world, colors).
   const std::vector<ColoredSurfacePoint>* csps = nullptr;
 };
 
 // The frame of a ComputeFrameHull result (which must outlive it).
 RigidAlignmentFrame RigidAlignmentFrameOf(const HullResult& result,
-                                          const std::vector<PackedCameraImage>* packed = nullptr);
+                                          const std::vector<PackedCameraImage>* packed = nullptr,
+                                          const OccupancyBricks* bricks = nullptr);
 
 // The reverse-approach visibility (see the top): whether point_in_a, a point of
 // frame a on or near its hull, moved by b_from_a is seen at time b from the camera
