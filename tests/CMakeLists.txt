@@ -225,3 +225,31 @@ add_test(NAME cli.model_shape_rejects_frames_out_of_range
 set_tests_properties(cli.model_shape_rejects_frames_out_of_range PROPERTIES
                      FIXTURES_REQUIRED cli_turntable_shape_small
                      PASS_REGULAR_EXPRESSION "frame 12 is out of range \\(the sequence has 12 frames\\)")
+
+# One joint by articulated SFS across time, end to end on a small exercise (8 cameras at
+# 320x240, the first 20 frames of the right elbow exercise): the model joint run, its scoring
+# against gt/ (the centre within 30 mm at this resolution, the axis within 5 degrees), and a
+# sequence in which no limb moves, refused by name.
+add_test(NAME cli.render_elbow_exercise_small
+         COMMAND sfsat render calib_right_elbow -o ${cli_dir}/elbow_small --cameras 8
+                 --size 320x240 --frames 20 --quiet)
+set_tests_properties(cli.render_elbow_exercise_small PROPERTIES
+                     FIXTURES_SETUP cli_elbow_small TIMEOUT 300)
+add_test(NAME cli.model_joint_small
+         COMMAND sfsat model joint ${cli_dir}/elbow_small --joint right_elbow
+                 -o ${cli_dir}/elbow_small_joint)
+set_tests_properties(cli.model_joint_small PROPERTIES FIXTURES_REQUIRED cli_elbow_small
+                     FIXTURES_SETUP cli_elbow_small_joint TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "model joint: wrote")
+add_test(NAME cli.eval_joint_small
+         COMMAND sfsat eval joint ${cli_dir}/elbow_small_joint ${cli_dir}/elbow_small
+                 -o ${cli_dir}/elbow_small_joint_eval)
+set_tests_properties(cli.eval_joint_small PROPERTIES FIXTURES_REQUIRED cli_elbow_small_joint
+                     TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "centre error +[12]?[0-9]\\.[0-9] +mm.*axis error +[0-4]\\.[0-9]+ +deg")
+add_test(NAME cli.model_joint_rejects_a_still_limb
+         COMMAND sfsat model joint ${cli_dir}/turntable_shape_small --joint right_elbow
+                 -o ${cli_dir}/none)
+set_tests_properties(cli.model_joint_rejects_a_still_limb PROPERTIES
+                     FIXTURES_REQUIRED cli_turntable_shape_small TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "right_elbow: only [0-9]+ of the reference frame's [0-9]+ CSPs move with the limb")

@@ -1,13 +1,15 @@
 // sfsat model oracle SEQUENCE --frame N -o MODEL: the oracle articulated model
 // (metrics/oracle/oracle_model.h), built from the sequence's ground truth, written
 // in the model format of docs/model_format.md. The paper's modeling pipeline adds
-// further subcommands: `shape` (apps/commands/model_shape_command.h).
+// further subcommands: `shape` (apps/commands/model_shape_command.h) and `joint`
+// (apps/commands/model_joint_command.h).
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/command_registry.h"
+#include "apps/commands/model_joint_command.h"
 #include "apps/commands/model_shape_command.h"
 #include "core/model/articulated_model_io.h"
 #include "metrics/oracle/oracle_model.h"
@@ -65,8 +67,14 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
       "shape", "Body shape from a turntable sequence: rigid SFS across time (Part II §2.3)");
   auto shape_action = std::make_shared<CommandAction>();
   SetUpModelShape(*shape, shape_action.get());
-  *action = [o, shape, shape_action]() {
-    return shape->parsed() ? (*shape_action)() : RunOracle(*o);
+  CLI::App* joint = cmd.add_subcommand(
+      "joint", "One joint from its exercise sequence: articulated SFS across time (Part II §2.2)");
+  auto joint_action = std::make_shared<CommandAction>();
+  SetUpModelJoint(*joint, joint_action.get());
+  *action = [o, shape, shape_action, joint, joint_action]() {
+    if (shape->parsed()) return (*shape_action)();
+    if (joint->parsed()) return (*joint_action)();
+    return RunOracle(*o);
   };
 }
 
@@ -75,5 +83,5 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
 
 SFSAT_REGISTER_COMMAND(model,
                        "Build an articulated model (oracle: from ground truth; shape: the body "
-                       "shape from a turntable)",
+                       "shape from a turntable; joint: one joint from its exercise)",
                        sfsat::SetUp);

@@ -4,6 +4,24 @@
 
 namespace sfsat {
 
+ReferenceAlignmentSummary SummarizeAlignment(const RigidAlignmentSummary& aligned,
+                                             const RigidAlignmentOptions& options) {
+  ReferenceAlignmentSummary summary;
+  summary.initial_cost = aligned.initial_cost;
+  summary.final_cost = aligned.final_cost;
+  summary.num_outer_iterations = aligned.num_outer_iterations;
+  summary.num_lm_iterations = aligned.num_lm_iterations;
+  const int terms = (options.use_silhouette ? 1 : 0) + (options.use_color ? 1 : 0);
+  summary.num_forward_visible = terms > 0 ? aligned.num_forward_residual_blocks / terms : 0;
+  summary.num_backward_visible = terms > 0 ? aligned.num_backward_residual_blocks / terms : 0;
+  const int residual_terms =
+      aligned.num_forward_residual_blocks + aligned.num_backward_residual_blocks;
+  summary.cost_per_term = residual_terms > 0 ? summary.final_cost / residual_terms : 0.0;
+  summary.converged = aligned.lm_converged;
+  summary.time_s = aligned.solve_time_s;
+  return summary;
+}
+
 StatusOr<ReferenceAlignmentSummary> AlignToReferenceFrame(const RigidFrame& reference,
                                                           const RigidFrame& frame,
                                                           const RigidAlignmentOptions& options,
@@ -19,20 +37,7 @@ StatusOr<ReferenceAlignmentSummary> AlignToReferenceFrame(const RigidFrame& refe
   StatusOr<RigidAlignmentSummary> aligned = AlignRigid(
       reference.AlignmentFrame(), frame.AlignmentFrame(), options, frame_from_reference);
   if (!aligned.ok()) return aligned.status().WithContext(where);
-  ReferenceAlignmentSummary summary;
-  summary.initial_cost = aligned->initial_cost;
-  summary.final_cost = aligned->final_cost;
-  summary.num_outer_iterations = aligned->num_outer_iterations;
-  summary.num_lm_iterations = aligned->num_lm_iterations;
-  const int terms = (options.use_silhouette ? 1 : 0) + (options.use_color ? 1 : 0);
-  summary.num_forward_visible = terms > 0 ? aligned->num_forward_residual_blocks / terms : 0;
-  summary.num_backward_visible = terms > 0 ? aligned->num_backward_residual_blocks / terms : 0;
-  const int residual_terms =
-      aligned->num_forward_residual_blocks + aligned->num_backward_residual_blocks;
-  summary.cost_per_term = residual_terms > 0 ? summary.final_cost / residual_terms : 0.0;
-  summary.converged = aligned->lm_converged;
-  summary.time_s = aligned->solve_time_s;
-  return summary;
+  return SummarizeAlignment(*aligned, options);
 }
 
 }  // namespace sfsat

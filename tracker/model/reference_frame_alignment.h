@@ -35,6 +35,10 @@ struct ReferenceAlignmentSummary {
   double time_s = 0;
 };
 
+// The figures of one AlignRigid run as the stage reports them.
+ReferenceAlignmentSummary SummarizeAlignment(const RigidAlignmentSummary& aligned,
+                                             const RigidAlignmentOptions& options);
+
 // Aligns `frame` to `reference`, starting from and updating
 // *frame_from_reference (maps reference world points to frame world points).
 // Errors name both frames.
