@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "core/util/parallel_for.h"
@@ -146,6 +147,16 @@ Rigid3d PredictLimb(const std::vector<OneJointFrame>& frames, size_t j) {
   return base * (n1 * n2.Inverse() * n1);
 }
 
+// Runs fn(j) for the frames j = 1 .. num_frames - 1 on num_threads threads;
+// the error of the first failing frame in frame order.
+Status ForFrames(size_t num_frames, int num_threads, const std::function<Status(size_t)>& fn) {
+  std::vector<Status> status(num_frames, Status::Ok());
+  const int64_t n = static_cast<int64_t>(num_frames) - 1;
+  ParallelFor(n, NumWorkers(num_threads, n), [&](int64_t i, int) { status[i + 1] = fn(i + 1); });
+  for (const Status& s : status) SFSAT_RETURN_IF_ERROR(s);
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind kind,
@@ -160,14 +171,22 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
   OneJointResult result;
   const size_t num_frames = input.frames.size();
   say("preparing " + std::to_string(num_frames) + " frames");
+  // Frames are independent: prepared num_threads at a time.
+  std::vector<std::optional<StatusOr<RigidFrame>>> prepared(num_frames);
+  ParallelFor(static_cast<int64_t>(num_frames),
+              NumWorkers(options.num_threads, static_cast<int64_t>(num_frames)),
+              [&](int64_t j, int) {
+                const TurntableFrameImages& f = input.frames[j];
+                prepared[j] = PrepareRigidFrame(f.frame, f.rig, f.images_bgr, f.masks,
+                                                options.frames);
+              });
   std::vector<RigidFrame> frames;
   frames.reserve(num_frames);
-  for (const TurntableFrameImages& f : input.frames) {
-    StatusOr<RigidFrame> frame =
-        PrepareRigidFrame(f.frame, f.rig, f.images_bgr, f.masks, options.frames);
-    if (!frame.ok()) return frame.status();
-    frames.push_back(std::move(*frame));
+  for (std::optional<StatusOr<RigidFrame>>& frame : prepared) {
+    if (!frame->ok()) return frame->status();
+    frames.push_back(std::move(**frame));
   }
+  prepared.clear();
   result.prepare_time_s = SecondsSince(start);
   const RigidFrame& reference = frames[0];
   result.reference_points = reference.points;
@@ -182,9 +201,11 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     const bool first = round == 0;
     say("round " + std::to_string(round + 1) + ": base motions");
     const std::vector<ColoredSurfacePoint> reference_base = Select(reference.points, base_labels, 0);
-    for (size_t j = 1; j < num_frames; ++j) {
+    // The base barely moves (sway): every frame starts from the identity in the
+    // first round and from its last estimate after, so the frames are
+    // independent and align num_threads at a time.
+    SFSAT_RETURN_IF_ERROR(ForFrames(num_frames, options.num_threads, [&](size_t j) -> Status {
       OneJointFrame& f = result.frames[j];
-      if (first) f.base_from_reference = result.frames[j - 1].base_from_reference;
       const std::vector<uint8_t> labels =
           first ? std::vector<uint8_t>(frames[j].points.size(), 0)
                 : FrameLabels(reference, frames[j], f.base_from_reference, threshold);
@@ -195,7 +216,8 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
                                        options.frames.min_points,
                                        "frame " + std::to_string(f.frame) + ", base part",
                                        &f.base_from_reference));
-    }
+      return Status::Ok();
+    }));
     std::vector<Rigid3d> base_motions, limb_motions;
     for (const OneJointFrame& f : result.frames) {
       base_motions.push_back(f.base_from_reference);
@@ -233,7 +255,7 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     say("round " + std::to_string(round + 1) + ": " + std::to_string(num_moving) +
         " moving points; moving part motions");
     const std::vector<ColoredSurfacePoint> reference_limb = Select(reference.points, moving, 1);
-    for (size_t j = 1; j < num_frames; ++j) {
+    const auto align_limb = [&](size_t j) -> Status {
       OneJointFrame& f = result.frames[j];
       if (first) f.limb_from_reference = PredictLimb(result.frames, j);
       const std::vector<uint8_t> frame_labels =
@@ -245,7 +267,12 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
                                        options.frames.min_points,
                                        "frame " + std::to_string(f.frame) + ", moving part",
                                        &f.limb_from_reference));
-    }
+      return Status::Ok();
+    };
+    // The first round follows the limb frame by frame (each start is predicted
+    // from the frames before); later rounds start every frame from its last
+    // estimate, independently.
+    SFSAT_RETURN_IF_ERROR(ForFrames(num_frames, first ? 1 : options.num_threads, align_limb));
     result.num_rounds = round + 1;
     if (!first && result.label_changes.back() <= options.label_change_fraction) break;
   }

@@ -9,7 +9,9 @@
 //  1. The base motion of every frame j from the reference frame 0: rigid
 //     alignment (tracker/align/rigid_alignment.h) of the reference frame's CSPs
 //     labelled base and frame j's CSPs consistent with the base; in the first
-//     round all of them (the base dominates).
+//     round all of them (the base dominates), started from the identity (the
+//     base only sways). The frames are independent and align num_threads at a
+//     time.
 //  2. Labels of the reference CSPs: a point is on the moving part when, moved by
 //     the base motions, it lands outside some silhouette of some frame by more
 //     than outside_silhouette_px, and (from the second round on) the moving
@@ -18,8 +20,9 @@
 //     back, leaves them outside a reference silhouette by more than
 //     outside_silhouette_px.
 //  3. The moving part's motion of every frame: rigid alignment of the moving
-//     reference CSPs and frame j's moving CSPs, started from the constant-velocity
-//     prediction of its motion relative to the base.
+//     reference CSPs and frame j's moving CSPs, in the first round frame by
+//     frame from the constant-velocity prediction of its motion relative to the
+//     base, later from the last estimate (independently).
 //  4. The joint from the relative motions (joint_from_motions.h): a point for a
 //     ball joint, an axis for a hinge with the centre where the moving limb's
 //     long axis meets it; frames whose motions disagree with the joint are
@@ -83,7 +86,9 @@ struct OneJointOptions {
     v.Field("boundary_radius_m", &O::boundary_radius_m, "m",
             "hinges: the parts' boundary points lie within this distance of the other part");
     v.Group("joint", &O::joint);
-    v.Field("num_threads", &O::num_threads, "", "threads of the segmentation");
+    v.Field("num_threads", &O::num_threads, "",
+            "frames prepared and aligned at a time, threads of the segmentation; results do "
+            "not depend on it");
   }
 };
 
