@@ -87,8 +87,8 @@ struct OneJointOptions {
             "hinges: the parts' boundary points lie within this distance of the other part");
     v.Group("joint", &O::joint);
     v.Field("num_threads", &O::num_threads, "",
-            "frames prepared and aligned at a time, threads of the segmentation; results do "
-            "not depend on it");
+            "frames prepared and aligned at a time, threads of the segmentation (the "
+            "alignments' own threads are alignment.num_threads)");
   }
 };
 
