@@ -1,12 +1,14 @@
 #include "tracker/model/joint_output.h"
 
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "core/geometry/rotation.h"
 #include "core/io/option_fields.h"
 #include "core/io/ply.h"
 #include "core/io/text_file.h"
+#include "tracker/model/joint_picture.h"
 
 namespace sfsat {
 namespace {
@@ -100,6 +102,10 @@ Status WriteOneJoint(const std::string& dir, const OneJointResult& result,
   ply.comments = {"sfsat model joint: the reference frame's CSPs (metres, Z up) by part: grey "
                   "base (part 0), red moving part (part 1)"};
   SFSAT_RETURN_IF_ERROR(WritePly(dir + "/csps_segmented.ply", mesh, ply));
+  const std::string picture_path = dir + "/joint.png";
+  if (!cv::imwrite(picture_path, JointPicture(result))) {
+    return Status::Error(picture_path + ": cannot write");
+  }
   const nlohmann::json config = {{"format", kJointFormatName},
                                  {"version", kJointFormatVersion},
                                  {"sequence", info.sequence},

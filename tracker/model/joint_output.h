@@ -5,6 +5,8 @@
 //   motions.csv         the same motions as a table
 //   csps_segmented.ply  the reference frame's CSPs colored by part (grey base,
 //                       red moving part; label part: 0 base, 1 moving)
+//   joint.png           the parts, the limb's swing and the joint
+//                       (joint_picture.h)
 //   config.json         the effective options and the input
 // The metrics read it back (metrics/model/joint_evaluation.h) through this
 // format only.
