@@ -229,7 +229,7 @@ set_tests_properties(cli.model_shape_rejects_frames_out_of_range PROPERTIES
 # One joint by articulated SFS across time, end to end on a small exercise (8 cameras at
 # 320x240, the first 20 frames of the right elbow exercise): the model joint run, its scoring
 # against gt/ (the centre within 30 mm at this resolution, the axis within 5 degrees), and a
-# sequence in which no limb moves, refused by name.
+# turntable (the subject turns as a whole: no one-joint exercise), refused.
 add_test(NAME cli.render_elbow_exercise_small
          COMMAND sfsat render calib_right_elbow -o ${cli_dir}/elbow_small --cameras 8
                  --size 320x240 --frames 20 --quiet)
@@ -252,4 +252,4 @@ add_test(NAME cli.model_joint_rejects_a_still_limb
                  -o ${cli_dir}/none)
 set_tests_properties(cli.model_joint_rejects_a_still_limb PROPERTIES
                      FIXTURES_REQUIRED cli_turntable_shape_small TIMEOUT 300
-                     PASS_REGULAR_EXPRESSION "right_elbow: only [0-9]+ of the reference frame's [0-9]+ CSPs move with the limb")
+                     PASS_REGULAR_EXPRESSION "right_elbow: the base motions keep only [0-9.]+ % of the base's [0-9]+ points inside every silhouette")

@@ -35,7 +35,7 @@ struct ModelJointOptions {
 const std::vector<std::string>& ExerciseJoints() {
   static const std::vector<std::string> joints = {
       "left_shoulder", "right_shoulder", "left_elbow", "right_elbow",
-      "left_hip",      "right_hip",      "left_knee",  "right_knee"};
+      "left_hip",      "right_hip",      "left_knee",  "right_knee", "spine"};
   return joints;
 }
 
@@ -96,7 +96,8 @@ void SetUpModelJoint(CLI::App& cmd, CommandAction* action) {
   auto o = std::make_shared<ModelJointOptions>();
   cmd.add_option("sequence", o->sequence, "Sequence of the joint's exercise (e.g. calib_right_elbow)")
       ->required();
-  cmd.add_option("--joint", o->joint, "The joint the exercise moves")
+  cmd.add_option("--joint", o->joint,
+                 "The joint the exercise moves (spine: the waist exercise, calib_waist)")
       ->required()
       ->check(CLI::IsMember(ExerciseJoints()));
   cmd.add_option("-o,--output", o->output, "Output directory (docs/joint_format.md)")->required();

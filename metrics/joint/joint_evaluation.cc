@@ -131,8 +131,13 @@ StatusOr<JointEvaluation> EvaluateJoint(const JointDirectory& d, const GroundTru
   if (joint < 0) return Status::Error("gt/skeleton.json: no joint has the role " + d.joint);
   BodyPart child = BodyPart::kBackground;
   const std::vector<bool> moving_part = MovingParts(d.joint, &child);
-  if (child == BodyPart::kBackground) {
-    return Status::Error(d.joint + ": no body part hangs from this joint");
+  // A torso joint (the spine of the waist exercise) splits the torso part: its
+  // moving side's truth is the joint's own motion, and the mesh's part labels do
+  // not tell the two sides apart.
+  const bool torso_joint = child == BodyPart::kBackground;
+  std::vector<Rigid3d> role_motions;
+  if (torso_joint) {
+    SFSAT_ASSIGN_OR_RETURN(role_motions, JointRoleMotions(gt, d.joint));
   }
   const int reference = d.frames.front().frame;
   for (const JointDirectoryFrame& f : d.frames) {
@@ -147,15 +152,20 @@ StatusOr<JointEvaluation> EvaluateJoint(const JointDirectory& d, const GroundTru
   e.centre_error_mm = 1e3 * e.centre_error_m.norm();
   e.hinge = d.kind == "hinge";
   e.num_frames = static_cast<int>(d.frames.size());
-  const int child_index = static_cast<int>(child) - 1;
-  const int parent_index = static_cast<int>(GetPartInfo(child).parent) - 1;
+  const int child_index = torso_joint ? -1 : static_cast<int>(child) - 1;
+  const int parent_index = torso_joint ? 0 : static_cast<int>(GetPartInfo(child).parent) - 1;
+  // Motions from the reference frame: P_j P_ref^-1.
+  const auto limb_motion = [&](int frame) {
+    return torso_joint ? role_motions[frame] * role_motions[reference].Inverse()
+                       : gt.frames[frame].part_motion[child_index] *
+                             ref.part_motion[child_index].Inverse();
+  };
   double largest = -1;
   std::vector<double> rotation_errors, translation_errors;
   for (const JointDirectoryFrame& f : d.frames) {
     const GroundTruthFrame& g = gt.frames[f.frame];
-    // Motions from the reference frame: P_j P_ref^-1.
     const Rigid3d parent = g.part_motion[parent_index] * ref.part_motion[parent_index].Inverse();
-    const Rigid3d limb = g.part_motion[child_index] * ref.part_motion[child_index].Inverse();
+    const Rigid3d limb = limb_motion(f.frame);
     const Rigid3d relative = parent.Inverse() * limb;
     const Eigen::AngleAxisd turn(relative.rotation.normalized());
     const double angle = RadToDeg(std::abs(turn.angle()));
@@ -179,6 +189,8 @@ StatusOr<JointEvaluation> EvaluateJoint(const JointDirectory& d, const GroundTru
   e.base_translation_rms_mm = Rms(translation_errors);
   e.base_translation_max_mm =
       *std::max_element(translation_errors.begin(), translation_errors.end());
+  e.segmentation_scored = !torso_joint;
+  if (torso_joint) return e;
   if (!mesh.has_part_labels() || mesh.positions_m.empty()) {
     return Status::Error("the reference mesh has no part labels: the segmentation is not scored");
   }
@@ -230,12 +242,14 @@ nlohmann::json JointEvaluationToJson(const JointEvaluation& e, const JointDirect
                         {"rotation_max_deg", e.base_rotation_max_deg},
                         {"translation_rms_mm", e.base_translation_rms_mm},
                         {"translation_max_mm", e.base_translation_max_mm}}},
-                      {"segmentation",
-                       {{"on_true_part", e.points_on_true_part},
-                        {"on_true_part_far", e.points_on_true_part_far},
-                        {"on_true_part_near", e.points_on_true_part_near},
-                        {"num_points_far", e.num_points_far},
-                        {"num_points_near", e.num_points_near}}}};
+                      {"segmentation", nullptr}};
+  if (e.segmentation_scored) {
+    j["segmentation"] = {{"on_true_part", e.points_on_true_part},
+                         {"on_true_part_far", e.points_on_true_part_far},
+                         {"on_true_part_near", e.points_on_true_part_near},
+                         {"num_points_far", e.num_points_far},
+                         {"num_points_near", e.num_points_near}};
+  }
   if (e.hinge) {
     j["axis"] = vec(d.axis);
     j["true_axis"] = vec(e.true_axis);
@@ -266,6 +280,10 @@ std::string JointEvaluationTable(const JointEvaluation& e, const JointDirectory&
                   FormatFixed(e.base_translation_rms_mm, 2) + " / " +
                       FormatFixed(e.base_translation_max_mm, 2),
                   "mm"});
+  if (!e.segmentation_scored) {
+    rows.push_back({"points on true part", "not scored (a torso joint)", ""});
+    return FormatMetricTable(title, rows);
+  }
   rows.push_back({"points on true part", FormatFixed(e.points_on_true_part, 4), "fraction"});
   rows.push_back({"... beyond 3 cm of the joint",
                   FormatFixed(e.points_on_true_part_far, 4) + " of " + std::to_string(e.num_points_far),

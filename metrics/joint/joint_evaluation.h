@@ -3,15 +3,17 @@
 //  - the centre error (mm) against the skeleton joint of that role at the
 //    reference frame;
 //  - hinges: the axis error (deg) against the axis of the true relative motion
-//    of the moving part (the part below the joint) with respect to its parent
-//    part, taken at the frame of the largest relative rotation;
+//    of the moving part (the part below the joint; for a torso joint such as the
+//    spine, the joint's own motion) with respect to its parent part (the torso
+//    part), taken at the frame of the largest relative rotation;
 //  - the range of motion, estimated and true;
 //  - the base motions against the torso's true motion (rotation, and
 //    translation at the true joint centre);
 //  - the segmentation: the fraction of the reference CSPs on their true part
 //    (the part of the nearest vertex of the true mesh: the moving part and the
 //    parts below it, or the rest), overall and apart for the points within
-//    near_joint_m of the true centre.
+//    near_joint_m of the true centre; not for a torso joint, whose two sides
+//    the part labels do not separate.
 // Metrics read the modeling stage only through its output format.
 #pragma once
 
@@ -59,6 +61,9 @@ struct JointEvaluation {
   double true_range_deg = 0;
   double base_rotation_rms_deg = 0, base_rotation_max_deg = 0;
   double base_translation_rms_mm = 0, base_translation_max_mm = 0;
+  // False for a torso joint (the spine): the mesh's part labels do not split
+  // the torso.
+  bool segmentation_scored = true;
   double points_on_true_part = 0;        // fraction, all points
   double points_on_true_part_far = 0;    // beyond near_joint_m of the true centre
   double points_on_true_part_near = 0;   // within it

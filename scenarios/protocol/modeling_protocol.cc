@@ -40,6 +40,14 @@ std::vector<ExerciseKey> ExerciseKeys(const std::string& joint, double scale) {
     return {{0.00, v(0, 0, 0)}, {0.16, v(60, 0, 0)}, {0.33, v(0, 0, 0)}, {0.48, v(-30, 0, 0)},
             {0.62, v(0, 0, 0)}, {0.80, v(0, 40, 0)}, {1.00, v(0, 0, 0)}};
   }
+  if (joint == "waist") {
+    // The upper body about the spine joint: bend forward, sideways to either side,
+    // back a little, then a twist either way about the spine (legs still).
+    return {{0.00, v(0, 0, 0)},   {0.14, v(35, 0, 0)},  {0.28, v(0, 0, 0)},
+            {0.40, v(0, 25, 0)},  {0.52, v(0, -25, 0)}, {0.62, v(0, 0, 0)},
+            {0.70, v(-15, 0, 0)}, {0.78, v(0, 0, 0)},   {0.87, v(0, 0, 35)},
+            {0.95, v(0, 0, -35)}, {1.00, v(0, 0, 0)}};
+  }
   // knee
   return {{0.00, v(0, 0, 0)},
           {0.25, v(-110, 0, 0)},
@@ -48,12 +56,21 @@ std::vector<ExerciseKey> ExerciseKeys(const std::string& joint, double scale) {
           {1.00, v(0, 0, 0)}};
 }
 
-bool SplitExercise(const std::string& exercise, std::string* side, std::string* joint) {
+// The exercise's side ("" for the waist), joint and the role that moves.
+bool SplitExercise(const std::string& exercise, std::string* side, std::string* joint,
+                   std::string* role) {
+  if (exercise == "calib_waist") {
+    *side = "";
+    *joint = "waist";
+    *role = "spine";
+    return true;
+  }
   for (const char* s : {"left", "right"}) {
     for (const char* j : {"shoulder", "elbow", "hip", "knee"}) {
       if (exercise == std::string("calib_") + s + "_" + j) {
         *side = s;
         *joint = j;
+        *role = std::string(s) + "_" + j;
         return true;
       }
     }
@@ -81,7 +98,8 @@ const std::vector<std::string>& ProtocolExercises() {
   static const std::vector<std::string> kExercises = {
       "calib_left_shoulder", "calib_right_shoulder", "calib_left_elbow",
       "calib_right_elbow",   "calib_left_hip",       "calib_right_hip",
-      "calib_left_knee",     "calib_right_knee",     "turntable"};
+      "calib_left_knee",     "calib_right_knee",     "calib_waist",
+      "turntable"};
   return kExercises;
 }
 
@@ -122,17 +140,17 @@ Status ProtocolMotionSpec::Check() const {
 
 StatusOr<KeyframeScript> ProtocolExerciseScript(const ProtocolMotionSpec& spec) {
   SFSAT_RETURN_IF_ERROR(spec.Check());
-  std::string side, joint;
-  if (!SplitExercise(spec.exercise, &side, &joint)) {
+  std::string side, joint, role;
+  if (!SplitExercise(spec.exercise, &side, &joint, &role)) {
     return Status::Error("protocol exercise '" + spec.exercise + "' is not a one-joint exercise");
   }
-  const double mirror = side == "left" ? 1.0 : -1.0;
-  const std::string role = side + "_" + joint;
+  const double mirror = side == "right" ? -1.0 : 1.0;
   const std::map<std::string, Eigen::Quaterniond> reference = ReferenceRotations(spec);
 
   KeyframeScript script;
   script.name = spec.exercise;
-  script.description = "modeling protocol: " + side + " " + joint + " exercise";
+  script.description =
+      "modeling protocol: " + (side.empty() ? joint : side + " " + joint) + " exercise";
   script.source_name = "protocol:" + spec.exercise;
   script.time_unit = KeyTimeUnit::kFrames;
   const double last = spec.num_frames - 1;

@@ -12,6 +12,9 @@
 //             the last frame are straight);
 //   hip:      straight leg forward (60), backward (30), sideways (40);
 //   knee:     straight -> 110 deg flexion -> straight -> 110 -> straight.
+// Beyond the paper, "calib_waist": the upper body turns about the spine joint (role
+// "spine"), legs still: forward bend (35), sideways to either side (25), back (15), then
+// a twist either way about the spine (35).
 // Optional sway: a small, smooth, seeded rigid rotation of the whole body about the
 // point on the ground below the root joint (the involuntary sway of a standing person),
 // zero at frame 0.
@@ -36,7 +39,7 @@ namespace sfsat {
 struct ProtocolMotionSpec {
   // "calib_left_shoulder", "calib_right_shoulder", "calib_left_elbow",
   // "calib_right_elbow", "calib_left_hip", "calib_right_hip", "calib_left_knee",
-  // "calib_right_knee" or "turntable".
+  // "calib_right_knee", "calib_waist" or "turntable".
   std::string exercise;
   // Frames to generate; the exercise's motion spans them all (about 40 for the paper's
   // exercises, 30 for the turntable).
@@ -64,7 +67,8 @@ struct ProtocolMotionSpec {
   Status Check() const;  // names the offending field
 };
 
-// The list of valid exercise names, in protocol order (8 exercises, then "turntable").
+// The list of valid exercise names, in protocol order (8 limb exercises, the waist, then
+// "turntable").
 const std::vector<std::string>& ProtocolExercises();
 
 // The exercise as a keyframe script in frame units (no sway, no turntable); fails for

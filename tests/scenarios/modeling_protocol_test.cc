@@ -101,6 +101,35 @@ INSTANTIATE_TEST_SUITE_P(AllExercises, ExerciseTest,
                                            "calib_left_hip", "calib_right_hip", "calib_left_knee",
                                            "calib_right_knee"));
 
+// The waist exercise turns only the spine joint: forward, to both sides and about
+// the spine, starting and ending upright.
+TEST(ModelingProtocolTest, WaistTurnsOnlyTheSpineThroughSeveralDirections) {
+  const Skeleton skeleton = MakeTestHumanoid();
+  ProtocolMotionSpec spec;
+  spec.exercise = "calib_waist";
+  const auto frames = Generate(spec, skeleton);
+  ASSERT_EQ(frames.size(), 40u);
+  const int spine = skeleton.FindRole("spine");
+  ASSERT_GE(spine, 0);
+  double forward = 0, left = 0, right = 0, twist = 0;
+  for (const WorldAxesPose& p : frames) {
+    for (int j = 0; j < skeleton.num_joints(); ++j) {
+      if (j != spine) EXPECT_LT(AngleDeg(Delta(p, j)), 1e-9) << skeleton.joint(j).role << " moved";
+    }
+    const Eigen::Vector3d aa = AngleAxisFromQuaternion(Delta(p, spine)) * 180.0 / M_PI;
+    forward = std::max(forward, aa.x());
+    left = std::max(left, aa.y());
+    right = std::max(right, -aa.y());
+    twist = std::max(twist, std::abs(aa.z()));
+  }
+  EXPECT_GT(forward, 30.0);
+  EXPECT_GT(left, 20.0);
+  EXPECT_GT(right, 20.0);
+  EXPECT_GT(twist, 30.0);
+  EXPECT_LT(AngleDeg(Delta(frames.front(), spine)), 1e-9);
+  EXPECT_LT(AngleDeg(Delta(frames.back(), spine)), 1e-9);
+}
+
 TEST(ModelingProtocolTest, ShoulderSweepsSeveralDirectionsAndSidesMirror) {
   const Skeleton skeleton = MakeTestHumanoid();
   const auto rest = JointPositions(skeleton, SkeletonPose::Rest(skeleton.num_joints()));

@@ -32,6 +32,7 @@ const std::vector<LibraryEntry>& Library() {
       {"calib_right_hip", 40},
       {"calib_left_knee", 40},
       {"calib_right_knee", 40},
+      {"calib_waist", 40},
       {"turntable", 30},
       {"kick", 60},
       {"punch", 72},

@@ -72,6 +72,7 @@ nlohmann::json OneJointJson(const OneJointResult& result, const JointOutputInfo&
             {"num_frames", c.num_frames},
             {"dropped_frames", DroppedFrames(result)}}},
           {"num_boundary_points", result.num_boundary_points},
+          {"base_explained_fraction", result.base_explained_fraction},
           {"num_points", result.reference_points.size()},
           {"num_moving_points", result.num_moving},
           {"rounds", result.num_rounds},

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 
+#include "core/geometry/rotation.h"
 #include "core/util/parallel_for.h"
 
 namespace sfsat {
@@ -23,6 +25,10 @@ Status OneJointOptions::Check() const {
   if (min_moving_points < 3) return Status::Error("min_moving_points: expected >= 3");
   if (!(boundary_radius_m > 0.0)) return Status::Error("boundary_radius_m: expected > 0");
   if (num_threads < 1) return Status::Error("num_threads: expected >= 1");
+  if (!(max_base_turn_deg > 0.0)) return Status::Error("max_base_turn_deg: expected > 0");
+  if (!(min_base_explained_fraction >= 0.0 && min_base_explained_fraction <= 1.0)) {
+    return Status::Error("min_base_explained_fraction: expected a number in [0, 1]");
+  }
   return Status::Ok();
 }
 
@@ -200,24 +206,38 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
   for (int round = 0; round < options.max_rounds; ++round) {
     const bool first = round == 0;
     say("round " + std::to_string(round + 1) + ": base motions");
-    const std::vector<ColoredSurfacePoint> reference_base = Select(reference.points, base_labels, 0);
-    // The base barely moves (sway): every frame starts from the identity in the
-    // first round and from its last estimate after, so the frames are
-    // independent and align num_threads at a time.
-    SFSAT_RETURN_IF_ERROR(ForFrames(num_frames, options.num_threads, [&](size_t j) -> Status {
-      OneJointFrame& f = result.frames[j];
-      const std::vector<uint8_t> labels =
-          first ? std::vector<uint8_t>(frames[j].points.size(), 0)
-                : FrameLabels(reference, frames[j], f.base_from_reference, threshold);
-      const std::vector<ColoredSurfacePoint> to = Select(frames[j].points, labels, 0);
-      f.num_base_csps = static_cast<int>(to.size());
-      SFSAT_ASSIGN_OR_RETURN(f.base_alignment,
-                             AlignPart(reference, reference_base, frames[j], to, options.alignment,
-                                       options.frames.min_points,
-                                       "frame " + std::to_string(f.frame) + ", base part",
-                                       &f.base_from_reference));
-      return Status::Ok();
-    }));
+    // The base barely moves (sway): every frame starts from the identity, in
+    // every round (an estimate that followed the moving part, as the base does
+    // under a twist of the upper body, is not a start), so the frames are
+    // independent and align num_threads at a time. all_points: every point of
+    // both frames (the first round, before any labels); otherwise the frame's
+    // points are labelled by the last base estimate when it is a plausible sway.
+    const auto align_base = [&](bool all_points) {
+      const std::vector<ColoredSurfacePoint> reference_base =
+          Select(reference.points, base_labels, 0);
+      return ForFrames(num_frames, options.num_threads, [&](size_t j) -> Status {
+        OneJointFrame& f = result.frames[j];
+        // A last estimate that turned further than the base can sway followed the
+        // moving part: the frame's points are then labelled by the identity.
+        const bool plausible = RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation,
+                                                         Eigen::Quaterniond::Identity())) <=
+                               options.max_base_turn_deg;
+        const std::vector<uint8_t> labels =
+            all_points ? std::vector<uint8_t>(frames[j].points.size(), 0)
+                       : FrameLabels(reference, frames[j],
+                                     plausible ? f.base_from_reference : Rigid3d(), threshold);
+        const std::vector<ColoredSurfacePoint> to = Select(frames[j].points, labels, 0);
+        f.num_base_csps = static_cast<int>(to.size());
+        f.base_from_reference = Rigid3d();
+        SFSAT_ASSIGN_OR_RETURN(f.base_alignment,
+                               AlignPart(reference, reference_base, frames[j], to,
+                                         options.alignment, options.frames.min_points,
+                                         "frame " + std::to_string(f.frame) + ", base part",
+                                         &f.base_from_reference));
+        return Status::Ok();
+      });
+    };
+    SFSAT_RETURN_IF_ERROR(align_base(first));
     std::vector<Rigid3d> base_motions, limb_motions;
     for (const OneJointFrame& f : result.frames) {
       base_motions.push_back(f.base_from_reference);
@@ -242,9 +262,30 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
       num_moving += labels[i];
     }
     if (!first) result.label_changes.push_back(static_cast<double>(changed) / labels.size());
+    bool swapped = false;
+    double largest_base_turn_deg = 0;
+    for (const OneJointFrame& f : result.frames) {
+      largest_base_turn_deg = std::max(
+          largest_base_turn_deg, RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation,
+                                                           Eigen::Quaterniond::Identity())));
+    }
+    if (first && largest_base_turn_deg > options.max_base_turn_deg) {
+      // The first alignment followed the part that moves (the upper body of the
+      // waist exercise, the larger part): its motions are the moving part's, the
+      // labels swap, and the base aligns afresh from the identity.
+      for (uint8_t& l : labels) l = !l;
+      num_moving = static_cast<int>(labels.size()) - num_moving;
+      for (OneJointFrame& f : result.frames) {
+        f.limb_from_reference = f.base_from_reference;
+        f.limb_alignment = f.base_alignment;
+        f.base_from_reference = Rigid3d();
+      }
+      swapped = true;
+    }
     moving = labels;
     base_labels = labels;
     result.num_moving = num_moving;
+    if (swapped) SFSAT_RETURN_IF_ERROR(align_base(false));
     if (num_moving < options.min_moving_points) {
       return Status::Error("only " + std::to_string(num_moving) + " of the reference frame's " +
                            std::to_string(labels.size()) +
@@ -257,7 +298,7 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     const std::vector<ColoredSurfacePoint> reference_limb = Select(reference.points, moving, 1);
     const auto align_limb = [&](size_t j) -> Status {
       OneJointFrame& f = result.frames[j];
-      if (first) f.limb_from_reference = PredictLimb(result.frames, j);
+      if (first && !swapped) f.limb_from_reference = PredictLimb(result.frames, j);
       const std::vector<uint8_t> frame_labels =
           FrameLabels(reference, frames[j], f.base_from_reference, threshold);
       const std::vector<ColoredSurfacePoint> to = Select(frames[j].points, frame_labels, 1);
@@ -272,12 +313,39 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     // The first round follows the limb frame by frame (each start is predicted
     // from the frames before); later rounds start every frame from its last
     // estimate, independently.
-    SFSAT_RETURN_IF_ERROR(ForFrames(num_frames, first ? 1 : options.num_threads, align_limb));
+    SFSAT_RETURN_IF_ERROR(
+        ForFrames(num_frames, first && !swapped ? 1 : options.num_threads, align_limb));
     result.num_rounds = round + 1;
     if (!first && result.label_changes.back() <= options.label_change_fraction) break;
   }
   result.align_time_s = SecondsSince(align_start);
   result.moving = moving;
+  {
+    // The base motions must explain the base: a subject that moves as a whole (a
+    // turntable) or with more than one joint leaves base points outside the
+    // silhouettes in some frames.
+    std::vector<Rigid3d> base_motions;
+    for (const OneJointFrame& f : result.frames) base_motions.push_back(f.base_from_reference);
+    const ExcessOverFrames excess = ReferenceExcess(frames, reference.points, base_motions,
+                                                    4 * threshold, options.num_threads);
+    int base = 0, explained = 0;
+    for (size_t i = 0; i < moving.size(); ++i) {
+      if (moving[i]) continue;
+      ++base;
+      explained += excess.max_px[i] <= threshold;
+    }
+    result.base_explained_fraction = base > 0 ? static_cast<double>(explained) / base : 0.0;
+    if (result.base_explained_fraction < options.min_base_explained_fraction) {
+      std::ostringstream message;
+      message.precision(3);
+      message << "the base motions keep only " << 100.0 * result.base_explained_fraction
+              << " % of the base's " << base << " points inside every silhouette (at least "
+              << 100.0 * options.min_base_explained_fraction
+              << " % expected): the subject does not stand still apart from one joint (does it "
+                 "move as a whole, or does more than one joint move?)";
+      return Status::Error(message.str());
+    }
+  }
   std::vector<Eigen::Vector3d> limb_points;
   for (size_t i = 0; i < moving.size(); ++i) {
     if (moving[i]) limb_points.push_back(reference.points[i].position_in_world);

@@ -9,9 +9,9 @@
 //  1. The base motion of every frame j from the reference frame 0: rigid
 //     alignment (tracker/align/rigid_alignment.h) of the reference frame's CSPs
 //     labelled base and frame j's CSPs consistent with the base; in the first
-//     round all of them (the base dominates), started from the identity (the
-//     base only sways). The frames are independent and align num_threads at a
-//     time.
+//     round all of them (the base dominates), every round started from the
+//     identity (the base only sways). The frames are independent and align
+//     num_threads at a time.
 //  2. Labels of the reference CSPs: a point is on the moving part when, moved by
 //     the base motions, it lands outside some silhouette of some frame by more
 //     than outside_silhouette_px, and (from the second round on) the moving
@@ -19,6 +19,10 @@
 //     frames). Frame j's CSPs are on the moving part when the base motion, mapped
 //     back, leaves them outside a reference silhouette by more than
 //     outside_silhouette_px.
+//     When the first round's base motions turn by more than max_base_turn_deg,
+//     the alignment followed the moving part (the upper body of the waist
+//     exercise, the larger part): the labels and the motions swap roles and the
+//     base aligns afresh.
 //  3. The moving part's motion of every frame: rigid alignment of the moving
 //     reference CSPs and frame j's moving CSPs, in the first round frame by
 //     frame from the constant-velocity prediction of its motion relative to the
@@ -61,6 +65,13 @@ struct OneJointOptions {
   // Fewer moving reference points than this is an error: nothing moves, or the
   // part is too small to align.
   int min_moving_points = 30;
+  // The base only sways: a first-round base motion that turns further than this
+  // followed the moving part instead (see the header).
+  double max_base_turn_deg = 5.0;
+  // The base's points the final base motions keep inside every silhouette (within
+  // outside_silhouette_px): below this fraction the subject does not stand still
+  // apart from one joint, and the run is refused.
+  double min_base_explained_fraction = 0.9;
   // Hinges whose moving part lies along the axis: points of either part within
   // this distance of the other part are the boundary whose extent along the axis
   // picks the centre.
@@ -83,8 +94,14 @@ struct OneJointOptions {
             "stop when at most this fraction of the reference points change part");
     v.Field("min_moving_points", &O::min_moving_points, "",
             "fewer moving reference points is an error");
+    v.Field("max_base_turn_deg", &O::max_base_turn_deg, "deg",
+            "a first-round base motion turning further followed the moving part: the parts "
+            "swap");
     v.Field("boundary_radius_m", &O::boundary_radius_m, "m",
             "hinges: the parts' boundary points lie within this distance of the other part");
+    v.Field("min_base_explained_fraction", &O::min_base_explained_fraction, "",
+            "refuse when the base motions keep fewer of the base's points inside every "
+            "silhouette");
     v.Group("joint", &O::joint);
     v.Field("num_threads", &O::num_threads, "",
             "frames prepared and aligned at a time, threads of the segmentation (the "
@@ -110,6 +127,8 @@ struct OneJointResult {
   std::vector<double> label_changes;  // per round after the first
   int num_rounds = 0;
   int num_boundary_points = 0;  // of either part near the other
+  // The base's points the base motions keep inside every silhouette.
+  double base_explained_fraction = 0;
   double prepare_time_s = 0, align_time_s = 0, total_time_s = 0;
 };
 
