@@ -2,7 +2,10 @@
 // (apps/command_registry.h); this file only parses and dispatches.
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "apps/command_registry.h"
 #include "core/util/malloc_config.h"
@@ -12,6 +15,25 @@ std::vector<CommandRegistration>& CommandRegistry() {
   static std::vector<CommandRegistration> registry;
   return registry;
 }
+
+namespace {
+
+// Runs one command's action. An exception that escapes it (a library throwing
+// where no reader expected it) becomes an error status, so that every failure
+// reaches the user as one line and exit code 1 instead of an abort.
+Status RunGuarded(const CommandAction& action) {
+  try {
+    return action();
+  } catch (const std::bad_alloc&) {
+    return Status::Error("out of memory");
+  } catch (const std::exception& e) {
+    return Status::Error(e.what());
+  } catch (...) {
+    return Status::Error("unknown exception");
+  }
+}
+
+}  // namespace
 }  // namespace sfsat
 
 int main(int argc, char** argv) {
@@ -38,6 +60,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);  // prints help or the usage error; 0 for --help
+  } catch (const std::exception& e) {
+    std::cerr << "sfsat: error: " << e.what() << "\n";
+    return 1;
   }
 
   for (auto& [sub, action] : commands) {
@@ -46,7 +71,7 @@ int main(int argc, char** argv) {
       std::cerr << "sfsat " << sub->get_name() << ": nothing to run (see --help)\n";
       return 2;
     }
-    const sfsat::Status status = action();
+    const sfsat::Status status = sfsat::RunGuarded(action);
     if (!status.ok()) {
       std::cerr << "sfsat " << sub->get_name() << ": error: " << status.message() << "\n";
       return 1;

@@ -225,3 +225,46 @@ add_test(NAME cli.model_shape_rejects_frames_out_of_range
 set_tests_properties(cli.model_shape_rejects_frames_out_of_range PROPERTIES
                      FIXTURES_REQUIRED cli_turntable_shape_small
                      PASS_REGULAR_EXPRESSION "frame 12 is out of range \\(the sequence has 12 frames\\)")
+
+# Hostile inputs through the CLI: each ends in a one-line error naming the path and
+# exit code 1 (or, for text that is not UTF-8, in a complete output), never in an
+# abort. The special files are made here, at configure time.
+set(hostile_dir ${CMAKE_BINARY_DIR}/test_tmp/hostile)
+file(MAKE_DIRECTORY ${hostile_dir})
+file(CREATE_LINK loop_b ${hostile_dir}/loop_a SYMBOLIC)
+file(CREATE_LINK loop_a ${hostile_dir}/loop_b SYMBOLIC)
+foreach(kind loop_a /dev/zero ${hostile_dir})
+  string(MAKE_C_IDENTIFIER "${kind}" kind_name)
+  file(WRITE ${hostile_dir}/motion_${kind_name}.yaml
+       "rig: {num_cameras: 2, width: 40, height: 30}\n"
+       "motion: {type: keyframes, path: ${kind}}\nnum_frames: 2\n")
+endforeach()
+add_test(NAME cli.render_rejects_motion_symlink_loop
+         COMMAND sfsat render ${hostile_dir}/motion_loop_a.yaml -o ${hostile_dir}/none --quiet)
+set_tests_properties(cli.render_rejects_motion_symlink_loop PROPERTIES PASS_REGULAR_EXPRESSION
+  "sfsat render: error: .*motion_loop_a.yaml: motion.path \\(line 2\\): script not usable: .*/loop_a: cannot access \\(Too many levels of symbolic links\\)")
+add_test(NAME cli.render_rejects_motion_device
+         COMMAND sfsat render ${hostile_dir}/motion__dev_zero.yaml -o ${hostile_dir}/none --quiet)
+set_tests_properties(cli.render_rejects_motion_device PROPERTIES PASS_REGULAR_EXPRESSION
+  "sfsat render: error: .*motion__dev_zero.yaml: motion.path \\(line 2\\): script not usable: /dev/zero: is a device, expected a regular file")
+string(MAKE_C_IDENTIFIER "${hostile_dir}" hostile_dir_name)
+add_test(NAME cli.render_rejects_motion_directory
+         COMMAND sfsat render ${hostile_dir}/motion_${hostile_dir_name}.yaml -o ${hostile_dir}/none
+                 --quiet)
+set_tests_properties(cli.render_rejects_motion_directory PROPERTIES PASS_REGULAR_EXPRESSION
+  "motion.path \\(line 2\\): script not usable: .*/hostile: is a directory, expected a file")
+add_test(NAME cli.track_rejects_model_symlink_loop
+         COMMAND sfsat track ${hostile_dir}/loop_a ${cli_dir}/kick_small -o ${hostile_dir}/none)
+set_tests_properties(cli.track_rejects_model_symlink_loop PROPERTIES
+  FIXTURES_REQUIRED cli_kick_small
+  PASS_REGULAR_EXPRESSION "sfsat track: error: .*loop_a/model.json: cannot access \\(Too many levels of symbolic links\\)")
+# Bytes that are not UTF-8 in a scenario's name and description reach config.json
+# and sequence.json as U+FFFD; the sequence is complete and reads back.
+add_test(NAME cli.render_non_utf8_scenario
+         COMMAND sfsat render ${CMAKE_CURRENT_SOURCE_DIR}/hostile/non_utf8_scenario.yaml
+                 -o ${hostile_dir}/non_utf8 --quiet)
+set_tests_properties(cli.render_non_utf8_scenario PROPERTIES FIXTURES_SETUP cli_non_utf8)
+add_test(NAME cli.hull_non_utf8_scenario
+         COMMAND sfsat hull ${hostile_dir}/non_utf8 --frame 1 -o ${hostile_dir}/non_utf8_hull)
+set_tests_properties(cli.hull_non_utf8_scenario PROPERTIES FIXTURES_REQUIRED cli_non_utf8
+                     PASS_REGULAR_EXPRESSION "hull: wrote")

@@ -21,6 +21,8 @@
 #include "apps/pipeline/evaluate_track.h"
 #include "apps/pipeline/render_scenario.h"
 #include "apps/pipeline/track_sequence.h"
+#include "core/io/json_fields.h"
+#include "core/io/text_file.h"
 #include "core/model/articulated_model_io.h"
 #include "metrics/oracle/oracle_model.h"
 
@@ -132,7 +134,7 @@ Status RunDemo(const DemoOptions& o) {
   }
 
   const fs::path out(o.output);
-  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  SFSAT_RETURN_IF_ERROR(WriteTextFile((out / "summary.json").string(), JsonText(summary) + "\n"));
   std::ofstream md_file(out / "summary.md");
   md_file << md.str();
   if (!md_file) return Status::Error((out / "summary.md").string() + ": cannot write");

@@ -12,6 +12,8 @@
 
 #include "apps/eval_subcommands.h"
 #include "core/ground_truth/ground_truth.h"
+#include "core/io/json_fields.h"
+#include "core/io/text_file.h"
 #include "core/sequence/sequence.h"
 #include "metrics/report/metrics_json.h"
 #include "metrics/shape/reference_mesh.h"
@@ -112,9 +114,7 @@ Status RunEvalShape(const EvalShapeOptions& o) {
     std::filesystem::create_directories(o.output, ec);
     if (ec) return Status::Error(o.output + ": cannot create directory: " + ec.message());
     const std::string path = o.output + "/metrics.json";
-    std::ofstream out(path);
-    out << metrics.dump(2) << "\n";
-    if (!out) return Status::Error(path + ": cannot write");
+    SFSAT_RETURN_IF_ERROR(WriteTextFile(path, JsonText(metrics) + "\n"));
     std::cerr << "eval shape: wrote " << path << "\n";
   }
   return Status::Ok();

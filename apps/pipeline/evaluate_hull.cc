@@ -4,6 +4,8 @@
 #include <fstream>
 #include <iostream>
 
+#include "core/io/json_fields.h"
+#include "core/io/text_file.h"
 #include "core/sequence/sequence.h"
 #include "metrics/report/metrics_json.h"
 #include "metrics/shape/hull_evaluation.h"
@@ -97,14 +99,10 @@ StatusOr<HullEvaluationRun> RunHullEvaluation(const EvalHullOptions& o) {
     std::filesystem::create_directories(o.output, ec);
     if (ec) return Status::Error(o.output + ": cannot create directory: " + ec.message());
     const std::string metrics_path = o.output + "/metrics.json";
-    std::ofstream out(metrics_path);
-    out << metrics.dump(2) << "\n";
-    if (!out) return Status::Error(metrics_path + ": cannot write");
+    SFSAT_RETURN_IF_ERROR(WriteTextFile(metrics_path, JsonText(metrics) + "\n"));
     nlohmann::json summary = HullSummaryJson(hull, pipeline);
     summary["sequence"] = o.sequence;
-    std::ofstream summary_out(o.output + "/summary.json");
-    summary_out << summary.dump(2) << "\n";
-    if (!summary_out) return Status::Error(o.output + "/summary.json: cannot write");
+    SFSAT_RETURN_IF_ERROR(WriteTextFile(o.output + "/summary.json", JsonText(summary) + "\n"));
     std::cerr << "eval hull: wrote " << metrics_path << "\n";
   }
   run.metrics = std::move(metrics);

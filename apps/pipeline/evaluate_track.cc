@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "core/io/json_fields.h"
 #include "core/io/text_file.h"
 #include "metrics/report/track_metrics_json.h"
 #include "reports/plots/track_plots.h"
@@ -25,7 +26,7 @@ StatusOr<TrackEvaluationRun> RunTrackEvaluation(const EvalTrackOptions& o) {
     fs::create_directories(parent, ec);
     if (ec) return Status::Error(parent.string() + ": cannot create directory: " + ec.message());
   }
-  SFSAT_RETURN_IF_ERROR(WriteTextFile(output, metrics.dump(2) + "\n"));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(output, JsonText(metrics) + "\n"));
   TrackEvaluationRun result;
   result.table = FormatMetricTable(o.track_dir + "  vs  " + o.sequence + "/gt",
                                    TrackEvaluationRows(evaluation));

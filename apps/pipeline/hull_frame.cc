@@ -7,7 +7,9 @@
 #include <iostream>
 
 #include "apps/pipeline/hull_run_options.h"
+#include "core/io/json_fields.h"
 #include "core/io/ply.h"
+#include "core/io/text_file.h"
 #include "core/sequence/sequence.h"
 
 namespace sfsat {
@@ -70,9 +72,7 @@ Status RunHullFrame(const HullFrameRunOptions& o) {
   SFSAT_RETURN_IF_ERROR(WriteHullPlys(o.output, result, o.ascii));
   nlohmann::json summary = HullSummaryJson(result, options);
   summary["sequence"] = o.sequence;
-  std::ofstream out(o.output + "/summary.json");
-  out << summary.dump(2) << "\n";
-  if (!out) return Status::Error(o.output + "/summary.json: cannot write");
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(o.output + "/summary.json", JsonText(summary) + "\n"));
   std::cerr << "hull: wrote " << o.output << "/{hull_surface.ply,csps.ply,summary.json}\n";
   return Status::Ok();
 }

@@ -4,9 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/io/text_file.h"
+
 namespace sfsat {
 
 StatusOr<std::vector<double>> ReadInitialState(const std::string& path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open the initial state");
   std::string line;

@@ -7,6 +7,9 @@
 #include <set>
 #include <sstream>
 
+#include "core/io/json_fields.h"
+#include "core/io/text_file.h"
+
 namespace sfsat {
 namespace {
 
@@ -153,6 +156,7 @@ StatusOr<json> ParseConfigText(const std::string& text, const std::string& sourc
 }
 
 StatusOr<json> ReadConfigFile(const std::string& path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open the config file");
   std::stringstream buffer;

@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "apps/pipeline/subject.h"
+#include "core/io/json_fields.h"
+#include "core/io/text_file.h"
 #include "renderer/gl/gl_context.h"
 #include "scenarios/scenario/scenario.h"
 
@@ -18,10 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 Status WriteJson(const fs::path& path, const nlohmann::json& json) {
-  std::ofstream out(path);
-  out << json.dump(2) << "\n";
-  if (!out) return Status::Error(path.string() + ": cannot write");
-  return Status::Ok();
+  return WriteTextFile(path.string(), JsonText(json) + "\n");
 }
 
 Status ToScenarioOverrides(const RenderOverrides& o, ScenarioOverrides* s) {

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/io/text_file.h"
+
 namespace sfsat {
 namespace {
 
@@ -20,6 +22,7 @@ StatusOr<MiddleburyCalibration> ReadMiddleburyCalibration(const std::string& par
     return Status::Error(par_path + ": image size must be positive, got " +
                          std::to_string(image_width) + "x" + std::to_string(image_height));
   }
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(par_path));
   std::ifstream in(par_path);
   if (!in) return Status::Error(par_path + ": cannot open file");
   std::string line;

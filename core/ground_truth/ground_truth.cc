@@ -8,6 +8,7 @@
 
 #include "core/geometry/rotation.h"
 #include "core/io/csv_table.h"
+#include "core/io/json_fields.h"
 #include "core/io/text_file.h"
 
 namespace sfsat {
@@ -150,7 +151,7 @@ Status WriteGroundTruthTables(const std::string& gt_dir, const GroundTruth& gt) 
   }
   j["num_frames"] = gt.frames.size();
   SFSAT_RETURN_IF_ERROR(
-      WriteTextFile((fs::path(gt_dir) / "skeleton.json").string(), j.dump(2) + "\n"));
+      WriteTextFile((fs::path(gt_dir) / "skeleton.json").string(), JsonText(j) + "\n"));
 
   std::ostringstream poses, motions, angles;
   poses << kPosesHeader << "\n";
@@ -230,13 +231,16 @@ StatusOr<Eigen::Vector3d> JsonVec(const std::string& where, const nlohmann::json
 }
 
 StatusOr<GroundTruth> ReadSkeletonJson(const std::string& path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error(path + ": cannot open (missing or unreadable file)");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, path));
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(buffer.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     return Status::Error(path + ": malformed JSON: " + e.what());
   }

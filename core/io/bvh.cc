@@ -402,6 +402,7 @@ StatusOr<BvhMotion> ParseBvh(const std::string& text, const std::string& source_
 }
 
 StatusOr<BvhMotion> ReadBvh(const std::string& path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error(path + ": cannot open the BVH file");
   std::stringstream buffer;

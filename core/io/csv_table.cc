@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "core/io/text_file.h"
+
 namespace sfsat {
 
 std::string FormatShortest(double value) {
@@ -30,6 +32,7 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 }
 
 StatusOr<CsvTable> CsvTable::Open(const std::string& path, const std::string& header) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error(path + ": cannot open (missing or unreadable file)");
   CsvTable table;

@@ -1,5 +1,6 @@
 #include "core/io/json_fields.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/io/text_file.h"
@@ -89,8 +90,41 @@ std::string IndexedField(const std::string& name, size_t i, const std::string& m
   return name + "[" + std::to_string(i) + "]" + (member.empty() ? "" : "." + member);
 }
 
+std::string JsonText(const json& j, int indent) {
+  return j.dump(indent, ' ', /*ensure_ascii=*/false, json::error_handler_t::replace);
+}
+
+int JsonNestingDepth(std::string_view text, int limit) {
+  int depth = 0, deepest = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;  // the escaped character
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return limit + 1;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+Status CheckJsonNestingDepth(std::string_view text, const std::string& file, int limit) {
+  if (JsonNestingDepth(text, limit) <= limit) return Status::Ok();
+  return Status::Error(file + ": JSON nested deeper than " + std::to_string(limit) + " levels");
+}
+
 StatusOr<json> ReadJsonFile(const std::string& path) {
   SFSAT_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(path));
+  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, path));
   try {
     return json::parse(text);
   } catch (const json::exception& e) {

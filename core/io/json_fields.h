@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "core/util/status.h"
 
@@ -44,7 +45,27 @@ class JsonFieldReader {
 // "name[i].member" (member may be empty: "name[i]").
 std::string IndexedField(const std::string& name, size_t i, const std::string& member);
 
-// Reads and parses a JSON file; errors name the file ("cannot open", "malformed JSON").
+// The text of j as nlohmann's dump(indent) writes it, except that bytes of a string
+// that are not valid UTF-8 (a name or a path taken from a YAML file or from the
+// command line) are written as U+FFFD, so that writing never throws.
+std::string JsonText(const nlohmann::json& j, int indent = 2);
+
+// Deepest nesting of arrays and objects a JSON file read by sfsat may have. The
+// documents sfsat reads nest a few levels; the bound keeps recursive consumers of
+// a parsed document (and tinygltf's) off the end of the stack.
+inline constexpr int kMaxJsonNestingDepth = 256;
+
+// The deepest nesting of '[' and '{' in JSON text (brackets inside strings do not
+// count), by a linear scan that stops once `limit` is exceeded (returning
+// limit + 1). The text need not be valid JSON.
+int JsonNestingDepth(std::string_view text, int limit);
+// An error "<file>: JSON nested deeper than <limit> levels" when the text nests
+// deeper than `limit`; OK otherwise.
+Status CheckJsonNestingDepth(std::string_view text, const std::string& file,
+                             int limit = kMaxJsonNestingDepth);
+
+// Reads and parses a JSON file (nesting bounded by kMaxJsonNestingDepth); errors name the file
+// ("cannot open", "malformed JSON").
 StatusOr<nlohmann::json> ReadJsonFile(const std::string& path);
 
 }  // namespace sfsat

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "core/io/json_fields.h"
+
 namespace sfsat {
 
 using json = nlohmann::json;
@@ -29,7 +31,7 @@ using option_fields_internal::KindName;
 
 Status Expected(const std::string& key, const std::string& what, const json& got) {
   return Status::Error(key + ": expected " + what + ", got " +
-                       (got.is_number() || got.is_string() ? got.dump() : KindName(got)));
+                       (got.is_number() || got.is_string() ? JsonText(got, -1) : KindName(got)));
 }
 
 // An integer within [lo, hi]; the message says which kind of integer.
@@ -173,9 +175,9 @@ std::string Cell(const std::string& text) {
 }
 
 std::string DefaultCell(const json& value) {
-  if (!value.is_string() && !value.is_structured() && !value.is_null()) return value.dump();
+  if (!value.is_string() && !value.is_structured() && !value.is_null()) return JsonText(value, -1);
   std::string cell = "`";
-  cell += value.is_string() ? value.get<std::string>() : value.dump();
+  cell += value.is_string() ? value.get<std::string>() : JsonText(value, -1);
   cell += '`';
   return cell;
 }

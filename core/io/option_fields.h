@@ -46,6 +46,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/io/json_fields.h"
 #include "core/util/status.h"
 
 namespace sfsat {
@@ -136,7 +137,7 @@ struct OptionValue<E, std::enable_if_t<std::is_enum_v<E>>> {
       }
     }
     return Status::Error(key + ": expected " + QuotedAlternatives(EnumValueNames<E>()) + ", got " +
-                         j.dump());
+                         JsonText(j, -1));
   }
 };
 

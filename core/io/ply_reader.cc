@@ -487,6 +487,7 @@ Status ReadElement(const std::string& path, const PlyHeader& header, int index,
 }  // namespace
 
 StatusOr<PlyMesh> ReadPly(const std::string& path, const PlyReadOptions& options) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream file(path, std::ios::binary);
   if (!file) return Status::Error(path + ": cannot open (missing or unreadable file)");
   std::stringstream buffer;

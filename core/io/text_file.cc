@@ -1,9 +1,54 @@
 #include "core/io/text_file.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace sfsat {
+
+namespace fs = std::filesystem;
+
+Status CheckRegularFile(const std::string& path) {
+  if (path.empty()) return Status::Error("empty file path");
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (status.type() == fs::file_type::not_found) {
+    return Status::Error(path + ": not found (no such file)");
+  }
+  if (ec) return Status::Error(path + ": cannot access (" + ec.message() + ")");
+  switch (status.type()) {
+    case fs::file_type::regular:
+      return Status::Ok();
+    case fs::file_type::directory:
+      return Status::Error(path + ": is a directory, expected a file");
+    case fs::file_type::character:
+    case fs::file_type::block:
+      return Status::Error(path + ": is a device, expected a regular file");
+    case fs::file_type::fifo:
+    case fs::file_type::socket:
+      return Status::Error(path + ": is a pipe or socket, expected a regular file");
+    default:
+      return Status::Error(path + ": not a regular file");
+  }
+}
+
+Status CheckNotSpecialFile(const std::string& path) {
+  std::error_code ec;
+  if (!path.empty() && fs::status(path, ec).type() == fs::file_type::not_found) {
+    return Status::Ok();
+  }
+  return CheckRegularFile(path);
+}
+
+bool IsRegularFile(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+bool IsDirectory(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
 
 Status WriteTextFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -15,6 +60,7 @@ Status WriteTextFile(const std::string& path, const std::string& text) {
 }
 
 StatusOr<std::string> ReadTextFile(const std::string& path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error(path + ": cannot open (missing or unreadable file)");
   std::stringstream buffer;

@@ -7,9 +7,25 @@
 
 namespace sfsat {
 
-// Writes text to path (binary, truncating).
+// OK when path names a regular file (symbolic links followed). Otherwise an error
+// naming the path and what it is instead: missing, a directory, a device, pipe or
+// socket, or not examinable (a symbolic-link loop, a permission). Never throws.
+Status CheckRegularFile(const std::string& path);
+// As CheckRegularFile, but OK for a missing path as well, so that a reader keeps
+// its own "cannot open" message for that case. Called before opening a file
+// whose whole content is read (a device such as /dev/zero never ends).
+Status CheckNotSpecialFile(const std::string& path);
+// True when path names a regular file; false for anything else, including paths
+// that cannot be examined. Never throws.
+bool IsRegularFile(const std::string& path);
+// True when path names a directory; false otherwise. Never throws.
+bool IsDirectory(const std::string& path);
+
+// Writes text to path (binary, truncating). The text is complete before the file
+// is opened, so a caller that builds it first never leaves a partial file behind
+// for a failure while building.
 Status WriteTextFile(const std::string& path, const std::string& text);
-// Reads a whole file.
+// Reads a whole file; refuses anything but a regular file (CheckNotSpecialFile).
 StatusOr<std::string> ReadTextFile(const std::string& path);
 
 }  // namespace sfsat

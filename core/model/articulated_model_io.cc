@@ -5,11 +5,13 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "core/camera/calibration_io.h"
 #include "core/image/image_io.h"
 #include "core/io/json_fields.h"
+#include "core/io/text_file.h"
 #include "core/model/model_points_ply.h"
 #include "core/model/model_structure_json.h"
 
@@ -96,12 +98,7 @@ Status WriteArticulatedModel(const std::string& dir, const ArticulatedModel& mod
   if (ec) return Status::Error(dir + ": cannot create directory: " + ec.message());
 
   const std::string json_path = (fs::path(dir) / "model.json").string();
-  {
-    std::ofstream out(json_path);
-    if (!out) return Status::Error(json_path + ": cannot open for writing");
-    out << ModelToJson(model).dump(2) << "\n";
-    if (!out) return Status::Error(json_path + ": write failed");
-  }
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(json_path, JsonText(ModelToJson(model)) + "\n"));
   SFSAT_RETURN_IF_ERROR(WriteModelPointsPly((fs::path(dir) / "points.ply").string(), model.points));
   if (!model.reference_cameras.cameras.empty()) {
     SFSAT_RETURN_IF_ERROR(WriteEasyMocapCalibration((fs::path(dir) / "intri.yml").string(),
@@ -120,11 +117,16 @@ Status WriteArticulatedModel(const std::string& dir, const ArticulatedModel& mod
 
 StatusOr<ArticulatedModel> ReadArticulatedModel(const std::string& dir) {
   const std::string json_path = (fs::path(dir) / "model.json").string();
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(json_path));
   std::ifstream in(json_path);
   if (!in) return Status::Error(json_path + ": cannot open (not a model directory?)");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, json_path));
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(text);
   } catch (const std::exception& e) {
     return Status::Error(json_path + ": invalid JSON: " + e.what());
   }

@@ -9,6 +9,8 @@
 
 #include "core/camera/calibration_io.h"
 #include "core/image/image_io.h"
+#include "core/io/json_fields.h"
+#include "core/io/text_file.h"
 
 namespace sfsat {
 namespace fs = std::filesystem;
@@ -92,18 +94,6 @@ Status WriteTextAtomically(const std::string& path, const std::string& text) {
   fs::rename(tmp, path, ec);
   if (ec) return Status::Error(path + ": cannot rename from " + tmp + ": " + ec.message());
   return Status::Ok();
-}
-
-StatusOr<nlohmann::json> ReadJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot open (missing or unreadable file)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  try {
-    return nlohmann::json::parse(buffer.str());
-  } catch (const nlohmann::json::exception& e) {
-    return Status::Error(path + ": malformed JSON: " + e.what());
-  }
 }
 
 bool IsCompleteSequence(const std::string& dir) {
@@ -270,7 +260,7 @@ Status SequenceWriter::Finalize() const {
       }
     }
   }
-  return WriteTextAtomically(Join(dir_, kInfoFile), InfoToJson(info_, true).dump(2) + "\n");
+  return WriteTextAtomically(Join(dir_, kInfoFile), JsonText(InfoToJson(info_, true)) + "\n");
 }
 
 StatusOr<SequenceReader> SequenceReader::Open(const std::string& dir) {

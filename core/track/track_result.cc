@@ -279,7 +279,7 @@ Status WriteTrackResult(const std::string& dir, const TrackResult& result) {
   if (ec) return Status::Error((root / "track.json").string() + ": cannot remove: " + ec.message());
 
   const json options = result.options.is_null() ? json::object() : result.options;
-  SFSAT_RETURN_IF_ERROR(WriteTextFile((root / "config.json").string(), options.dump(2) + "\n"));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile((root / "config.json").string(), JsonText(options) + "\n"));
 
   std::ostringstream state, motions, positions, frames;
   state << Header(result.StateColumnNames()) << "\n";
@@ -319,7 +319,7 @@ Status WriteTrackResult(const std::string& dir, const TrackResult& result) {
 
   // Last, and atomically: a reader sees either no track.json or a complete one.
   const fs::path tmp = root / "track.json.tmp";
-  SFSAT_RETURN_IF_ERROR(WriteTextFile(tmp.string(), TrackJson(result, true).dump(2) + "\n"));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(tmp.string(), JsonText(TrackJson(result, true)) + "\n"));
   fs::rename(tmp, root / "track.json", ec);
   if (ec) return Status::Error((root / "track.json").string() + ": cannot write: " + ec.message());
   return Status::Ok();

@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "core/geometry/rotation.h"
 #include "core/io/csv_table.h"
+#include "core/io/json_fields.h"
 #include "core/io/ply.h"
+#include "core/io/text_file.h"
 
 namespace sfsat {
 namespace {
@@ -17,9 +20,14 @@ constexpr const char* kMotionsHeader =
     "lm_iterations,outer_iterations,forward_visible,backward_visible,num_csps,num_points";
 
 StatusOr<nlohmann::json> ReadJson(const std::string& path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open");
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, path));
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return Status::Error(path + ": not valid JSON");
   return j;
 }

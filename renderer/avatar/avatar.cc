@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <set>
 
+#include "core/io/text_file.h"
+
 namespace sfsat {
 
 std::vector<BodyPart> Avatar::VertexParts() const {
@@ -21,8 +23,8 @@ std::vector<BodyPart> Avatar::VertexParts() const {
 }
 
 StatusOr<RoleMap> ReadRoleMap(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    return Status::Error(path + ": cannot open role map (no such file)");
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
+  if (!IsRegularFile(path)) return Status::Error(path + ": cannot open role map (no such file)");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

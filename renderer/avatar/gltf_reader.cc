@@ -13,8 +13,11 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
+#include <sstream>
 
 #include "core/geometry/rotation.h"
+#include "core/io/json_fields.h"
+#include "core/io/text_file.h"
 #include "renderer/avatar/gltf_accessors.h"
 #include "renderer/avatar/gltf_conventions.h"
 #include "renderer/avatar/gltf_io.h"
@@ -58,7 +61,8 @@ bool DecodeImageWithOpenCv(tinygltf::Image* image, const int image_index, std::s
 // Parses a .glb (by its magic) or .gltf file into `model`.
 Status ParseGltfFile(const std::string& path, const GltfWarn& warn, tinygltf::Model* model) {
   const std::string& file = path;
-  if (!std::filesystem::is_regular_file(path)) return Status::Error(file + ": no such file");
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
+  if (!IsRegularFile(path)) return Status::Error(file + ": no such file");
   bool binary = false;
   {
     std::ifstream in(path, std::ios::binary);

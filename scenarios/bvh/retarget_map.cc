@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 
+#include "core/io/text_file.h"
 #include "core/skeleton/body_model.h"
 #include "scenarios/bvh/retarget.h"
 
@@ -31,6 +32,7 @@ Status YamlError(const std::string& path, const std::string& field, const YAML::
 }  // namespace
 
 StatusOr<RetargetOptions> ReadRetargetMap(const std::string& yaml_path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(yaml_path));
   YAML::Node root;
   try {
     root = YAML::LoadFile(yaml_path);

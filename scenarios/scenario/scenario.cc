@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/io/bvh.h"
+#include "core/io/text_file.h"
 #include "scenarios/bvh/retarget.h"
 #include "scenarios/util/yaml_fields.h"
 
@@ -85,16 +86,16 @@ Status ParseAvatar(const YAML::Node& node, const YamlField& field, const std::st
     return field.Child("params").Error(node["params"], "parameters apply to builtin avatars only");
   }
   avatar->source = ResolveScenarioPath(avatar->source, base_dir);
-  if (!fs::exists(avatar->source)) {
-    return source_field.Error(source_node, "avatar file not found: " + avatar->source);
+  if (const Status found = CheckRegularFile(avatar->source); !found.ok()) {
+    return source_field.Error(source_node, "avatar file not usable: " + found.message());
   }
   if (avatar->role_map.empty()) {
     return field.Child("role_map").Error(node, "a glTF avatar needs a role_map YAML file");
   }
   avatar->role_map = ResolveScenarioPath(avatar->role_map, base_dir);
-  if (!fs::exists(avatar->role_map)) {
+  if (const Status found = CheckRegularFile(avatar->role_map); !found.ok()) {
     return field.Child("role_map")
-        .Error(node["role_map"], "role map not found: " + avatar->role_map);
+        .Error(node["role_map"], "role map not usable: " + found.message());
   }
   return Status::Ok();
 }
@@ -165,8 +166,8 @@ Status ParseMotion(const YAML::Node& node, const YamlField& field, const std::st
     if (has_path) {
       SFSAT_RETURN_IF_ERROR(ReadString(node["path"], field.Child("path"), &motion->path));
       motion->path = ResolveScenarioPath(motion->path, base_dir);
-      if (!fs::exists(motion->path)) {
-        return field.Child("path").Error(node["path"], "script not found: " + motion->path);
+      if (const Status found = CheckRegularFile(motion->path); !found.ok()) {
+        return field.Child("path").Error(node["path"], "script not usable: " + found.message());
       }
       SFSAT_ASSIGN_OR_RETURN(motion->inline_script, ReadKeyframeScript(motion->path));
     } else {
@@ -245,15 +246,14 @@ namespace {
 StatusOr<std::string> ResolveInLibrary(const std::string& name_or_path, const char* suffix,
                                        const char* what) {
   if (name_or_path.empty()) return Status::Error(std::string("empty ") + what + " name");
-  if (fs::is_regular_file(name_or_path))
-    return fs::absolute(name_or_path).lexically_normal().string();
+  if (IsRegularFile(name_or_path)) return fs::absolute(name_or_path).lexically_normal().string();
   const fs::path library(ScenarioLibraryDir());
   std::vector<fs::path> tried = {fs::absolute(name_or_path)};
   for (const std::string& candidate :
        {name_or_path + suffix, name_or_path + ".yaml", name_or_path}) {
     const fs::path p = library / candidate;
     tried.push_back(p);
-    if (fs::is_regular_file(p)) return p.lexically_normal().string();
+    if (IsRegularFile(p.string())) return p.lexically_normal().string();
   }
   std::string list;
   for (const fs::path& p : tried) list += (list.empty() ? "" : ", ") + p.string();
@@ -465,8 +465,8 @@ StatusOr<std::vector<SkeletonPose>> GenerateMotion(const ScenarioSpec& spec,
     if (!generated.ok()) return generated.status().WithContext(prefix);
     poses = std::move(generated).value();
   } else if (spec.motion.type == "bvh") {
-    if (!fs::exists(spec.motion.path)) {
-      return Status::Error(prefix + ".path: BVH file not found: " + spec.motion.path +
+    if (const Status found = CheckRegularFile(spec.motion.path); !found.ok()) {
+      return Status::Error(prefix + ".path: BVH file not usable: " + found.message() +
                            " (third-party data lives in ${SHARED_DATA} = " + SharedDataDir() +
                            "; set SFSAT_SHARED_DATA_DIR to move it)");
     }
@@ -515,7 +515,7 @@ StatusOr<SuiteSpec> ReadSuite(const std::string& path) {
         // Relative to the suite file first, then the library.
         const fs::path local = fs::path(ResolveScenarioPath(names[i], base_dir));
         std::string resolved;
-        if (fs::is_regular_file(local)) {
+        if (IsRegularFile(local.string())) {
           resolved = local.string();
         } else {
           auto lib = ResolveScenario(names[i]);

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/io/text_file.h"
+
 namespace sfsat {
 
 YamlField YamlField::Child(const std::string& key) const {
@@ -51,6 +53,7 @@ StatusOr<YAML::Node> LoadYamlString(const std::string& text, const std::string& 
 }
 
 StatusOr<YAML::Node> LoadYamlFile(const std::string& path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open file");
   std::stringstream buffer;

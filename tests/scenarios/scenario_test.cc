@@ -373,7 +373,7 @@ TEST(ScenarioTest, HostileScenariosNameFileAndKey) {
        {"rig_type.yaml", "rig.width", "expected an integer"}},
       {"script.yaml",
        "motion: {type: keyframes, path: nowhere.yaml}\nnum_frames: 3\n",
-       {"script.yaml", "motion.path", "script not found"}},
+       {"script.yaml", "motion.path", "script not usable"}},
       {"inline_bad.yaml",
        "motion: {type: keyframes, script: {keyframes: [{time_s: 0, rotations_deg: {elbow: "
        "[1,2,3]}}]}}\n"

@@ -6,8 +6,10 @@
 
 #include "core/geometry/rotation.h"
 #include "core/io/csv_table.h"
+#include "core/io/json_fields.h"
 #include "core/io/option_fields.h"
 #include "core/io/ply.h"
+#include "core/io/text_file.h"
 #include "tracker/model/alignment_picture.h"
 
 namespace sfsat {
@@ -256,14 +258,11 @@ Status WriteTurntableShape(const std::string& dir, const TurntableShape& shape,
   }
   nlohmann::json summary = TurntableShapeSummaryJson(shape);
   summary["sequence"] = output.sequence;
-  SFSAT_RETURN_IF_ERROR(WriteText(dir + "/summary.json", summary.dump(2) + "\n"));
-  nlohmann::json config = {{"format", kShapeFormatName},
-                           {"version", kShapeFormatVersion},
-                           {"sequence", output.sequence},
-                           {"frames", shape.frames},
-                           {"options", OptionsToJson(options)},
-                           {"provenance", output.provenance}};
-  return WriteText(dir + "/config.json", config.dump(2) + "\n");
+  SFSAT_RETURN_IF_ERROR(WriteText(dir + "/summary.json", JsonText(summary) + "\n"));
+  nlohmann::json config = {{"format", kShapeFormatName},        {"version", kShapeFormatVersion},
+                           {"sequence", output.sequence},       {"frames", shape.frames},
+                           {"options", OptionsToJson(options)}, {"provenance", output.provenance}};
+  return WriteText(dir + "/config.json", JsonText(config) + "\n");
 }
 
 }  // namespace sfsat
