@@ -21,6 +21,7 @@ std::string Dotted(const std::string& path, const std::string& key) {
 
 // JSON with duplicate keys rejected (nlohmann keeps the last silently).
 StatusOr<json> ParseJsonConfig(const std::string& text, const std::string& source) {
+  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, source));
   struct Level {
     bool is_object = false;
     std::set<std::string> keys;
@@ -69,57 +70,88 @@ StatusOr<json> ParseJsonConfig(const std::string& text, const std::string& sourc
   }
 }
 
-// A YAML node as JSON; map keys must be scalars and given once.
-Status YamlToJson(const YAML::Node& node, const std::string& path, const std::string& source,
-                  json* out) {
-  switch (node.Type()) {
-    case YAML::NodeType::Map: {
-      *out = json::object();
-      std::map<std::string, int> lines;  // of the keys seen, 1-based
-      for (const auto& kv : node) {
-        const int line = kv.first.Mark().line + 1;
-        if (!kv.first.IsScalar()) {
-          return Status::Error(source + ":" + std::to_string(line) + ": expected a key name");
-        }
-        const std::string key = kv.first.Scalar();
-        const std::string dotted = Dotted(path, key);
-        const auto [seen, inserted] = lines.emplace(key, line);
-        if (!inserted) {
-          return Status::Error(source + ":" + std::to_string(line) + ": key '" + dotted +
-                               "' is given twice (first at line " + std::to_string(seen->second) +
-                               ")");
-        }
-        SFSAT_RETURN_IF_ERROR(YamlToJson(kv.second, dotted, source, &(*out)[key]));
-      }
-      return Status::Ok();
+// Converts YAML nodes to JSON, counting the values it writes (aliases expanded)
+// and the nesting depth, both bounded (kMaxYamlConfigNodes, kMaxYamlConfigDepth).
+class YamlToJsonConverter {
+ public:
+  explicit YamlToJsonConverter(std::string source) : source_(std::move(source)) {}
+
+  // A YAML node as JSON; map keys must be scalars and given once.
+  Status Convert(const YAML::Node& node, const std::string& path, int depth, json* out) {
+    if (++num_nodes_ > kMaxYamlConfigNodes) {
+      return Error(node, "more than " + std::to_string(kMaxYamlConfigNodes) +
+                             " values once aliases are expanded (nested aliases?)");
     }
-    case YAML::NodeType::Sequence: {
-      *out = json::array();
-      for (size_t i = 0; i < node.size(); ++i) {
-        json item;
-        SFSAT_RETURN_IF_ERROR(
-            YamlToJson(node[i], path + "[" + std::to_string(i) + "]", source, &item));
-        out->push_back(std::move(item));
-      }
-      return Status::Ok();
+    if (depth > kMaxYamlConfigDepth) {
+      return Error(node, "'" + path + "' is nested deeper than " +
+                             std::to_string(kMaxYamlConfigDepth) + " levels");
     }
-    case YAML::NodeType::Scalar: {
-      const std::string& text = node.Scalar();
-      *out = text;
-      if (node.Tag() == "!") return Status::Ok();  // quoted: a string
-      if (text == "true" || text == "false") {
-        *out = text == "true";
-      } else {
-        const json number = json::parse(text, nullptr, /*allow_exceptions=*/false);
-        if (!number.is_discarded() && number.is_number()) *out = number;
-      }
-      return Status::Ok();
+    switch (node.Type()) {
+      case YAML::NodeType::Map:
+        return ConvertMap(node, path, depth, out);
+      case YAML::NodeType::Sequence:
+        return ConvertSequence(node, path, depth, out);
+      case YAML::NodeType::Scalar:
+        ConvertScalar(node, out);
+        return Status::Ok();
+      default:
+        *out = nullptr;
+        return Status::Ok();
     }
-    default:
-      *out = nullptr;
-      return Status::Ok();
   }
-}
+
+ private:
+  Status Error(const YAML::Node& node, const std::string& what) const {
+    return Status::Error(source_ + ":" + std::to_string(node.Mark().line + 1) + ": " + what);
+  }
+
+  Status ConvertMap(const YAML::Node& node, const std::string& path, int depth, json* out) {
+    *out = json::object();
+    std::map<std::string, int> lines;  // of the keys seen, 1-based
+    for (const auto& kv : node) {
+      const int line = kv.first.Mark().line + 1;
+      if (!kv.first.IsScalar()) {
+        return Status::Error(source_ + ":" + std::to_string(line) + ": expected a key name");
+      }
+      const std::string key = kv.first.Scalar();
+      const std::string dotted = Dotted(path, key);
+      const auto [seen, inserted] = lines.emplace(key, line);
+      if (!inserted) {
+        return Status::Error(source_ + ":" + std::to_string(line) + ": key '" + dotted +
+                             "' is given twice (first at line " + std::to_string(seen->second) +
+                             ")");
+      }
+      SFSAT_RETURN_IF_ERROR(Convert(kv.second, dotted, depth + 1, &(*out)[key]));
+    }
+    return Status::Ok();
+  }
+
+  Status ConvertSequence(const YAML::Node& node, const std::string& path, int depth, json* out) {
+    *out = json::array();
+    for (size_t i = 0; i < node.size(); ++i) {
+      json item;
+      SFSAT_RETURN_IF_ERROR(
+          Convert(node[i], path + "[" + std::to_string(i) + "]", depth + 1, &item));
+      out->push_back(std::move(item));
+    }
+    return Status::Ok();
+  }
+
+  static void ConvertScalar(const YAML::Node& node, json* out) {
+    const std::string& text = node.Scalar();
+    *out = text;
+    if (node.Tag() == "!") return;  // quoted: a string
+    if (text == "true" || text == "false") {
+      *out = text == "true";
+    } else {
+      const json number = json::parse(text, nullptr, /*allow_exceptions=*/false);
+      if (!number.is_discarded() && number.is_number()) *out = number;
+    }
+  }
+
+  std::string source_;
+  long num_nodes_ = 0;
+};
 
 StatusOr<json> ParseYamlConfig(const std::string& text, const std::string& source) {
   YAML::Node root;
@@ -132,7 +164,7 @@ StatusOr<json> ParseYamlConfig(const std::string& text, const std::string& sourc
   if (root.IsNull()) return json::object();  // an empty file sets nothing
   if (!root.IsMap()) return Status::Error(source + ": expected a mapping of option keys");
   json j;
-  SFSAT_RETURN_IF_ERROR(YamlToJson(root, "", source, &j));
+  SFSAT_RETURN_IF_ERROR(YamlToJsonConverter(source).Convert(root, "", 1, &j));
   return j;
 }
 

@@ -25,9 +25,18 @@ struct OptionSources {
   std::vector<std::string> settings;                // "alignment.tau=0.1", in order
 };
 
+// Bounds on a YAML config as it becomes JSON: the values it holds once its aliases
+// are expanded (a few nested aliases can stand for billions of values), and the
+// nesting depth of mappings and sequences. A JSON config's nesting is bounded by
+// kMaxJsonNestingDepth (core/io/json_fields.h).
+inline constexpr long kMaxYamlConfigNodes = 1'000'000;
+inline constexpr int kMaxYamlConfigDepth = 64;
+
 // Reads a config file: JSON when its first non-blank character is '{', else YAML
 // (a mapping). YAML scalars become booleans (true / false), numbers or strings;
-// quoted scalars stay strings; ~, null and empty values are null.
+// quoted scalars stay strings; ~, null and empty values are null. A YAML config
+// beyond kMaxYamlConfigNodes values (aliases expanded) or nested deeper than
+// kMaxYamlConfigDepth is refused.
 StatusOr<nlohmann::json> ReadConfigFile(const std::string& path);
 // The same on text; messages start with source_name (the file's path).
 StatusOr<nlohmann::json> ParseConfigText(const std::string& text, const std::string& source_name);

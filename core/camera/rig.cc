@@ -1,7 +1,9 @@
 #include "core/camera/rig.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <string>
 
 #include "core/geometry/rotation.h"
 
@@ -19,6 +21,11 @@ Status RingRigOptions::Check() const {
   if (num_overhead_cameras < 0) return Status::Error("rig: num_overhead_cameras must be >= 0");
   if (num_cameras + num_overhead_cameras < 1) {
     return Status::Error("rig: num_cameras + num_overhead_cameras must be >= 1");
+  }
+  if (num_cameras > kMaxRigCameras - num_overhead_cameras) {
+    return Status::Error("rig: num_cameras + num_overhead_cameras must be at most " +
+                         std::to_string(kMaxRigCameras) + ", got " +
+                         std::to_string(int64_t{num_cameras} + num_overhead_cameras));
   }
   if (!(radius_m > 0.0) || !std::isfinite(radius_m)) {
     return Status::Error("rig: radius_m must be a positive number of metres");

@@ -27,6 +27,10 @@ struct CameraRig {
 // at the target. Intrinsics: fx = fy from the horizontal field of view, principal
 // point at the image centre ((width - 1) / 2, (height - 1) / 2), no distortion.
 // Names are "cam00", "cam01", ... (overhead: "top00", ...).
+// Upper bound on the cameras of a rig (ring and overhead together), checked by
+// RingRigOptions::Check before any camera or image is allocated.
+inline constexpr int kMaxRigCameras = 256;
+
 struct RingRigOptions {
   int num_cameras = 8;
   double radius_m = 3.5;  // ring radius about the world Z axis

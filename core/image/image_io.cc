@@ -60,7 +60,7 @@ Status CheckSize(const std::string& path, const cv::Mat& image, cv::Size expecte
 
 }  // namespace
 
-StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path) {
+StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path, cv::Size expected_size) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return Status::Error(path + ": missing file");
   std::ifstream file(path, std::ios::binary);
@@ -68,6 +68,17 @@ StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path) {
   if (ec || !file.read(reinterpret_cast<char*>(bytes.data()),
                        static_cast<std::streamsize>(bytes.size()))) {
     return Status::Error(path + ": cannot read the file");
+  }
+  if (!expected_size.empty()) {
+    const std::optional<cv::Size> header = PngHeaderSize(bytes);
+    if (!header) return Status::Error(path + ": cannot decode PNG: no PNG signature and IHDR");
+    if (*header != expected_size) {
+      return Status::Error(path + ": image is " + std::to_string(header->width) + "x" +
+                           std::to_string(header->height) + ", expected " +
+                           std::to_string(expected_size.width) + "x" +
+                           std::to_string(expected_size.height) +
+                           " (the size in its PNG header; not decoded)");
+    }
   }
   SFSAT_ASSIGN_OR_RETURN(std::optional<cv::Mat> fast, DecodePngFast(bytes, path));
   if (fast) return std::move(*fast);
@@ -101,7 +112,7 @@ Status WriteDepthPng(const std::string& path, const cv::Mat& depth_mm) {
 }
 
 StatusOr<cv::Mat> ReadDepthPng(const std::string& path, cv::Size expected_size) {
-  SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path));
+  SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path, expected_size));
   if (image.type() != CV_16UC1) {
     return Status::Error(path + ": expected a 16-bit single-channel depth PNG (millimetres), got " +
                          std::to_string(image.channels()) + " channel(s) of " +
@@ -117,7 +128,7 @@ Status WriteLabelPng(const std::string& path, const cv::Mat& labels) {
 }
 
 StatusOr<cv::Mat> ReadLabelPng(const std::string& path, int max_label, cv::Size expected_size) {
-  SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path));
+  SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path, expected_size));
   if (image.type() != CV_8UC1) {
     return Status::Error(path + ": expected an 8-bit single-channel label PNG, got " +
                          std::to_string(image.channels()) + " channel(s)");

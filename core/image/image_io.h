@@ -25,8 +25,10 @@ cv::Mat DepthMillimetresToMetres(const cv::Mat& depth_mm);
 // cv::IMREAD_UNCHANGED returns it: the common layouts through DecodePngFast
 // (core/image/png_decoder.h), the others through OpenCV. Errors name the file
 // (missing, truncated or corrupt) and start "<path>: cannot decode PNG" when the
-// content is bad.
-StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path);
+// content is bad. A non-empty expected_size is compared with the size in the
+// file's header before anything is decoded (so that a small file whose header
+// claims a huge image is refused without allocating it).
+StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path, cv::Size expected_size = cv::Size());
 
 // Writes any image cv::imwrite can store as PNG (8 or 16 bits, 1, 3 or 4
 // channels; colour images in BGR order). Errors name the file, with OpenCV's

@@ -167,6 +167,17 @@ struct DecompressorDeleter {
 
 }  // namespace
 
+std::optional<cv::Size> PngHeaderSize(const std::vector<uint8_t>& bytes) {
+  // Signature (8 bytes), IHDR's length and type (8), width (4), height (4).
+  if (bytes.size() < 24 || std::memcmp(bytes.data(), kSignature, sizeof(kSignature)) != 0 ||
+      std::memcmp(&bytes[12], "IHDR", 4) != 0) {
+    return std::nullopt;
+  }
+  const uint32_t width = BigEndian32(&bytes[16]), height = BigEndian32(&bytes[20]);
+  if (width > 0x7fffffffu || height > 0x7fffffffu) return std::nullopt;
+  return cv::Size(static_cast<int>(width), static_cast<int>(height));
+}
+
 StatusOr<std::optional<cv::Mat>> DecodePngFast(const std::vector<uint8_t>& bytes,
                                                const std::string& name) {
   const auto error = [&name](const std::string& what) {

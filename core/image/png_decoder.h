@@ -34,6 +34,11 @@
 
 namespace sfsat {
 
+// The image size in the IHDR chunk of a PNG file's bytes (width, height), read
+// without decoding anything; std::nullopt when the bytes do not start with a PNG
+// signature and an IHDR chunk.
+std::optional<cv::Size> PngHeaderSize(const std::vector<uint8_t>& bytes);
+
 // Decodes a PNG file's bytes (see the top). `name` (a path) starts every error
 // message: "<name>: cannot decode PNG: <what>".
 StatusOr<std::optional<cv::Mat>> DecodePngFast(const std::vector<uint8_t>& bytes,

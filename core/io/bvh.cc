@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/geometry/rotation.h"
+#include "core/io/text_file.h"
 
 namespace sfsat {
 namespace {
@@ -129,7 +130,7 @@ class Parser {
     int line = 0;
     SFSAT_RETURN_IF_ERROR(Expect("HIERARCHY", "the keyword HIERARCHY at the start of the file"));
     SFSAT_RETURN_IF_ERROR(Expect("ROOT", "ROOT after HIERARCHY"));
-    SFSAT_RETURN_IF_ERROR(ParseJoint(-1, "ROOT"));
+    SFSAT_RETURN_IF_ERROR(ParseJoint(-1, "ROOT", 1));
     if (!tokens_.Next(&tok, &line)) return EndError("MOTION after the hierarchy");
     if (tok == "ROOT") {
       return Error(line, "a second ROOT: files with several root joints are not supported");
@@ -166,6 +167,12 @@ class Parser {
                              "on the next line)");
     }
     tokens_.FinishLine();
+    const long frame_lines = CountFrameLines();
+    if (num_frames > frame_lines) {
+      return Error(tokens_.last_line_number(),
+                   "unexpected end of file (truncated?): 'Frames: " + std::to_string(num_frames) +
+                       "' but only " + std::to_string(frame_lines) + " frame lines");
+    }
     return ParseFrames(static_cast<int>(num_frames));
   }
 
@@ -198,10 +205,26 @@ class Parser {
     return Status::Ok();
   }
 
-  // After ROOT / JOINT: the name, then "{ OFFSET CHANNELS children }".
-  Status ParseJoint(int parent, const std::string& keyword) {
+  // The non-empty lines after the frame time: the frame lines there are.
+  long CountFrameLines() const {
+    const auto& lines = tokens_.lines();
+    long count = 0;
+    for (size_t i = tokens_.current_line_index(); i < lines.size(); ++i) {
+      if (!lines[i].empty()) ++count;
+    }
+    return count;
+  }
+
+  // After ROOT / JOINT: the name, then "{ OFFSET CHANNELS children }". `depth` is
+  // the joint's nesting depth (the root's is 1), bounded by kMaxBvhHierarchyDepth.
+  Status ParseJoint(int parent, const std::string& keyword, int depth) {
     std::string tok;
     int line = 0;
+    if (depth > kMaxBvhHierarchyDepth) {
+      tokens_.Peek(&tok, &line);
+      return Error(line, "the hierarchy is nested deeper than " +
+                             std::to_string(kMaxBvhHierarchyDepth) + " joints");
+    }
     std::vector<std::string> name_tokens = tokens_.RestOfLine();
     bool brace_seen = false;
     if (!name_tokens.empty() && name_tokens.back() == "{") {
@@ -251,7 +274,7 @@ class Parser {
       if (!tokens_.Next(&tok, &line)) return EndError("'}' closing joint '" + name + "'");
       if (tok == "}") return Status::Ok();
       if (tok == "JOINT") {
-        SFSAT_RETURN_IF_ERROR(ParseJoint(index, "JOINT"));
+        SFSAT_RETURN_IF_ERROR(ParseJoint(index, "JOINT", depth + 1));
       } else if (tok == "End") {
         std::string site;
         if (!tokens_.Next(&site, &line) || site != "Site") {
@@ -275,7 +298,7 @@ class Parser {
   StatusOr<BvhMotion> ParseFrames(int num_frames) {
     const int num_channels = motion_.num_channels();
     const auto& lines = tokens_.lines();
-    motion_.frames.reserve(num_frames);
+    motion_.frames.reserve(num_frames);  // at most the frame lines present (Parse)
     size_t i = tokens_.current_line_index();
     for (; i < lines.size(); ++i) {
       const std::vector<std::string>& values = lines[i];

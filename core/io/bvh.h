@@ -71,7 +71,14 @@ struct BvhMotion {
   int num_non_end_site_joints() const;
 };
 
-// Reads a BVH file. Errors name the file, the line and what was expected.
+// Deepest joint nesting a BVH hierarchy may have (the root is at depth 1; human
+// rigs with fingers reach about 25). Deeper files are refused before they can
+// exhaust the stack of the recursive reader.
+inline constexpr int kMaxBvhHierarchyDepth = 256;
+
+// Reads a BVH file. Errors name the file, the line and what was expected. The
+// 'Frames:' count must equal the number of frame lines that follow; it is checked
+// against them before any frame is stored.
 StatusOr<BvhMotion> ReadBvh(const std::string& path);
 // Same, from text already in memory; `source_name` is used in messages.
 StatusOr<BvhMotion> ParseBvh(const std::string& text, const std::string& source_name);

@@ -142,6 +142,13 @@ StatusOr<SequenceInfo> InfoFromJson(const std::string& path, const nlohmann::jso
   SFSAT_RETURN_IF_ERROR(positive_int("num_frames", &info.num_frames));
   SFSAT_RETURN_IF_ERROR(positive_int("width", &info.width));
   SFSAT_RETURN_IF_ERROR(positive_int("height", &info.height));
+  for (const auto& [name, side] : {std::pair{"width", info.width}, {"height", info.height}}) {
+    if (side > kMaxSequenceImageSide) {
+      return Status::Error(field(name) + ": expected at most " +
+                           std::to_string(kMaxSequenceImageSide) + " pixels, got " +
+                           std::to_string(side));
+    }
+  }
   const nlohmann::json& names = j["camera_names"];
   if (!names.is_array() || names.empty()) {
     return Status::Error(field("camera_names") + ": expected a non-empty list of strings");
@@ -314,7 +321,8 @@ std::string SequenceReader::MaskPath(int camera, int frame) const {
 StatusOr<cv::Mat> SequenceReader::ReadImage(int camera, int frame) const {
   SFSAT_RETURN_IF_ERROR(CheckFrameIndex(info_, camera, frame));
   const std::string path = ImagePath(camera, frame);
-  SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path));
+  SFSAT_ASSIGN_OR_RETURN(cv::Mat image,
+                         ReadPngUnchanged(path, cv::Size(info_.width, info_.height)));
   if (image.depth() != CV_8U || image.channels() != 3) {
     return Status::Error(path + ": expected an 8-bit RGB image, got " +
                          std::to_string(image.channels()) + " channel(s) of " +
@@ -330,7 +338,7 @@ StatusOr<cv::Mat> SequenceReader::ReadImage(int camera, int frame) const {
 StatusOr<cv::Mat> SequenceReader::ReadMask(int camera, int frame) const {
   SFSAT_RETURN_IF_ERROR(CheckFrameIndex(info_, camera, frame));
   const std::string path = MaskPath(camera, frame);
-  SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, ReadPngUnchanged(path));
+  SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, ReadPngUnchanged(path, cv::Size(info_.width, info_.height)));
   if (mask.type() != CV_8UC1) {
     return Status::Error(path + ": expected an 8-bit single-channel mask, got " +
                          std::to_string(mask.channels()) + " channel(s)");

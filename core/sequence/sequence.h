@@ -29,6 +29,10 @@ namespace sfsat {
 
 inline constexpr const char* kSequenceFormatName = "sfsat-sequence";
 inline constexpr int kSequenceFormatVersion = 1;
+// Largest image side a sequence may declare (as the rig's, core/camera/rig.h); each
+// image and mask file's header must then give exactly the declared size, checked
+// before it is decoded.
+inline constexpr int kMaxSequenceImageSide = 16384;
 
 struct SequenceInfo {
   double fps = 30.0;

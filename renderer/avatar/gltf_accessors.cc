@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "renderer/avatar/gltf_io.h"
+
 namespace sfsat {
 namespace {
 
@@ -62,7 +64,14 @@ Status GltfAccessorReader::Read(int accessor_index, const std::string& where,
   const int cs = tinygltf::GetComponentSizeInBytes(a.componentType);
   if (nc <= 0 || cs <= 0) return Error(w, "unsupported type or componentType");
   *components = nc;
-  out->assign(a.count * nc, 0.0);
+  if (a.count > kMaxGltfAccessorElements) {
+    return Error(w, "count " + std::to_string(a.count) + " exceeds the limit of " +
+                        std::to_string(kMaxGltfAccessorElements) + " elements");
+  }
+  if (a.sparse.isSparse && (a.sparse.count < 0 || static_cast<size_t>(a.sparse.count) > a.count)) {
+    return Error(w, "sparse count " + std::to_string(a.sparse.count) +
+                        " is not in [0, count = " + std::to_string(a.count) + "]");
+  }
   if (a.bufferView >= 0) {
     if (a.bufferView >= static_cast<int>(model_.bufferViews.size()))
       return Error(w, "bufferView " + std::to_string(a.bufferView) + " does not exist");
@@ -73,10 +82,25 @@ Status GltfAccessorReader::Read(int accessor_index, const std::string& where,
     const size_t stride = view.byteStride > 0 ? view.byteStride : static_cast<size_t>(nc * cs);
     const size_t start = view.byteOffset + a.byteOffset;
     if (a.count > 0) {
+      // count <= 2^24, so the end cannot overflow; the view's own end is checked
+      // against the buffer as well.
       const size_t end = start + stride * (a.count - 1) + nc * cs;
-      if (end > view.byteOffset + view.byteLength || end > data.size())
-        return Error(w, "data runs past the end of its bufferView/buffer");
+      const size_t view_end = view.byteOffset + view.byteLength;
+      if (end > view_end || view_end > data.size() || end > data.size()) {
+        return Error(w, "data runs past the end of its bufferView/buffer (" +
+                            std::to_string(a.count) + " elements of stride " +
+                            std::to_string(stride) + " bytes from byte " + std::to_string(start) +
+                            ", bufferView ends at " + std::to_string(view_end) + ", buffer holds " +
+                            std::to_string(data.size()) + ")");
+      }
     }
+  }
+  out->assign(a.count * nc, 0.0);
+  if (a.bufferView >= 0) {
+    const tinygltf::BufferView& view = model_.bufferViews[a.bufferView];
+    const std::vector<unsigned char>& data = model_.buffers[view.buffer].data;
+    const size_t stride = view.byteStride > 0 ? view.byteStride : static_cast<size_t>(nc * cs);
+    const size_t start = view.byteOffset + a.byteOffset;
     for (size_t i = 0; i < a.count; ++i) {
       const unsigned char* p = data.data() + start + i * stride;
       for (int c = 0; c < nc; ++c)

@@ -51,6 +51,14 @@ namespace sfsat {
 
 Status WriteAvatarGlb(const std::string& path, const Avatar& avatar);
 
+// Limits of the loader, checked before the data they bound is allocated or walked:
+// the nesting of the file's JSON (.gltf text or the .glb JSON chunk), the nodes on
+// a path from a root to a leaf (a human rig has about 30), and the elements of an
+// accessor (its byte range is also checked against its bufferView and buffer).
+inline constexpr int kMaxGltfJsonDepth = 64;
+inline constexpr int kMaxGltfNodeDepth = 256;
+inline constexpr size_t kMaxGltfAccessorElements = size_t{1} << 24;
+
 struct GltfLoadOptions {
   // Metres per glTF unit, applied first (the glTF spec says metres: 1).
   double unit_scale_m = 1.0;

@@ -9,7 +9,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
@@ -58,6 +57,31 @@ bool DecodeImageWithOpenCv(tinygltf::Image* image, const int image_index, std::s
   return true;
 }
 
+// The JSON of a .gltf file (the whole text) or of a .glb (its first chunk), nested
+// at most kMaxGltfJsonDepth deep: tinygltf converts extras and extensions
+// recursively.
+Status CheckGltfJsonDepth(const std::string& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  std::string json_text;
+  if (binary) {
+    unsigned char header[20] = {};
+    in.read(reinterpret_cast<char*>(header), sizeof(header));
+    if (in.gcount() != sizeof(header)) return Status::Ok();  // tinygltf names the problem
+    uint32_t chunk_length = 0;
+    std::memcpy(&chunk_length, header + 12, 4);
+    std::error_code ec;
+    const uintmax_t file_size = std::filesystem::file_size(path, ec);
+    if (ec || chunk_length > file_size - sizeof(header)) return Status::Ok();  // as above
+    json_text.resize(chunk_length);
+    in.read(json_text.data(), chunk_length);
+  } else {
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    json_text = buffer.str();
+  }
+  return CheckJsonNestingDepth(json_text, path, kMaxGltfJsonDepth);
+}
+
 // Parses a .glb (by its magic) or .gltf file into `model`.
 Status ParseGltfFile(const std::string& path, const GltfWarn& warn, tinygltf::Model* model) {
   const std::string& file = path;
@@ -70,6 +94,7 @@ Status ParseGltfFile(const std::string& path, const GltfWarn& warn, tinygltf::Mo
     in.read(magic, 4);
     binary = in.gcount() == 4 && std::memcmp(magic, "glTF", 4) == 0;
   }
+  SFSAT_RETURN_IF_ERROR(CheckGltfJsonDepth(path, binary));
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&DecodeImageWithOpenCv, nullptr);
   std::string err, warn_text;
@@ -117,8 +142,30 @@ Mat3 PolarRotation(const Mat3& m) {
   return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
+// Node n and its ancestors up to (not including) the first one already done,
+// nearest first; a cycle or a path longer than kMaxGltfNodeDepth is an error.
+Status PendingAncestors(const GltfAccessorReader& reader, const std::vector<int>& parent,
+                        const std::vector<int>& depth, int n, std::vector<int>* chain) {
+  chain->clear();
+  for (int m = n; m >= 0 && depth[m] == 0; m = parent[m]) {
+    chain->push_back(m);
+    if (static_cast<int>(chain->size()) > kMaxGltfNodeDepth + 1) {
+      // A cycle (which never reaches a root) or a chain too deep.
+      std::vector<bool> seen(parent.size(), false);
+      for (int a = n; a >= 0; a = parent[a]) {
+        if (seen[a]) return reader.Error("node " + Str(a), "is its own ancestor (cycle)");
+        seen[a] = true;
+      }
+      return reader.Error("node " + Str(n),
+                          "lies deeper than " + Str(kMaxGltfNodeDepth) + " nodes below its root");
+    }
+  }
+  return Status::Ok();
+}
+
 // Parents (each node has at most one) and rest world transforms of all nodes;
-// a cycle is an error.
+// a cycle, or a path from a root deeper than kMaxGltfNodeDepth nodes, is an error.
+// Iterative, so that a long chain of nodes cannot exhaust the stack.
 Status ReadNodeHierarchy(const GltfAccessorReader& reader, GltfNodeTree* tree) {
   const tinygltf::Model& model = reader.model();
   const int num_nodes = static_cast<int>(model.nodes.size());
@@ -135,22 +182,22 @@ Status ReadNodeHierarchy(const GltfAccessorReader& reader, GltfNodeTree* tree) {
     }
   }
   std::vector<Mat4>& world = tree->world;
-  world.resize(num_nodes);               // each set by visit below
-  std::vector<int> state(num_nodes, 0);  // 0 todo, 1 in progress, 2 done
-  std::function<Status(int)> visit = [&](int n) -> Status {
-    if (state[n] == 2) return Status::Ok();
-    if (state[n] == 1) return reader.Error("node " + Str(n), "is its own ancestor (cycle)");
-    state[n] = 1;
-    Mat4 parent_world = Mat4::Identity();
-    if (parent[n] >= 0) {
-      SFSAT_RETURN_IF_ERROR(visit(parent[n]));
-      parent_world = world[parent[n]];
+  world.resize(num_nodes);               // each set below
+  std::vector<int> depth(num_nodes, 0);  // 1 for a root; 0 not done yet
+  std::vector<int> chain;
+  for (int n = 0; n < num_nodes; ++n) {
+    SFSAT_RETURN_IF_ERROR(PendingAncestors(reader, parent, depth, n, &chain));
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      const int m = *it;
+      const int p = parent[m];
+      depth[m] = p >= 0 ? depth[p] + 1 : 1;
+      if (depth[m] > kMaxGltfNodeDepth) {
+        return reader.Error("node " + Str(m),
+                            "lies deeper than " + Str(kMaxGltfNodeDepth) + " nodes below its root");
+      }
+      world[m] = (p >= 0 ? world[p] : Mat4::Identity()) * NodeLocalMatrix(model.nodes[m]);
     }
-    world[n] = parent_world * NodeLocalMatrix(model.nodes[n]);
-    state[n] = 2;
-    return Status::Ok();
-  };
-  for (int n = 0; n < num_nodes; ++n) SFSAT_RETURN_IF_ERROR(visit(n));
+  }
   return Status::Ok();
 }
 

@@ -298,6 +298,11 @@ StatusOr<ScenarioSpec> ParseScenario(const YAML::Node& node, const std::string& 
     if (spec.num_frames < 1) {
       return root.Child("num_frames").Error(node["num_frames"], "expected at least 1 frame");
     }
+    if (spec.num_frames > kMaxScenarioFrames) {
+      return root.Child("num_frames")
+          .Error(node["num_frames"], "expected at most " + std::to_string(kMaxScenarioFrames) +
+                                         " frames, got " + std::to_string(spec.num_frames));
+    }
     SFSAT_RETURN_IF_ERROR(ReadOptional(node, root, "fps", &spec.fps));
     if (!(spec.fps > 0)) return root.Child("fps").Error(node["fps"], "expected a frame rate > 0");
     SFSAT_RETURN_IF_ERROR(ReadOptional(node, root, "noise_profile", &spec.noise_profile));
@@ -359,12 +364,18 @@ Status ApplyOverrides(const ScenarioOverrides& o, ScenarioSpec* spec) {
   const std::string prefix = spec->source_path + ": override ";
   if (o.num_frames) {
     if (*o.num_frames < 1) return Status::Error(prefix + "frames: expected at least 1 frame");
+    if (*o.num_frames > kMaxScenarioFrames) {
+      return Status::Error(prefix + "frames: expected at most " +
+                           std::to_string(kMaxScenarioFrames) + " frames");
+    }
     spec->num_frames = *o.num_frames;
     spec->motion.protocol.num_frames = *o.num_frames;
   }
   if (o.num_cameras) {
     if (*o.num_cameras < 1) return Status::Error(prefix + "cameras: expected at least 1 camera");
     spec->rig.num_cameras = *o.num_cameras;
+    const Status rig = spec->rig.Check();
+    if (!rig.ok()) return Status::Error(prefix + "cameras: " + rig.message());
   }
   if (o.width.has_value() != o.height.has_value()) {
     return Status::Error(prefix + "size: give both width and height");

@@ -9,7 +9,7 @@
 // Paths inside a scenario (avatar .glb, role map, motion script, BVH, retarget map) are
 // relative to the scenario file; ReadScenario makes them absolute. Two tokens are
 // expanded first: ${SHARED_DATA} (the third-party data folder: $SFSAT_SHARED_DATA_DIR
-// if set, else <source>/../shared/data) and ${SFSAT_SOURCE} (the source tree).
+// if set, else <source>/testdata) and ${SFSAT_SOURCE} (the source tree).
 // Conventions: metres, seconds, degrees only in the YAML keys ending in _deg.
 #pragma once
 
@@ -48,6 +48,10 @@ struct MotionSpec {
   // keyframes: the script, read from `path` or given inline under `script:`.
   KeyframeScript inline_script;
 };
+
+// Upper bound on a scenario's num_frames (and the --frames override): an hour at
+// 30 fps. The rig's cameras are bounded by kMaxRigCameras (core/camera/rig.h).
+inline constexpr int kMaxScenarioFrames = 108000;
 
 struct ScenarioSpec {
   std::string name;
@@ -123,7 +127,7 @@ nlohmann::json SuiteToJson(const SuiteSpec& suite);
 
 // <source>/scenarios/library.
 std::string ScenarioLibraryDir();
-// The third-party data folder: $SFSAT_SHARED_DATA_DIR if set, else <source>/../shared/data.
+// The third-party data folder: $SFSAT_SHARED_DATA_DIR if set, else <source>/testdata.
 std::string SharedDataDir();
 // An existing path as given, else library/<name>.yaml or library/<name> ("kick",
 // "ci/kick_small"); fails listing where it looked.

@@ -215,6 +215,10 @@ TEST(BvhReadTest, RejectsHostileInputsWithMessages) {
        "unexpected end of file (truncated?), expected '}' closing joint 'Hips'"},
       {"fewer frame lines than Frames:", Replace(good, "Frames: 2", "Frames: 3"),
        "unexpected end of file (truncated?): 'Frames: 3' but only 2 frame lines"},
+      {"huge frame count", Replace(good, "Frames: 2", "Frames: 1000000000"),
+       "unexpected end of file (truncated?): 'Frames: 1000000000' but only 2 frame lines"},
+      {"frame count beyond 32 bits", Replace(good, "Frames: 2", "Frames: 4294967298"),
+       "unexpected end of file (truncated?): 'Frames: 4294967298' but only 2 frame lines"},
       {"more frame lines than Frames:", Replace(good, "Frames: 2", "Frames: 1"),
        "hostile.bvh:29: more frame lines than 'Frames: 1'"},
       {"stray token in joint", Replace(good, "JOINT Leg", "JIONT Leg"),
@@ -229,6 +233,31 @@ TEST(BvhReadTest, RejectsHostileInputsWithMessages) {
     ASSERT_FALSE(m.ok()) << c.name;
     EXPECT_THAT(m.message(), HasSubstr(c.expected)) << c.name;
   }
+}
+
+// A chain of `depth` joints, each the only child of the one before.
+std::string NestedBvh(int depth) {
+  std::string text = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n";
+  for (int i = 1; i < depth; ++i) {
+    text += "JOINT J" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 0\n";
+  }
+  for (int i = 0; i < depth; ++i) text += "}\n";
+  return text + "MOTION\nFrames: 1\nFrame Time: 0.1\n5\n";
+}
+
+TEST(BvhReadTest, HierarchyDepthIsBounded) {
+  StatusOr<BvhMotion> at_limit = ParseBvh(NestedBvh(kMaxBvhHierarchyDepth), "deep.bvh");
+  ASSERT_TRUE(at_limit.ok()) << at_limit.message();
+  EXPECT_EQ(static_cast<int>(at_limit->joints.size()), kMaxBvhHierarchyDepth);
+
+  StatusOr<BvhMotion> over = ParseBvh(NestedBvh(kMaxBvhHierarchyDepth + 1), "deep.bvh");
+  ASSERT_FALSE(over.ok());
+  EXPECT_THAT(over.message(), HasSubstr("deep.bvh:"));
+  EXPECT_THAT(over.message(), HasSubstr("the hierarchy is nested deeper than 256 joints"));
+
+  StatusOr<BvhMotion> very_deep = ParseBvh(NestedBvh(10000), "deep.bvh");
+  ASSERT_FALSE(very_deep.ok());
+  EXPECT_THAT(very_deep.message(), HasSubstr("the hierarchy is nested deeper than 256 joints"));
 }
 
 TEST(BvhReadTest, MissingFileNamesThePath) {

@@ -264,6 +264,19 @@ TEST_F(SequenceHostileTest, WrongImageContents) {
   cv::imwrite(reader->ImagePath(0, 1), cv::Mat::zeros(12, 32, CV_8UC3));
   EXPECT_NE(reader->ReadImage(0, 1).message().find("image is 32x12, expected 32x24"),
             std::string::npos);
+  // A small file whose header claims a 50000x50000 image: refused before decoding.
+  {
+    std::vector<uint8_t> png;
+    ASSERT_TRUE(cv::imencode(".png", cv::Mat::zeros(24, 32, CV_8UC1), png));
+    const uint8_t huge[8] = {0, 0, 0xc3, 0x50, 0, 0, 0xc3, 0x50};  // 50000, 50000
+    std::copy(huge, huge + 8, png.begin() + 16);
+    std::ofstream(reader->MaskPath(1, 1), std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    EXPECT_EQ(reader->ReadMask(1, 1).message(),
+              reader->MaskPath(1, 1) +
+                  ": image is 50000x50000, expected 32x24 (the size in its PNG header; not "
+                  "decoded)");
+  }
   cv::Mat mask = TestMask(0, 1);
   mask.at<uint8_t>(0, 0) = 7;
   cv::imwrite(reader->MaskPath(0, 1), mask);

@@ -122,6 +122,45 @@ TEST_F(OptionSourcesTest, ConfigFileErrorsNameTheFileAndTheKey) {
                   dir + "no_such.yaml: cannot open the config file"));
 }
 
+// Nine levels of aliases, each a list of nine of the level before: 9^9 (about
+// 3.9e8) values once expanded, from a file of a few hundred bytes.
+std::string BillionLaughs() {
+  std::string text = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level <= 9; ++level) {
+    const std::string previous = "*a" + std::to_string(level - 1);
+    text += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) text += (k > 0 ? ", " : "") + previous;
+    text += "]\n";
+  }
+  return text;
+}
+
+TEST(ConfigLimitsTest, YamlAliasExpansionIsBounded) {
+  const StatusOr<json> j = ParseConfigText(BillionLaughs(), "laughs.yaml");
+  ASSERT_FALSE(j.ok());
+  EXPECT_TRUE(Has(j.message(), "laughs.yaml:"));
+  EXPECT_TRUE(Has(j.message(), "more than 1000000 values once aliases are expanded"))
+      << j.message();
+}
+
+TEST(ConfigLimitsTest, YamlNestingIsBounded) {
+  std::string text = "alignment: ";
+  for (int i = 0; i < 100; ++i) text += "[";
+  for (int i = 0; i < 100; ++i) text += "]";
+  const StatusOr<json> j = ParseConfigText(text + "\n", "deep.yaml");
+  ASSERT_FALSE(j.ok());
+  EXPECT_TRUE(Has(j.message(), "deep.yaml:1: 'alignment[0][0]"));
+  EXPECT_TRUE(Has(j.message(), "is nested deeper than 64 levels")) << j.message();
+}
+
+TEST(ConfigLimitsTest, JsonNestingIsBounded) {
+  const std::string text =
+      "{\"alignment\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+  const StatusOr<json> j = ParseConfigText(text, "deep.json");
+  ASSERT_FALSE(j.ok());
+  EXPECT_EQ(j.message(), "deep.json: JSON nested deeper than 256 levels");
+}
+
 TEST(ParseSettingTest, DottedKeysAndValues) {
   const auto parse = [](const std::string& s) {
     const StatusOr<json> j = ParseSetting(s);

@@ -2,17 +2,21 @@
 // files (RobotExpressive, RiggedSimple) and hostile inputs.
 #include "renderer/avatar/gltf_io.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "core/geometry/rotation.h"
 #include "renderer/avatar/procedural_avatar.h"
 
 namespace sfsat {
 namespace {
+
+using ::testing::HasSubstr;
 
 std::string TmpDir(const std::string& name) {
   const std::string dir = std::string(SFSAT_TEST_TMP_DIR) + "/gltf_io_test/" + name;
@@ -280,8 +284,10 @@ TEST(GltfIoTest, LoadsRiggedSimpleAndSkinsIt) {
 // Hostile inputs.
 
 // A minimal glTF with one triangle, written with tinygltf; `skin` adds a skin
-// with one joint, `joints_attribute` the JOINTS_0/WEIGHTS_0 attributes.
-std::string WriteTinyGltf(const std::string& path, bool skin, bool joints_attribute) {
+// with one joint, `joints_attribute` the JOINTS_0/WEIGHTS_0 attributes; `edit`
+// changes the model before it is written.
+std::string WriteTinyGltf(const std::string& path, bool skin, bool joints_attribute,
+                          const std::function<void(tinygltf::Model*)>& edit = nullptr) {
   tinygltf::Model m;
   m.asset.version = "2.0";
   std::vector<float> positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
@@ -342,6 +348,7 @@ std::string WriteTinyGltf(const std::string& path, bool skin, bool joints_attrib
   }
   m.scenes.push_back(scene);
   m.defaultScene = 0;
+  if (edit) edit(&m);
   tinygltf::TinyGLTF writer;
   EXPECT_TRUE(writer.WriteGltfSceneToFile(&m, path, true, true, true, false));
   return path;
@@ -418,6 +425,76 @@ TEST(GltfIoTest, HostileInputsNameFileAndField) {
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.message().find("empty.glb"), std::string::npos);
   }
+}
+
+// The message of loading the tiny skinned triangle after `edit`.
+std::string LoadEditedTinyGltf(const std::string& name,
+                               const std::function<void(tinygltf::Model*)>& edit) {
+  const std::string path = WriteTinyGltf(TmpDir("limits") + "/" + name, true, true, edit);
+  auto a = LoadGltfAvatar(path, nullptr);
+  return a.ok() ? "loaded" : a.message();
+}
+
+TEST(GltfIoTest, AccessorCountIsCheckedBeforeAllocation) {
+  EXPECT_THAT(LoadEditedTinyGltf("huge_count.gltf",
+                                 [](tinygltf::Model* m) { m->accessors[0].count = 100000000; }),
+              HasSubstr("huge_count.gltf: mesh 0 primitive 0: POSITION (accessor 0): count "
+                        "100000000 exceeds the limit of 16777216 elements"));
+  EXPECT_THAT(
+      LoadEditedTinyGltf("past_end.gltf", [](tinygltf::Model* m) { m->accessors[0].count = 1000; }),
+      HasSubstr("past_end.gltf: mesh 0 primitive 0: POSITION (accessor 0): data runs "
+                "past the end of its bufferView/buffer (1000 elements of stride 12 "
+                "bytes from byte 0, bufferView ends at 36, buffer holds"));
+  EXPECT_THAT(LoadEditedTinyGltf("view_past_buffer.gltf",
+                                 [](tinygltf::Model* m) {
+                                   m->bufferViews[0].byteLength = 1u << 30;
+                                   m->accessors[0].count = 1u << 24;
+                                 }),
+              HasSubstr("view_past_buffer.gltf: mesh 0 primitive 0: POSITION (accessor 0): "
+                        "data runs past the end of its bufferView/buffer"));
+}
+
+TEST(GltfIoTest, NodeChainDepthIsBounded) {
+  // Below the joint node, a chain of `length` nodes, each the only child of the one before.
+  const auto chain = [](int length) {
+    return [length](tinygltf::Model* m) {
+      for (int i = 0; i < length; ++i) {
+        const int index = static_cast<int>(m->nodes.size());
+        m->nodes.back().children.push_back(index);
+        m->nodes.emplace_back().name = "chain" + std::to_string(i);  // a named node is written
+      }
+    };
+  };
+  EXPECT_EQ(LoadEditedTinyGltf("chain_ok.gltf", chain(kMaxGltfNodeDepth - 1)), "loaded");
+  EXPECT_THAT(LoadEditedTinyGltf("chain_deep.gltf", chain(20000)),
+              HasSubstr("chain_deep.gltf: node 257: lies deeper than 256 nodes below its root"));
+}
+
+TEST(GltfIoTest, NodeCycleIsAnError) {
+  EXPECT_THAT(LoadEditedTinyGltf("cycle.gltf",
+                                 [](tinygltf::Model* m) {
+                                   m->nodes.emplace_back().name = "a";
+                                   m->nodes.emplace_back().name = "b";
+                                   m->nodes[2].children = {3};
+                                   m->nodes[3].children = {2};
+                                 }),
+              HasSubstr("cycle.gltf: node 2: is its own ancestor (cycle)"));
+}
+
+TEST(GltfIoTest, JsonNestingIsBounded) {
+  const std::string dir = TmpDir("deep_json");
+  const std::string path = WriteTinyGltf(dir + "/deep.gltf", true, true);
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const size_t brace = text.find('{');
+  ASSERT_NE(brace, std::string::npos);
+  text.insert(brace + 1,
+              "\"extras\": " + std::string(100000, '[') + std::string(100000, ']') + ",");
+  std::ofstream(path, std::ios::binary) << text;
+  auto a = LoadGltfAvatar(path, nullptr);
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.message(), path + ": JSON nested deeper than 64 levels");
 }
 
 }  // namespace

@@ -329,6 +329,15 @@ TEST(ScenarioTest, OverridesForQuickRuns) {
   ScenarioOverrides frames;
   frames.num_frames = 0;
   EXPECT_THAT(ApplyOverrides(frames, &*spec).message(), HasSubstr("frames"));
+  ScenarioOverrides many_frames;
+  many_frames.num_frames = 2147483647;
+  EXPECT_THAT(ApplyOverrides(many_frames, &*spec).message(),
+              HasSubstr("override frames: expected at most 108000 frames"));
+  ScenarioOverrides many_cameras;
+  many_cameras.num_cameras = 2000000000;
+  EXPECT_THAT(ApplyOverrides(many_cameras, &*spec).message(),
+              HasSubstr("override cameras: rig: num_cameras + num_overhead_cameras must be at "
+                        "most 256, got 2000000000"));
   // A protocol scenario follows the frame override.
   auto protocol = ReadScenario(*ResolveScenario("calib_left_knee"));
   ASSERT_TRUE(protocol.ok());
@@ -393,6 +402,17 @@ TEST(ScenarioTest, HostileScenariosNameFileAndKey) {
       {"frames.yaml",
        "motion: {type: protocol, exercise: turntable}\nnum_frames: -2\n",
        {"frames.yaml", "num_frames", "at least 1"}},
+      {"many_frames.yaml",
+       "motion: {type: protocol, exercise: turntable}\nnum_frames: 2147483647\n",
+       {"many_frames.yaml", "num_frames", "expected at most 108000 frames, got 2147483647"}},
+      {"many_cameras.yaml",
+       "motion: {type: protocol, exercise: turntable}\nnum_frames: 3\n"
+       "rig: {num_cameras: 2000000000}\n",
+       {"many_cameras.yaml", "rig",
+        "num_cameras + num_overhead_cameras must be at most 256, got 2000000000"}},
+      {"script_dir.yaml",
+       "motion: {type: keyframes, path: .}\nnum_frames: 3\n",
+       {"script_dir.yaml", "motion.path", "is a directory, expected a file"}},
   };
   for (const Case& c : cases) {
     const std::string path = WriteFile(dir / c.file, c.text);
