@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/io/ply.h"
+#include "core/io/text_file.h"
 
 namespace sfsat {
 namespace {
@@ -358,9 +359,15 @@ StatusOr<VertexLayout> FindVertexLayout(const std::string& path, const PlyHeader
   return layout;
 }
 
-// Rejects counts the file cannot possibly hold, before allocating for them.
+// Rejects counts the file cannot possibly hold, before allocating for them, and
+// entries that hold nothing (an element without properties: a huge count of them
+// would take as long to step through as it says, and they carry no data).
 Status CheckElementCounts(const std::string& path, const PlyHeader& header, size_t data_size) {
   for (const PlyElement& e : header.elements) {
+    if (e.properties.empty() && e.count > 0) {
+      return Status::Error(path + ": element '" + e.name + "' declares " + std::to_string(e.count) +
+                           " entries but no properties; expected at least one property");
+    }
     int64_t min_bytes = 0;
     for (const PlyProperty& p : e.properties)
       min_bytes += p.is_list ? TypeSize(p.count_type) : TypeSize(p.type);

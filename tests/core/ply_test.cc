@@ -195,6 +195,30 @@ TEST_F(PlyHostileTest, TruncatedAsciiAndHeader) {
       << Error(path_);
 }
 
+// An element without properties and a huge count is refused at once, in both
+// formats (it used to be stepped through entry by entry).
+TEST_F(PlyHostileTest, ElementWithoutProperties) {
+  for (const std::string& path : {path_, ascii_path_}) {
+    std::string bytes = ReadBytes(path);
+    bytes.insert(bytes.find("end_header"), "element nothing 9000000000000000000\n");
+    WriteBytes(path, bytes);
+    EXPECT_EQ(Error(path), path +
+                               ": element 'nothing' declares 9000000000000000000 entries but "
+                               "no properties; expected at least one property");
+  }
+}
+
+// Binary counts are compared with the bytes the file holds: a face count one
+// beyond what the data can hold fails before any face is read.
+TEST_F(PlyHostileTest, BinaryCountsAgainstFileSize) {
+  std::string bytes = ReadBytes(path_);
+  bytes.replace(bytes.find("element face 12"), 15, "element face 4000000");
+  WriteBytes(path_, bytes);
+  EXPECT_EQ(Error(path_), path_ +
+                              ": truncated file: element 'face' declares 4000000 entries but "
+                              "the file is too short");
+}
+
 TEST_F(PlyHostileTest, WrongMagic) {
   std::string bytes = ReadBytes(path_);
   bytes[0] = 'P';
