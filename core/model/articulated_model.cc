@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "core/skeleton/body_model.h"
 
@@ -13,6 +14,27 @@ bool IsFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 std::string Field(const char* array, size_t index, const char* member) {
   return std::string(array) + "[" + std::to_string(index) + "]." + member;
+}
+
+// The DOFs on each part's chain from the root (the torso's 6 and every joint's on
+// the way), at most kMaxModelPathDof. The tree and the joints are valid already.
+Status CheckPathDof(const ArticulatedModel& model) {
+  std::vector<int> path_dof(model.parts.size(), 6);
+  for (size_t i = 1; i < model.parts.size(); ++i) {
+    const ModelPart& part = model.parts[i];
+    const int parent = model.FindPart(part.parent_id);
+    const int joint = model.FindJointOfPart(part.id);
+    path_dof[i] = path_dof[parent] + model.joints[joint].dof();
+    if (path_dof[i] > kMaxModelPathDof) {
+      return Status::Error(Field("parts", i, "parent") +
+                           ": the kinematic chain from the root to part '" + part.name + "' has " +
+                           std::to_string(path_dof[i]) +
+                           " DOFs (6 for the torso and those of the joints on the way), more "
+                           "than the tracker's limit of " +
+                           std::to_string(kMaxModelPathDof));
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -126,6 +148,7 @@ Status ArticulatedModel::Validate() const {
       }
     }
   }
+  SFSAT_RETURN_IF_ERROR(CheckPathDof(*this));
   if (!IsFinite(torso_pivot_in_reference_m)) {
     return Status::Error("torso_pivot_m: expected finite values");
   }

@@ -88,6 +88,12 @@ struct ModelPoint {
   int part_id = 0;
 };
 
+// Most DOFs on the kinematic chain from the root to any one part: the torso's 6
+// plus the DOFs of every joint on the way (a ball joint 3, a hinge 1). The tracker's
+// residuals are sized for at most this many (tracker/align/part_points_cost.h);
+// the default body's longest chain has 10. Validate() refuses a model beyond it.
+inline constexpr int kMaxModelPathDof = 32;
+
 struct ArticulatedModel {
   std::vector<ModelPart> parts;    // parents-first, parts[0] is the root
   std::vector<ModelJoint> joints;  // one per non-root part; order = DOF block order
@@ -111,8 +117,9 @@ struct ArticulatedModel {
   std::vector<DofBlock> DofLayout() const;
   int NumDof() const;
 
-  // Structural checks (tree, ids, joint per part, unit hinge axes, finite values,
-  // point labels, image count and sizes). The message names the offending field,
+  // Structural checks (tree, ids, joint per part, unit hinge axes, kinematic chains
+  // of at most kMaxModelPathDof DOFs, finite values, point labels, image count and
+  // sizes). The message names the offending field,
   // e.g. "joints[3].hinge_axis: expected a unit vector".
   Status Validate() const;
 };

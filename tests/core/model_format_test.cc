@@ -291,6 +291,51 @@ TEST(ModelFormatTest, HostileModelJson) {
               HasSubstr("field 'torso_pivot_m': expected an array of 3 numbers"));
 }
 
+// Every part the child of the one before, each joint a ball: the chain to the last
+// part has 6 + 3 * (parts - 1) DOFs.
+void MakeBallChain(int num_parts, nlohmann::json* j) {
+  nlohmann::json parts = nlohmann::json::array(), joints = nlohmann::json::array();
+  const nlohmann::json joint_template = (*j)["joints"][0];
+  for (int i = 0; i < num_parts; ++i) {
+    parts.push_back({{"id", i + 1}, {"name", "link" + std::to_string(i)}, {"parent", i}});
+    if (i == 0) continue;
+    nlohmann::json joint = joint_template;
+    joint["role"] = "joint" + std::to_string(i);
+    joint["child_part"] = i + 1;
+    joint["parent_part"] = i;
+    joint["type"] = "ball";
+    joint.erase("hinge_axis");
+    joints.push_back(joint);
+  }
+  (*j)["parts"] = parts;
+  (*j)["joints"] = joints;
+}
+
+TEST(ModelFormatTest, KinematicChainsAreBoundedByTheTrackersLimit) {
+  ArticulatedModel model;
+  for (int i = 0; i < 10; ++i) {
+    model.parts.push_back({i + 1, "link" + std::to_string(i), i});
+    if (i > 0) {
+      ModelJoint joint;
+      joint.role = "joint" + std::to_string(i);
+      joint.child_part_id = i + 1;
+      model.joints.push_back(joint);
+    }
+  }
+  // 10 parts: 6 + 9 * 3 = 33 DOFs to the last, one more than kMaxModelPathDof.
+  EXPECT_EQ(model.Validate().message(),
+            "parts[9].parent: the kinematic chain from the root to part 'link9' has 33 DOFs (6 "
+            "for the torso and those of the joints on the way), more than the tracker's limit "
+            "of 32");
+  model.joints.back().type = JointType::kHinge;  // 6 + 8 * 3 + 1 = 31
+  EXPECT_TRUE(model.Validate().ok()) << model.Validate().message();
+
+  // Through the reader, naming model.json.
+  EXPECT_THAT(ErrorAfterJsonEdit("ball_chain", [](nlohmann::json* j) { MakeBallChain(10, j); }),
+              HasSubstr("model.json: parts[9].parent: the kinematic chain from the root to part "
+                        "'link9' has 33 DOFs"));
+}
+
 TEST(ModelFormatTest, HostileImages) {
   {
     const std::string dir = TestDir("mask_values");

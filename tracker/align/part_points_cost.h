@@ -35,6 +35,7 @@
 #include <mutex>
 #include <vector>
 
+#include "core/model/articulated_model.h"
 #include "tracker/align/dense_levenberg_marquardt.h"
 #include "tracker/align/kinematic_chain.h"
 #include "tracker/align/packed_camera_image.h"
@@ -80,8 +81,11 @@ class PartMotionCache {
 class PartPointsCost : public ceres::CostFunction, public LinearizableCost {
  public:
   // Paths with more than kMaxPathDof DOFs are rejected (CHECK); the default body's
-  // longest path has 10.
+  // longest path has 10. A model that passes ArticulatedModel::Validate() has no
+  // longer path (kMaxModelPathDof, core/model/articulated_model.h).
   static constexpr int kMaxPathDof = 32;
+  static_assert(kMaxPathDof == kMaxModelPathDof,
+                "the model reader and the tracker must agree on the longest kinematic chain");
 
   // points: reference-frame model points (inverse = false) or world CSPs
   // (inverse = true); colors: their RGB in [0, 1], same length (may be empty when
