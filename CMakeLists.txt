@@ -29,8 +29,9 @@ if(SFSAT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Where tests look for ../shared/data (third-party inputs); absent => tests skip.
-set(SFSAT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Third-party test data")
+# Where tests find the third-party inputs they read (testdata/ in the repository, with
+# their licenses); a missing file fails its test.
+set(SFSAT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/testdata" CACHE PATH "Third-party test data")
 add_compile_definitions(SFSAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Provenance written into every sequence (as of configure time).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -2,7 +2,8 @@
 # linked with that library, the libraries named after LIBS, and tests/testing (the
 # synthetic scenes shared by the suites). tests/integration runs the renderer, the
 # tracker and the metrics together on rendered scenes.
-# Tests find third-party data through SFSAT_SHARED_DATA_DIR.
+# Tests find third-party data through SFSAT_SHARED_DATA_DIR (default: testdata/ in the
+# repository, testdata/README.md); a test whose data is missing fails, it never skips.
 sfsat_link_include_folder(${CMAKE_BINARY_DIR}/include/sfsat_testing tests/testing)
 add_library(sfsat_testing INTERFACE)
 target_include_directories(sfsat_testing INTERFACE ${CMAKE_BINARY_DIR}/include/sfsat_testing)

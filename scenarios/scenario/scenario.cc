@@ -231,7 +231,7 @@ std::string ScenarioLibraryDir() { return std::string(SFSAT_SOURCE_DIR) + "/scen
 std::string SharedDataDir() {
   const char* env = std::getenv("SFSAT_SHARED_DATA_DIR");
   if (env != nullptr && env[0] != '\0') return env;
-  return fs::weakly_canonical(fs::path(SFSAT_SOURCE_DIR) / ".." / "shared" / "data").string();
+  return (fs::path(SFSAT_SOURCE_DIR) / "testdata").lexically_normal().string();
 }
 
 std::string ResolveScenarioPath(const std::string& path, const std::string& base_dir) {

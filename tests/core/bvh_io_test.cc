@@ -126,9 +126,7 @@ TEST(BvhReadTest, AcceptsCrLfBracesOnNameLineAndSpacedNames) {
 }
 
 TEST(BvhReadTest, ReadsTheCmuClip) {
-  if (!std::filesystem::exists(CmuPath())) {
-    GTEST_SKIP() << "shared data absent: " << CmuPath();
-  }
+  ASSERT_TRUE(std::filesystem::exists(CmuPath())) << "third-party test data missing: " << CmuPath();
   StatusOr<BvhMotion> m = ReadBvh(CmuPath());
   ASSERT_TRUE(m.ok()) << m.message();
   // "31 joints" of the CMU skeleton are the joints with channels; the file also
@@ -267,9 +265,7 @@ TEST(BvhReadTest, MissingFileNamesThePath) {
 }
 
 TEST(BvhReadTest, TruncatedCmuFileFails) {
-  if (!std::filesystem::exists(CmuPath())) {
-    GTEST_SKIP() << "shared data absent: " << CmuPath();
-  }
+  ASSERT_TRUE(std::filesystem::exists(CmuPath())) << "third-party test data missing: " << CmuPath();
   std::ifstream in(CmuPath(), std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // Cut in the middle of the last frame line.
@@ -310,9 +306,7 @@ TEST(BvhWriteTest, RoundTripsSmallHierarchy) {
 }
 
 TEST(BvhWriteTest, RoundTripsTheCmuClip) {
-  if (!std::filesystem::exists(CmuPath())) {
-    GTEST_SKIP() << "shared data absent: " << CmuPath();
-  }
+  ASSERT_TRUE(std::filesystem::exists(CmuPath())) << "third-party test data missing: " << CmuPath();
   StatusOr<BvhMotion> m = ReadBvh(CmuPath());
   ASSERT_TRUE(m.ok()) << m.message();
   const std::string path = TmpDir("cmu") + "/cmu.bvh";

@@ -82,7 +82,7 @@ TEST(MiddleburyIoTest, HostileFilesNameFileAndLine) {
 TEST(MiddleburyIoTest, ReadsTheDinoCalibration) {
   const std::string path =
       std::string(SFSAT_SHARED_DATA_DIR) + "/multiview/dinoSparseRing/dinoSR_par.txt";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  ASSERT_TRUE(std::filesystem::exists(path)) << "third-party test data missing: " << path;
   auto calib = ReadMiddleburyCalibration(path, 640, 480);
   ASSERT_TRUE(calib.ok()) << calib.message();
   ASSERT_EQ(calib->rig.size(), 16);

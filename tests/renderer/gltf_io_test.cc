@@ -162,7 +162,7 @@ TEST(GltfIoTest, RoundTripKeepsATexture) {
 
 TEST(GltfIoTest, LoadsRobotExpressive) {
   const std::string path = SharedAvatar("RobotExpressive.glb");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  ASSERT_TRUE(std::filesystem::exists(path)) << "third-party test data missing: " << path;
   {
     tinygltf::TinyGLTF loader;
     tinygltf::Model model;
@@ -236,7 +236,7 @@ TEST(GltfIoTest, LoadsRobotExpressive) {
 
 TEST(GltfIoTest, LoadsRiggedSimpleAndSkinsIt) {
   const std::string path = SharedAvatar("RiggedSimple_blender-reexport.glb");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  ASSERT_TRUE(std::filesystem::exists(path)) << "third-party test data missing: " << path;
   auto roles =
       ReadRoleMap(std::string(SFSAT_SOURCE_DIR) + "/renderer/avatar/data/rigged_simple_roles.yaml");
   ASSERT_TRUE(roles.ok()) << roles.message();

@@ -120,7 +120,7 @@ TEST(ReadRetargetMapTest, ReadsTheCmuMap) {
   EXPECT_EQ(o->role_to_bvh_joint.size(), CanonicalRoles().size());
   EXPECT_EQ(o->role_to_bvh_joint.at("left_knee"), "LeftKnee");
   EXPECT_EQ(o->role_to_bvh_joint.at("pelvis"), "Hips");
-  if (!std::filesystem::exists(CmuPath())) GTEST_SKIP() << "shared data absent: " << CmuPath();
+  ASSERT_TRUE(std::filesystem::exists(CmuPath())) << "third-party test data missing: " << CmuPath();
   // Every mapped name exists in the clip and is not an End Site.
   StatusOr<BvhMotion> bvh = ReadBvh(CmuPath());
   ASSERT_TRUE(bvh.ok()) << bvh.message();
@@ -294,7 +294,8 @@ TEST(RetargetBvhTest, RejectsBadMaps) {
 class CmuWalkTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!std::filesystem::exists(CmuPath())) return;
+    ASSERT_TRUE(std::filesystem::exists(CmuPath()))
+        << "third-party test data missing: " << CmuPath();
     StatusOr<BvhMotion> bvh = ReadBvh(CmuPath());
     ASSERT_TRUE(bvh.ok()) << bvh.message();
     StatusOr<RetargetOptions> options = ReadRetargetMap(CmuMapPath());
@@ -318,7 +319,7 @@ class CmuWalkTest : public ::testing::Test {
     delete world_;
   }
   void SetUp() override {
-    if (!poses_) GTEST_SKIP() << "shared data absent: " << CmuPath();
+    ASSERT_NE(poses_, nullptr) << "the CMU walk did not load: " << CmuPath();
   }
   int Role(const std::string& role) const { return target_->FindRole(role); }
   Eigen::Vector3d Pos(int frame, const std::string& role) const {

@@ -63,7 +63,8 @@ struct FrameStats {
 class CmuWalkOnDefaultAvatarTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!std::filesystem::exists(CmuPath())) return;
+    ASSERT_TRUE(std::filesystem::exists(CmuPath()))
+        << "third-party test data missing: " << CmuPath();
     StatusOr<std::string> path = ResolveScenario("walk_cmu");
     ASSERT_TRUE(path.ok()) << path.message();
     StatusOr<ScenarioSpec> spec = ReadScenario(*path);
@@ -111,7 +112,7 @@ class CmuWalkOnDefaultAvatarTest : public ::testing::Test {
     frames_ = nullptr;
   }
   void SetUp() override {
-    if (frames_ == nullptr) GTEST_SKIP() << "shared data absent: " << CmuPath();
+    ASSERT_NE(frames_, nullptr) << "the CMU walk did not load: " << CmuPath();
   }
 
   static int num_frames() { return static_cast<int>(frames_->size()); }

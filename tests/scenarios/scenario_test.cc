@@ -245,9 +245,8 @@ TEST(ScenarioTest, BvhScenarioUsesTheSharedDataToken) {
   EXPECT_THAT(spec->motion.path, ::testing::Not(HasSubstr("${")));
   EXPECT_TRUE(fs::path(spec->motion.retarget_map).is_absolute());
   EXPECT_TRUE(fs::exists(spec->motion.retarget_map)) << spec->motion.retarget_map;
-  if (!fs::exists(spec->motion.path)) {
-    GTEST_SKIP() << "shared data absent (" << spec->motion.path << "); BVH generation not tested";
-  }
+  ASSERT_TRUE(fs::exists(spec->motion.path))
+      << "third-party test data missing: " << spec->motion.path;
   auto poses = GenerateMotion(*spec, MakeTestHumanoid());
   ASSERT_TRUE(poses.ok()) << poses.message();
   EXPECT_EQ(static_cast<int>(poses->size()), spec->num_frames);

@@ -49,7 +49,7 @@ struct DinoHull {
   Eigen::AlignedBox3d extent;  // of the occupied voxel centres
 };
 
-// Empty (with a skip message) when the shared data is absent.
+// Empty when the third-party data is absent (the tests then fail).
 std::string DinoDir() {
   const std::string dir = std::string(SFSAT_SHARED_DATA_DIR) + "/multiview/dinoSparseRing";
   return std::filesystem::exists(dir + "/dinoSR_par.txt") ? dir : std::string();
@@ -93,16 +93,14 @@ const DinoHull& Dino() {
   return *dino;
 }
 
-#define SKIP_WITHOUT_DINO()                                                            \
-  if (DinoDir().empty()) {                                                             \
-    GTEST_SKIP() << "shared data absent: " << SFSAT_SHARED_DATA_DIR                    \
-                 << "/multiview/dinoSparseRing (Middlebury dinoSparseRing) not found"; \
-  }
+#define ASSERT_DINO_PRESENT()                                                                   \
+  ASSERT_FALSE(DinoDir().empty()) << "third-party test data missing: " << SFSAT_SHARED_DATA_DIR \
+                                  << "/multiview/dinoSparseRing (Middlebury dinoSparseRing)"
 
 // The hull fills the published box on every side and lies inside it on every
 // side but the bottom (y min; bounded by the box hull test below).
 TEST(MiddleburyDinoTest, HullFillsThePublishedBoxAndLiesInsideItAboveTheBottom) {
-  SKIP_WITHOUT_DINO();
+  ASSERT_DINO_PRESENT();
   const DinoHull& d = Dino();
   ASSERT_EQ(d.views.size(), 15u);
   ASSERT_GT(d.hull.num_occupied_voxels, 1000000);
@@ -184,7 +182,7 @@ double BoxHullLowestY(const std::vector<SilhouetteView>& views) {
 // carve below the object (a wrong outside-image policy, a dropped view) reaches
 // far lower; the other five sides are held to 5 mm above.
 TEST(MiddleburyDinoTest, HullBottomIsNoLowerThanTheVisualHullOfThePublishedBox) {
-  SKIP_WITHOUT_DINO();
+  ASSERT_DINO_PRESENT();
   const DinoHull& d = Dino();
   ASSERT_EQ(d.views.size(), 15u);
   const double box_hull_lowest = BoxHullLowestY(d.views);
@@ -195,7 +193,7 @@ TEST(MiddleburyDinoTest, HullBottomIsNoLowerThanTheVisualHullOfThePublishedBox) 
 }
 
 TEST(MiddleburyDinoTest, HullReprojectsOntoTheSilhouettes) {
-  SKIP_WITHOUT_DINO();
+  ASSERT_DINO_PRESENT();
   const DinoHull& d = Dino();
   ASSERT_EQ(d.views.size(), 15u);
   const int n = static_cast<int>(d.views.size());

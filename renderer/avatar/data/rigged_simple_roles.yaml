@@ -1,4 +1,4 @@
-# Role map for ../shared/data/avatars/RiggedSimple_blender-reexport.glb (CC BY 4.0,
+# Role map for testdata/avatars/RiggedSimple_blender-reexport.glb (CC BY 4.0,
 # "Rigged Simple" (c) Cesium, Khronos glTF sample models, re-exported by Blender).
 #
 # NOT A HUMANOID: a cylinder about 9.5 units tall skinned to a straight chain of 4

@@ -1,4 +1,4 @@
-# Role map for ../shared/data/avatars/RobotExpressive.glb (CC0, Quaternius / Don McCurdy).
+# Role map for testdata/avatars/RobotExpressive.glb (CC0, Quaternius / Don McCurdy).
 # Canonical role (core/skeleton/body_model.h) -> the file's joint (node) name.
 #
 # Rig notes (node names from the file; positions after loading, Z up):

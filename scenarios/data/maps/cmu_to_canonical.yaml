@@ -1,6 +1,6 @@
 # Joint map for the CMU mocap database BVH skeleton (31 joints, the
 # "MotionBuilder-friendly" conversion: Hips, LHipJoint, LeftHip, LeftKnee, ...), e.g.
-# ../shared/data/mocap/cmu_131_01_start_walk_stop.bvh. Canonical role -> BVH joint.
+# testdata/mocap/cmu_131_01_start_walk_stop.bvh. Canonical role -> BVH joint.
 # Unmapped BVH joints (LHipJoint, RHipJoint, Chest, Neck, lhand, fingers, thumbs)
 # still move the mapped ones: retargeting follows world rotations.
 description: CMU Graphics Lab Motion Capture Database skeleton (mocap.cs.cmu.edu)
