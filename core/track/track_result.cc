@@ -556,7 +556,8 @@ Status ReadFramesCsv(const fs::path& root, const std::string& json_path,
 StatusOr<TrackResult> ReadTrackResult(const std::string& dir) {
   const fs::path root(dir);
   const std::string json_path = (root / "track.json").string();
-  if (!fs::exists(json_path)) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(json_path));
+  if (!IsRegularFile(json_path)) {
     return Status::Error(json_path +
                          ": missing (not a track output directory, or the tracker has not "
                          "finished writing it)");

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/ground_truth/ground_truth.h"
+#include "core/io/text_file.h"
 #include "core/sequence/sequence.h"
 
 namespace sfsat {
@@ -41,14 +42,16 @@ StatusOr<ReferenceMesh> LoadReferenceMeshForFrame(const std::string& sequence_di
   name = name.substr(0, name.find_last_of('.')) + ".ply";
   const fs::path per_frame = gt / "meshes" / name;
   ReferenceMesh result;
-  if (fs::exists(per_frame)) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(per_frame.string()));
+  if (IsRegularFile(per_frame.string())) {
     result.path = per_frame.string();
     result.source = ReferenceMeshSource::kPerFrameMesh;
     SFSAT_ASSIGN_OR_RETURN(result.mesh, ReadTriangleMeshPly(result.path));
     return result;
   }
   const fs::path reference = gt / "mesh_reference.ply";
-  if (!fs::exists(reference)) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(reference.string()));
+  if (!IsRegularFile(reference.string())) {
     return Status::Error("reference mesh: neither " + per_frame.string() + " nor " +
                          reference.string() + " exists");
   }

@@ -7,6 +7,7 @@
 
 #include "core/geometry/rotation.h"
 #include "core/geometry/swing_twist.h"
+#include "core/io/text_file.h"
 #include "metrics/track/similarity_alignment.h"
 
 namespace sfsat {
@@ -474,7 +475,7 @@ StatusOr<TrackEvaluation> EvaluateTrackDirectory(const std::string& track_dir,
         track_dir + " is not a complete track output (sfsat track -o DIR): " + track.message());
   }
   const fs::path gt_dir = fs::path(sequence_dir) / "gt";
-  if (!fs::is_directory(gt_dir)) {
+  if (!IsDirectory(gt_dir.string())) {
     return Status::Error(gt_dir.string() +
                          ": missing: the sequence has no ground truth (sequences written by "
                          "sfsat render have gt/)");

@@ -245,6 +245,15 @@ class TrackResultHostileTest : public ::testing::Test {
   std::string dir_;
 };
 
+TEST_F(TrackResultHostileTest, TrackJsonThatIsNotAFileIsNamed) {
+  fs::remove(dir_ + "/track.json");
+  fs::create_symlink(dir_ + "/track.json", dir_ + "/track.json");  // a loop of one link
+  EXPECT_EQ(Error(), dir_ + "/track.json: cannot access (Too many levels of symbolic links)");
+  fs::remove(dir_ + "/track.json");
+  fs::create_directory(dir_ + "/track.json");
+  EXPECT_EQ(Error(), dir_ + "/track.json: is a directory, expected a file");
+}
+
 TEST_F(TrackResultHostileTest, MissingFiles) {
   fs::remove(dir_ + "/frames.csv");
   EXPECT_NE(Error().find(dir_ + "/frames.csv: cannot open (missing or unreadable file)"),
