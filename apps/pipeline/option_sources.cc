@@ -1,5 +1,6 @@
 #include "apps/pipeline/option_sources.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
@@ -157,6 +158,10 @@ StatusOr<json> ParseYamlConfig(const std::string& text, const std::string& sourc
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    return Status::Error(source + ":" + std::to_string(e.mark.line + 1) +
+                         ": not valid YAML: nested deeper than " + std::to_string(e.depth() - 1) +
+                         " levels");
   } catch (const YAML::Exception& e) {
     return Status::Error(source + ":" + std::to_string(e.mark.line + 1) +
                          ": not valid YAML: " + e.msg);

@@ -1,5 +1,7 @@
 #include "scenarios/util/yaml_fields.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -45,6 +47,11 @@ std::string DescribeYamlNode(const YAML::Node& node) {
 StatusOr<YAML::Node> LoadYamlString(const std::string& text, const std::string& source_name) {
   try {
     return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    return Status::Error(source_name + ": malformed YAML at line " +
+                         std::to_string(e.mark.line + 1) + ", column " +
+                         std::to_string(e.mark.column + 1) + ": nested deeper than " +
+                         std::to_string(e.depth() - 1) + " levels");
   } catch (const YAML::Exception& e) {
     return Status::Error(source_name + ": malformed YAML at line " +
                          std::to_string(e.mark.line + 1) + ", column " +

@@ -153,6 +153,16 @@ TEST(ConfigLimitsTest, YamlNestingIsBounded) {
   EXPECT_TRUE(Has(j.message(), "is nested deeper than 64 levels")) << j.message();
 }
 
+TEST(ConfigLimitsTest, YamlNestingBeyondTheParsersLimitIsNamed) {
+  const std::string text =
+      "alignment: " + std::string(100000, '[') + std::string(100000, ']') + "\n";
+  const StatusOr<json> j = ParseConfigText(text, "deeper.yaml");
+  ASSERT_FALSE(j.ok());
+  EXPECT_TRUE(Has(j.message(), "deeper.yaml:1: not valid YAML: nested deeper than "))
+      << j.message();
+  EXPECT_TRUE(Has(j.message(), " levels")) << j.message();
+}
+
 TEST(ConfigLimitsTest, JsonNestingIsBounded) {
   const std::string text =
       "{\"alignment\": " + std::string(100000, '[') + std::string(100000, ']') + "}";

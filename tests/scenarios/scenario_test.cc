@@ -419,6 +419,12 @@ TEST(ScenarioTest, HostileScenariosNameFileAndKey) {
     ASSERT_FALSE(spec.ok()) << c.file;
     for (const std::string& e : c.expected) EXPECT_THAT(spec.message(), HasSubstr(e)) << c.file;
   }
+  // Nesting beyond the YAML parser's depth limit is named as such.
+  const std::string deep = WriteFile(
+      dir / "deep.yaml", "name: " + std::string(100000, '[') + std::string(100000, ']') + "\n");
+  EXPECT_THAT(ReadScenario(deep).message(),
+              ::testing::MatchesRegex(".*deep.yaml: malformed YAML at line 1, column [0-9]+: "
+                                      "nested deeper than [0-9]+ levels"));
   auto missing = ReadScenario((dir / "absent.yaml").string());
   ASSERT_FALSE(missing.ok());
   EXPECT_THAT(missing.message(), HasSubstr("absent.yaml: cannot open file"));
