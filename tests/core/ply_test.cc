@@ -195,8 +195,9 @@ TEST_F(PlyHostileTest, TruncatedAsciiAndHeader) {
       << Error(path_);
 }
 
-// An element without properties and a huge count is refused at once, in both
-// formats (it used to be stepped through entry by entry).
+// An element without properties and a huge count is refused before the body is
+// read, in both formats (stepping through its entries would take as long as the
+// count says).
 TEST_F(PlyHostileTest, ElementWithoutProperties) {
   for (const std::string& path : {path_, ascii_path_}) {
     std::string bytes = ReadBytes(path);
