@@ -7,6 +7,7 @@
 
 #include "apps/eval_subcommands.h"
 #include "core/ground_truth/ground_truth.h"
+#include "core/io/json_fields.h"
 #include "core/io/text_file.h"
 #include "metrics/joint/joint_evaluation.h"
 #include "metrics/shape/reference_mesh.h"
@@ -34,7 +35,7 @@ Status RunEvalJoint(const EvalJointOptions& o) {
     nlohmann::json metrics = JointEvaluationToJson(evaluation, joint);
     metrics["joint_dir"] = o.joint_dir;
     metrics["sequence"] = o.sequence;
-    SFSAT_RETURN_IF_ERROR(WriteTextFile(o.output + "/metrics.json", metrics.dump(2) + "\n"));
+    SFSAT_RETURN_IF_ERROR(WriteTextFile(o.output + "/metrics.json", JsonText(metrics) + "\n"));
     std::cerr << "eval joint: wrote " << o.output << "/metrics.json\n";
   }
   return Status::Ok();

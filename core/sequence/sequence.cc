@@ -9,6 +9,8 @@
 
 #include "core/camera/calibration_io.h"
 #include "core/image/image_io.h"
+#include "core/io/json_fields.h"
+#include "core/io/text_file.h"
 
 namespace sfsat {
 namespace fs = std::filesystem;
@@ -94,18 +96,6 @@ Status WriteTextAtomically(const std::string& path, const std::string& text) {
   return Status::Ok();
 }
 
-StatusOr<nlohmann::json> ReadJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot open (missing or unreadable file)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  try {
-    return nlohmann::json::parse(buffer.str());
-  } catch (const nlohmann::json::exception& e) {
-    return Status::Error(path + ": malformed JSON: " + e.what());
-  }
-}
-
 bool IsCompleteSequence(const std::string& dir) {
   auto json = ReadJsonFile(Join(dir, kInfoFile));
   if (!json.ok() || !json->is_object()) return false;
@@ -152,6 +142,13 @@ StatusOr<SequenceInfo> InfoFromJson(const std::string& path, const nlohmann::jso
   SFSAT_RETURN_IF_ERROR(positive_int("num_frames", &info.num_frames));
   SFSAT_RETURN_IF_ERROR(positive_int("width", &info.width));
   SFSAT_RETURN_IF_ERROR(positive_int("height", &info.height));
+  for (const auto& [name, side] : {std::pair{"width", info.width}, {"height", info.height}}) {
+    if (side > kMaxSequenceImageSide) {
+      return Status::Error(field(name) + ": expected at most " +
+                           std::to_string(kMaxSequenceImageSide) + " pixels, got " +
+                           std::to_string(side));
+    }
+  }
   const nlohmann::json& names = j["camera_names"];
   if (!names.is_array() || names.empty()) {
     return Status::Error(field("camera_names") + ": expected a non-empty list of strings");
@@ -270,7 +267,7 @@ Status SequenceWriter::Finalize() const {
       }
     }
   }
-  return WriteTextAtomically(Join(dir_, kInfoFile), InfoToJson(info_, true).dump(2) + "\n");
+  return WriteTextAtomically(Join(dir_, kInfoFile), JsonText(InfoToJson(info_, true)) + "\n");
 }
 
 StatusOr<SequenceReader> SequenceReader::Open(const std::string& dir) {
@@ -324,7 +321,8 @@ std::string SequenceReader::MaskPath(int camera, int frame) const {
 StatusOr<cv::Mat> SequenceReader::ReadImage(int camera, int frame) const {
   SFSAT_RETURN_IF_ERROR(CheckFrameIndex(info_, camera, frame));
   const std::string path = ImagePath(camera, frame);
-  SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path));
+  SFSAT_ASSIGN_OR_RETURN(cv::Mat image,
+                         ReadPngUnchanged(path, cv::Size(info_.width, info_.height)));
   if (image.depth() != CV_8U || image.channels() != 3) {
     return Status::Error(path + ": expected an 8-bit RGB image, got " +
                          std::to_string(image.channels()) + " channel(s) of " +
@@ -340,7 +338,7 @@ StatusOr<cv::Mat> SequenceReader::ReadImage(int camera, int frame) const {
 StatusOr<cv::Mat> SequenceReader::ReadMask(int camera, int frame) const {
   SFSAT_RETURN_IF_ERROR(CheckFrameIndex(info_, camera, frame));
   const std::string path = MaskPath(camera, frame);
-  SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, ReadPngUnchanged(path));
+  SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, ReadPngUnchanged(path, cv::Size(info_.width, info_.height)));
   if (mask.type() != CV_8UC1) {
     return Status::Error(path + ": expected an 8-bit single-channel mask, got " +
                          std::to_string(mask.channels()) + " channel(s)");

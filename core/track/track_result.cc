@@ -279,7 +279,7 @@ Status WriteTrackResult(const std::string& dir, const TrackResult& result) {
   if (ec) return Status::Error((root / "track.json").string() + ": cannot remove: " + ec.message());
 
   const json options = result.options.is_null() ? json::object() : result.options;
-  SFSAT_RETURN_IF_ERROR(WriteTextFile((root / "config.json").string(), options.dump(2) + "\n"));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile((root / "config.json").string(), JsonText(options) + "\n"));
 
   std::ostringstream state, motions, positions, frames;
   state << Header(result.StateColumnNames()) << "\n";
@@ -319,7 +319,7 @@ Status WriteTrackResult(const std::string& dir, const TrackResult& result) {
 
   // Last, and atomically: a reader sees either no track.json or a complete one.
   const fs::path tmp = root / "track.json.tmp";
-  SFSAT_RETURN_IF_ERROR(WriteTextFile(tmp.string(), TrackJson(result, true).dump(2) + "\n"));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(tmp.string(), JsonText(TrackJson(result, true)) + "\n"));
   fs::rename(tmp, root / "track.json", ec);
   if (ec) return Status::Error((root / "track.json").string() + ": cannot write: " + ec.message());
   return Status::Ok();
@@ -556,7 +556,8 @@ Status ReadFramesCsv(const fs::path& root, const std::string& json_path,
 StatusOr<TrackResult> ReadTrackResult(const std::string& dir) {
   const fs::path root(dir);
   const std::string json_path = (root / "track.json").string();
-  if (!fs::exists(json_path)) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(json_path));
+  if (!IsRegularFile(json_path)) {
     return Status::Error(json_path +
                          ": missing (not a track output directory, or the tracker has not "
                          "finished writing it)");

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/io/bvh.h"
+#include "core/io/text_file.h"
 #include "scenarios/bvh/retarget.h"
 #include "scenarios/util/yaml_fields.h"
 
@@ -85,16 +86,16 @@ Status ParseAvatar(const YAML::Node& node, const YamlField& field, const std::st
     return field.Child("params").Error(node["params"], "parameters apply to builtin avatars only");
   }
   avatar->source = ResolveScenarioPath(avatar->source, base_dir);
-  if (!fs::exists(avatar->source)) {
-    return source_field.Error(source_node, "avatar file not found: " + avatar->source);
+  if (const Status found = CheckRegularFile(avatar->source); !found.ok()) {
+    return source_field.Error(source_node, "avatar file not usable: " + found.message());
   }
   if (avatar->role_map.empty()) {
     return field.Child("role_map").Error(node, "a glTF avatar needs a role_map YAML file");
   }
   avatar->role_map = ResolveScenarioPath(avatar->role_map, base_dir);
-  if (!fs::exists(avatar->role_map)) {
+  if (const Status found = CheckRegularFile(avatar->role_map); !found.ok()) {
     return field.Child("role_map")
-        .Error(node["role_map"], "role map not found: " + avatar->role_map);
+        .Error(node["role_map"], "role map not usable: " + found.message());
   }
   return Status::Ok();
 }
@@ -165,8 +166,8 @@ Status ParseMotion(const YAML::Node& node, const YamlField& field, const std::st
     if (has_path) {
       SFSAT_RETURN_IF_ERROR(ReadString(node["path"], field.Child("path"), &motion->path));
       motion->path = ResolveScenarioPath(motion->path, base_dir);
-      if (!fs::exists(motion->path)) {
-        return field.Child("path").Error(node["path"], "script not found: " + motion->path);
+      if (const Status found = CheckRegularFile(motion->path); !found.ok()) {
+        return field.Child("path").Error(node["path"], "script not usable: " + found.message());
       }
       SFSAT_ASSIGN_OR_RETURN(motion->inline_script, ReadKeyframeScript(motion->path));
     } else {
@@ -230,7 +231,7 @@ std::string ScenarioLibraryDir() { return std::string(SFSAT_SOURCE_DIR) + "/scen
 std::string SharedDataDir() {
   const char* env = std::getenv("SFSAT_SHARED_DATA_DIR");
   if (env != nullptr && env[0] != '\0') return env;
-  return fs::weakly_canonical(fs::path(SFSAT_SOURCE_DIR) / ".." / "shared" / "data").string();
+  return (fs::path(SFSAT_SOURCE_DIR) / "testdata").lexically_normal().string();
 }
 
 std::string ResolveScenarioPath(const std::string& path, const std::string& base_dir) {
@@ -245,15 +246,14 @@ namespace {
 StatusOr<std::string> ResolveInLibrary(const std::string& name_or_path, const char* suffix,
                                        const char* what) {
   if (name_or_path.empty()) return Status::Error(std::string("empty ") + what + " name");
-  if (fs::is_regular_file(name_or_path))
-    return fs::absolute(name_or_path).lexically_normal().string();
+  if (IsRegularFile(name_or_path)) return fs::absolute(name_or_path).lexically_normal().string();
   const fs::path library(ScenarioLibraryDir());
   std::vector<fs::path> tried = {fs::absolute(name_or_path)};
   for (const std::string& candidate :
        {name_or_path + suffix, name_or_path + ".yaml", name_or_path}) {
     const fs::path p = library / candidate;
     tried.push_back(p);
-    if (fs::is_regular_file(p)) return p.lexically_normal().string();
+    if (IsRegularFile(p.string())) return p.lexically_normal().string();
   }
   std::string list;
   for (const fs::path& p : tried) list += (list.empty() ? "" : ", ") + p.string();
@@ -297,6 +297,11 @@ StatusOr<ScenarioSpec> ParseScenario(const YAML::Node& node, const std::string& 
     SFSAT_RETURN_IF_ERROR(ReadInt(node["num_frames"], root.Child("num_frames"), &spec.num_frames));
     if (spec.num_frames < 1) {
       return root.Child("num_frames").Error(node["num_frames"], "expected at least 1 frame");
+    }
+    if (spec.num_frames > kMaxScenarioFrames) {
+      return root.Child("num_frames")
+          .Error(node["num_frames"], "expected at most " + std::to_string(kMaxScenarioFrames) +
+                                         " frames, got " + std::to_string(spec.num_frames));
     }
     SFSAT_RETURN_IF_ERROR(ReadOptional(node, root, "fps", &spec.fps));
     if (!(spec.fps > 0)) return root.Child("fps").Error(node["fps"], "expected a frame rate > 0");
@@ -359,12 +364,18 @@ Status ApplyOverrides(const ScenarioOverrides& o, ScenarioSpec* spec) {
   const std::string prefix = spec->source_path + ": override ";
   if (o.num_frames) {
     if (*o.num_frames < 1) return Status::Error(prefix + "frames: expected at least 1 frame");
+    if (*o.num_frames > kMaxScenarioFrames) {
+      return Status::Error(prefix + "frames: expected at most " +
+                           std::to_string(kMaxScenarioFrames) + " frames");
+    }
     spec->num_frames = *o.num_frames;
     spec->motion.protocol.num_frames = *o.num_frames;
   }
   if (o.num_cameras) {
     if (*o.num_cameras < 1) return Status::Error(prefix + "cameras: expected at least 1 camera");
     spec->rig.num_cameras = *o.num_cameras;
+    const Status rig = spec->rig.Check();
+    if (!rig.ok()) return Status::Error(prefix + "cameras: " + rig.message());
   }
   if (o.width.has_value() != o.height.has_value()) {
     return Status::Error(prefix + "size: give both width and height");
@@ -465,8 +476,8 @@ StatusOr<std::vector<SkeletonPose>> GenerateMotion(const ScenarioSpec& spec,
     if (!generated.ok()) return generated.status().WithContext(prefix);
     poses = std::move(generated).value();
   } else if (spec.motion.type == "bvh") {
-    if (!fs::exists(spec.motion.path)) {
-      return Status::Error(prefix + ".path: BVH file not found: " + spec.motion.path +
+    if (const Status found = CheckRegularFile(spec.motion.path); !found.ok()) {
+      return Status::Error(prefix + ".path: BVH file not usable: " + found.message() +
                            " (third-party data lives in ${SHARED_DATA} = " + SharedDataDir() +
                            "; set SFSAT_SHARED_DATA_DIR to move it)");
     }
@@ -515,7 +526,7 @@ StatusOr<SuiteSpec> ReadSuite(const std::string& path) {
         // Relative to the suite file first, then the library.
         const fs::path local = fs::path(ResolveScenarioPath(names[i], base_dir));
         std::string resolved;
-        if (fs::is_regular_file(local)) {
+        if (IsRegularFile(local.string())) {
           resolved = local.string();
         } else {
           auto lib = ResolveScenario(names[i]);

@@ -1,9 +1,13 @@
 #include "scenarios/util/yaml_fields.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
+
+#include "core/io/text_file.h"
 
 namespace sfsat {
 
@@ -43,6 +47,11 @@ std::string DescribeYamlNode(const YAML::Node& node) {
 StatusOr<YAML::Node> LoadYamlString(const std::string& text, const std::string& source_name) {
   try {
     return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    return Status::Error(source_name + ": malformed YAML at line " +
+                         std::to_string(e.mark.line + 1) + ", column " +
+                         std::to_string(e.mark.column + 1) + ": nested deeper than " +
+                         std::to_string(e.depth() - 1) + " levels");
   } catch (const YAML::Exception& e) {
     return Status::Error(source_name + ": malformed YAML at line " +
                          std::to_string(e.mark.line + 1) + ", column " +
@@ -51,6 +60,7 @@ StatusOr<YAML::Node> LoadYamlString(const std::string& text, const std::string& 
 }
 
 StatusOr<YAML::Node> LoadYamlFile(const std::string& path) {
+  SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open file");
   std::stringstream buffer;

@@ -246,9 +246,8 @@ TEST(ScenarioTest, BvhScenarioUsesTheSharedDataToken) {
   EXPECT_THAT(spec->motion.path, ::testing::Not(HasSubstr("${")));
   EXPECT_TRUE(fs::path(spec->motion.retarget_map).is_absolute());
   EXPECT_TRUE(fs::exists(spec->motion.retarget_map)) << spec->motion.retarget_map;
-  if (!fs::exists(spec->motion.path)) {
-    GTEST_SKIP() << "shared data absent (" << spec->motion.path << "); BVH generation not tested";
-  }
+  ASSERT_TRUE(fs::exists(spec->motion.path))
+      << "third-party test data missing: " << spec->motion.path;
   auto poses = GenerateMotion(*spec, MakeTestHumanoid());
   ASSERT_TRUE(poses.ok()) << poses.message();
   EXPECT_EQ(static_cast<int>(poses->size()), spec->num_frames);
@@ -330,6 +329,15 @@ TEST(ScenarioTest, OverridesForQuickRuns) {
   ScenarioOverrides frames;
   frames.num_frames = 0;
   EXPECT_THAT(ApplyOverrides(frames, &*spec).message(), HasSubstr("frames"));
+  ScenarioOverrides many_frames;
+  many_frames.num_frames = 2147483647;
+  EXPECT_THAT(ApplyOverrides(many_frames, &*spec).message(),
+              HasSubstr("override frames: expected at most 108000 frames"));
+  ScenarioOverrides many_cameras;
+  many_cameras.num_cameras = 2000000000;
+  EXPECT_THAT(ApplyOverrides(many_cameras, &*spec).message(),
+              HasSubstr("override cameras: rig: num_cameras + num_overhead_cameras must be at "
+                        "most 256, got 2000000000"));
   // A protocol scenario follows the frame override.
   auto protocol = ReadScenario(*ResolveScenario("calib_left_knee"));
   ASSERT_TRUE(protocol.ok());
@@ -374,7 +382,7 @@ TEST(ScenarioTest, HostileScenariosNameFileAndKey) {
        {"rig_type.yaml", "rig.width", "expected an integer"}},
       {"script.yaml",
        "motion: {type: keyframes, path: nowhere.yaml}\nnum_frames: 3\n",
-       {"script.yaml", "motion.path", "script not found"}},
+       {"script.yaml", "motion.path", "script not usable"}},
       {"inline_bad.yaml",
        "motion: {type: keyframes, script: {keyframes: [{time_s: 0, rotations_deg: {elbow: "
        "[1,2,3]}}]}}\n"
@@ -394,6 +402,17 @@ TEST(ScenarioTest, HostileScenariosNameFileAndKey) {
       {"frames.yaml",
        "motion: {type: protocol, exercise: turntable}\nnum_frames: -2\n",
        {"frames.yaml", "num_frames", "at least 1"}},
+      {"many_frames.yaml",
+       "motion: {type: protocol, exercise: turntable}\nnum_frames: 2147483647\n",
+       {"many_frames.yaml", "num_frames", "expected at most 108000 frames, got 2147483647"}},
+      {"many_cameras.yaml",
+       "motion: {type: protocol, exercise: turntable}\nnum_frames: 3\n"
+       "rig: {num_cameras: 2000000000}\n",
+       {"many_cameras.yaml", "rig",
+        "num_cameras + num_overhead_cameras must be at most 256, got 2000000000"}},
+      {"script_dir.yaml",
+       "motion: {type: keyframes, path: .}\nnum_frames: 3\n",
+       {"script_dir.yaml", "motion.path", "is a directory, expected a file"}},
   };
   for (const Case& c : cases) {
     const std::string path = WriteFile(dir / c.file, c.text);
@@ -401,6 +420,12 @@ TEST(ScenarioTest, HostileScenariosNameFileAndKey) {
     ASSERT_FALSE(spec.ok()) << c.file;
     for (const std::string& e : c.expected) EXPECT_THAT(spec.message(), HasSubstr(e)) << c.file;
   }
+  // Nesting beyond the YAML parser's depth limit is named as such.
+  const std::string deep = WriteFile(
+      dir / "deep.yaml", "name: " + std::string(100000, '[') + std::string(100000, ']') + "\n");
+  EXPECT_THAT(ReadScenario(deep).message(),
+              ::testing::MatchesRegex(".*deep.yaml: malformed YAML at line 1, column [0-9]+: "
+                                      "nested deeper than [0-9]+ levels"));
   auto missing = ReadScenario((dir / "absent.yaml").string());
   ASSERT_FALSE(missing.ok());
   EXPECT_THAT(missing.message(), HasSubstr("absent.yaml: cannot open file"));

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/geometry/rotation.h"
+#include "core/io/json_fields.h"
 #include "core/io/option_fields.h"
 #include "core/io/ply.h"
 #include "core/io/text_file.h"
@@ -88,7 +89,7 @@ Status WriteOneJoint(const std::string& dir, const OneJointResult& result,
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Status::Error(dir + ": cannot create the output directory: " + ec.message());
-  SFSAT_RETURN_IF_ERROR(WriteTextFile(dir + "/joint.json", OneJointJson(result, info).dump(2) + "\n"));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(dir + "/joint.json", JsonText(OneJointJson(result, info)) + "\n"));
   SFSAT_RETURN_IF_ERROR(WriteTextFile(dir + "/motions.csv", MotionsCsv(result)));
   PlyMesh mesh;
   for (size_t i = 0; i < result.reference_points.size(); ++i) {
@@ -113,7 +114,7 @@ Status WriteOneJoint(const std::string& dir, const OneJointResult& result,
                                  {"joint", info.joint},
                                  {"options", OptionsToJson(options)},
                                  {"provenance", info.provenance}};
-  return WriteTextFile(dir + "/config.json", config.dump(2) + "\n");
+  return WriteTextFile(dir + "/config.json", JsonText(config) + "\n");
 }
 
 }  // namespace sfsat
