@@ -253,7 +253,7 @@ add_test(NAME cli.model_joint_rejects_a_still_limb
                  -o ${cli_dir}/none)
 set_tests_properties(cli.model_joint_rejects_a_still_limb PROPERTIES
                      FIXTURES_REQUIRED cli_turntable_shape_small TIMEOUT 300
-                     PASS_REGULAR_EXPRESSION "right_elbow: the base motions keep only [0-9.]+ % of the base's [0-9]+ points inside every silhouette")
+                     PASS_REGULAR_EXPRESSION "right_elbow: the base turns by [0-9.]+ deg in frame [0-9]+ \\(a sway is at most 5 deg\\): the subject does not stand still")
 
 # Hostile inputs through the CLI: each ends in a one-line error naming the path and
 # exit code 1 (or, for text that is not UTF-8, in a complete output), never in an

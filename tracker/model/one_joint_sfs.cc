@@ -59,21 +59,24 @@ double SilhouetteExcessPx(const FrameObservation& frame, const Eigen::Vector3d& 
 // the frames when moved by motions[j] into frame j.
 struct ExcessOverFrames {
   std::vector<double> max_px, sum_sq;
+  std::vector<int> frames_within;  // frames where the excess is at most within_px
 };
 
 ExcessOverFrames ReferenceExcess(const std::vector<RigidFrame>& frames,
                                  const std::vector<ColoredSurfacePoint>& points,
                                  const std::vector<Rigid3d>& motions, double cap_px,
-                                 int num_threads) {
+                                 double within_px, int num_threads) {
   ExcessOverFrames e;
   e.max_px.assign(points.size(), 0.0);
   e.sum_sq.assign(points.size(), 0.0);
+  e.frames_within.assign(points.size(), 0);
   const int64_t n = static_cast<int64_t>(points.size());
   ParallelFor(n, NumWorkers(num_threads, n), [&](int64_t i, int) {
     for (size_t j = 1; j < frames.size(); ++j) {
       const double d =
           SilhouetteExcessPx(frames[j].sfs.observation, motions[j] * points[i].position_in_world);
       e.max_px[i] = std::max(e.max_px[i], d);
+      e.frames_within[i] += d <= within_px;
       const double c = std::min(d, cap_px);
       e.sum_sq[i] += c * c;
     }
@@ -245,13 +248,15 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     }
     // Labels of the reference points.
     const ExcessOverFrames base_excess =
-        ReferenceExcess(frames, reference.points, base_motions, 4 * threshold, options.num_threads);
+        ReferenceExcess(frames, reference.points, base_motions, 4 * threshold, threshold,
+                        options.num_threads);
     std::vector<uint8_t> labels(reference.points.size(), 0);
     if (first) {
       for (size_t i = 0; i < labels.size(); ++i) labels[i] = base_excess.max_px[i] > threshold;
     } else {
-      const ExcessOverFrames limb_excess = ReferenceExcess(frames, reference.points, limb_motions,
-                                                           4 * threshold, options.num_threads);
+      const ExcessOverFrames limb_excess =
+          ReferenceExcess(frames, reference.points, limb_motions, 4 * threshold, threshold,
+                          options.num_threads);
       for (size_t i = 0; i < labels.size(); ++i) {
         labels[i] = base_excess.max_px[i] > threshold && limb_excess.sum_sq[i] < base_excess.sum_sq[i];
       }
@@ -320,26 +325,43 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
   }
   result.align_time_s = SecondsSince(align_start);
   result.moving = moving;
+  for (const OneJointFrame& f : result.frames) {
+    // The base only sways: a base that turns further does not stand still.
+    const double turn_deg = RadToDeg(
+        GeodesicAngleRad(f.base_from_reference.rotation, Eigen::Quaterniond::Identity()));
+    if (turn_deg > options.max_base_turn_deg) {
+      std::ostringstream message;
+      message.precision(3);
+      message << "the base turns by " << turn_deg << " deg in frame " << f.frame
+              << " (a sway is at most " << options.max_base_turn_deg
+              << " deg): the subject does not stand still apart from one joint (does it move "
+                 "as a whole, or does more than one joint move?)";
+      return Status::Error(message.str());
+    }
+  }
   {
     // The base motions must explain the base: a subject that moves as a whole (a
     // turntable) or with more than one joint leaves base points outside the
-    // silhouettes in some frames.
+    // silhouettes in many frames (noise only in a few).
     std::vector<Rigid3d> base_motions;
     for (const OneJointFrame& f : result.frames) base_motions.push_back(f.base_from_reference);
     const ExcessOverFrames excess = ReferenceExcess(frames, reference.points, base_motions,
-                                                    4 * threshold, options.num_threads);
-    int base = 0, explained = 0;
+                                                    4 * threshold, threshold, options.num_threads);
+    int base = 0;
+    int64_t explained = 0;
     for (size_t i = 0; i < moving.size(); ++i) {
       if (moving[i]) continue;
       ++base;
-      explained += excess.max_px[i] <= threshold;
+      explained += excess.frames_within[i];
     }
-    result.base_explained_fraction = base > 0 ? static_cast<double>(explained) / base : 0.0;
+    const int64_t pairs = static_cast<int64_t>(base) * static_cast<int64_t>(num_frames - 1);
+    result.base_explained_fraction = pairs > 0 ? static_cast<double>(explained) / pairs : 0.0;
     if (result.base_explained_fraction < options.min_base_explained_fraction) {
       std::ostringstream message;
       message.precision(3);
-      message << "the base motions keep only " << 100.0 * result.base_explained_fraction
-              << " % of the base's " << base << " points inside every silhouette (at least "
+      message << "the base motions keep the base's " << base << " points inside every "
+              << "silhouette in only " << 100.0 * result.base_explained_fraction
+              << " % of the frames (at least "
               << 100.0 * options.min_base_explained_fraction
               << " % expected): the subject does not stand still apart from one joint (does it "
                  "move as a whole, or does more than one joint move?)";

@@ -66,11 +66,12 @@ struct OneJointOptions {
   // part is too small to align.
   int min_moving_points = 30;
   // The base only sways: a first-round base motion that turns further than this
-  // followed the moving part instead (see the header).
+  // followed the moving part instead (see the header); a final one that does is
+  // refused (the subject does not stand still).
   double max_base_turn_deg = 5.0;
-  // The base's points the final base motions keep inside every silhouette (within
-  // outside_silhouette_px): below this fraction the subject does not stand still
-  // apart from one joint, and the run is refused.
+  // The fraction of (base point, frame) pairs the final base motions keep inside
+  // every silhouette of the frame (within outside_silhouette_px): below it the
+  // subject does not stand still apart from one joint, and the run is refused.
   double min_base_explained_fraction = 0.9;
   // Hinges whose moving part lies along the axis: points of either part within
   // this distance of the other part are the boundary whose extent along the axis
@@ -100,8 +101,8 @@ struct OneJointOptions {
     v.Field("boundary_radius_m", &O::boundary_radius_m, "m",
             "hinges: the parts' boundary points lie within this distance of the other part");
     v.Field("min_base_explained_fraction", &O::min_base_explained_fraction, "",
-            "refuse when the base motions keep fewer of the base's points inside every "
-            "silhouette");
+            "refuse when the base motions keep fewer of the (base point, frame) pairs inside "
+            "every silhouette");
     v.Group("joint", &O::joint);
     v.Field("num_threads", &O::num_threads, "",
             "frames prepared and aligned at a time, threads of the segmentation (the "
@@ -127,7 +128,7 @@ struct OneJointResult {
   std::vector<double> label_changes;  // per round after the first
   int num_rounds = 0;
   int num_boundary_points = 0;  // of either part near the other
-  // The base's points the base motions keep inside every silhouette.
+  // The (base point, frame) pairs the base motions keep inside every silhouette.
   double base_explained_fraction = 0;
   double prepare_time_s = 0, align_time_s = 0, total_time_s = 0;
 };
