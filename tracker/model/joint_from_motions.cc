@@ -93,12 +93,29 @@ StatusOr<JointEstimate> SolveOnce(JointKind kind, const std::vector<Rigid3d>& re
   Eigen::Vector3d axis = u.col(2);
   if (axis.dot(largest_axis) < 0) axis = -axis;
   estimate.axis = axis;
+  const auto middle_of_extent = [](std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    const auto at = [&](double q) {
+      return values[static_cast<size_t>(std::lround(q * static_cast<double>(values.size() - 1)))];
+    };
+    return 0.5 * (at(0.1) + at(0.9));
+  };
   const Eigen::Vector3d& d = hinge.limb_direction;
   const double cos_angle = axis.dot(d);
   if (std::abs(cos_angle) < 0.9) {
+    // The limb's long axis through the middle of its points' extent across it, in
+    // the direction e of the hinge axis's part normal to the limb.
+    Eigen::Vector3d c = hinge.limb_centroid_m;
+    if (!hinge.limb_points_m.empty()) {
+      const Eigen::Vector3d e = (axis - cos_angle * d).normalized();
+      std::vector<double> across;
+      across.reserve(hinge.limb_points_m.size());
+      for (const Eigen::Vector3d& p : hinge.limb_points_m) across.push_back(e.dot(p - c));
+      c += e * middle_of_extent(across);
+    }
     // Closest points of x0 + s axis and c + t d: the normal equations of
     // |x0 + s axis - c - t d|^2.
-    const Eigen::Vector3d w = x0 - hinge.limb_centroid_m;
+    const Eigen::Vector3d w = x0 - c;
     const double denominator = 1.0 - cos_angle * cos_angle;
     const double along = (cos_angle * d.dot(w) - axis.dot(w)) / denominator;
     estimate.centre_m = x0 + along * axis;
@@ -111,11 +128,7 @@ StatusOr<JointEstimate> SolveOnce(JointKind kind, const std::vector<Rigid3d>& re
   std::vector<double> along;
   along.reserve(hinge.boundary_points_m.size());
   for (const Eigen::Vector3d& p : hinge.boundary_points_m) along.push_back(axis.dot(p - x0));
-  std::sort(along.begin(), along.end());
-  const auto percentile = [&](double q) {
-    return along[static_cast<size_t>(std::lround(q * static_cast<double>(along.size() - 1)))];
-  };
-  estimate.centre_m = x0 + axis * (0.5 * (percentile(0.1) + percentile(0.9)));
+  estimate.centre_m = x0 + axis * middle_of_extent(along);
   return estimate;
 }
 
@@ -212,6 +225,7 @@ HingeLocator LimbLine(const std::vector<Eigen::Vector3d>& limb_points_m) {
   for (const Eigen::Vector3d& p : limb_points_m) covariance += (p - mean) * (p - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
   line.limb_centroid_m = mean;
+  line.limb_points_m = limb_points_m;
   line.limb_direction = eigen.eigenvectors().col(2).normalized();  // largest eigenvalue
   return line;
 }

@@ -88,12 +88,15 @@ struct JointEstimate {
 
 // Where a hinge's centre lies on its axis: the moving part is a limb whose long
 // axis passes through the joint, so the centre is the axis point nearest to the
-// line fitted through the moving part's points (its centroid and principal
-// direction). When that line is nearly parallel to the hinge axis, the middle of
-// the boundary points' extent along the axis (10th to 90th percentile) is used.
+// limb's long axis: the principal direction of its points, through the middle of
+// their extent (10th to 90th percentile) across it in the direction of the
+// hinge axis, which does not depend on how densely either side of the limb is
+// sampled. When the limb is nearly parallel to the hinge axis, the middle of the
+// boundary points' extent along the axis is used.
 struct HingeLocator {
   Eigen::Vector3d limb_centroid_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d limb_direction = Eigen::Vector3d::UnitZ();  // unit
+  std::vector<Eigen::Vector3d> limb_points_m;      // the moving part's points
   std::vector<Eigen::Vector3d> boundary_points_m;  // of both parts near the other
 };
 
@@ -104,7 +107,7 @@ StatusOr<JointEstimate> SolveJointFromMotions(JointKind kind, const std::vector<
                                               const HingeLocator& hinge,
                                               const JointSolveOptions& options = {});
 
-// The centroid and principal direction (unit) of points; at least 2.
+// The points, their centroid and principal direction (unit); at least 2.
 HingeLocator LimbLine(const std::vector<Eigen::Vector3d>& limb_points_m);
 
 }  // namespace sfsat
