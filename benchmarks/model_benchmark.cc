@@ -7,7 +7,7 @@
 // The pieces of the 15 s target on 2 cores for aligning the 30 frames and
 // refining: one frame's preparation and one frame-to-frame alignment, the
 // coarse yaw search of the first step, and the carve of the 240-view refined
-// hull.
+// hull. Then the one-joint stage on a rendered elbow exercise, whole.
 // Times are wall clock (UseRealTime); the CPU column is the whole process's
 // (MeasureProcessCPUTime), so CPU ~ 2x wall means both cores worked. Measured
 // figures and the machine's load: docs/modeling.md.
@@ -16,12 +16,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include "core/camera/rig.h"
 #include "renderer/avatar/procedural_avatar.h"
 #include "renderer/render/frame_renderer.h"
+#include "renderer/sequence/render_sequence.h"
+#include "scenarios/protocol/modeling_protocol.h"
 #include "tracker/model/coarse_yaw_search.h"
 #include "tracker/model/hull_refinement.h"
+#include "tracker/model/one_joint_sfs.h"
 #include "tracker/model/reference_frame_alignment.h"
 #include "tracker/model/rigid_frame.h"
 #include "tracker/model/turntable_shape.h"
@@ -177,6 +181,56 @@ void BM_CarveRefinedHull(benchmark::State& state) {
 }
 BENCHMARK(BM_CarveRefinedHull)
     ->DenseRange(0, 3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+
+// The right elbow exercise of the modeling protocol (40 frames, the default
+// ring), rendered once into the system's temporary folder and read back as the
+// command line reads it.
+const TurntableInput& ElbowExercise() {
+  static const TurntableInput* input = [] {
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / "sfsat_model_benchmark_elbow").string();
+    std::filesystem::remove_all(dir);
+    const Avatar avatar = OrDie(MakeProceduralAvatar(ProceduralAvatarParams()), "avatar");
+    ProtocolMotionSpec spec;
+    spec.exercise = "calib_right_elbow";
+    const std::vector<SkeletonPose> poses =
+        OrDie(GenerateProtocolMotion(spec, avatar.skeleton), "protocol");
+    SequenceInfo info;
+    info.scenario = "model_benchmark_elbow";
+    SequenceRenderOptions render;
+    render.contact_sheet_frame = -2;
+    render.posed_mesh_every = 0;
+    render.show_progress = false;
+    OrDie(RenderSequence(avatar, MakeRingRig(RingRigOptions()), poses,
+                         SkeletonPose::Rest(avatar.skeleton.num_joints()), info, dir, render),
+          "render");
+    const SequenceReader reader = OrDie(SequenceReader::Open(dir), "open");
+    return new TurntableInput(OrDie(ReadTurntableInput(reader, {}, 2), "read"));
+  }();
+  return *input;
+}
+
+// The whole one-joint stage on the elbow exercise: 40 frames prepared, the
+// rounds of base and forearm alignments, the joint solve (the stage that
+// dominates the modeling of a subject: nine exercises).
+void BM_EstimateOneJointElbow(benchmark::State& state) {
+  const TurntableInput& input = ElbowExercise();
+  OneJointOptions options;
+  options.alignment.num_threads = 2;
+  int rounds = 0;
+  for (auto _ : state) {
+    const OneJointResult r = OrDie(EstimateOneJoint(input, JointKind::kHinge, options), "joint");
+    rounds = r.num_rounds;
+    state.counters["prepare_s"] = r.prepare_time_s;
+    state.counters["align_s"] = r.align_time_s;
+  }
+  state.counters["rounds"] = rounds;
+}
+BENCHMARK(BM_EstimateOneJointElbow)
+    ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime();
