@@ -56,8 +56,10 @@ struct OneJointOptions {
   JointSolveOptions joint;
   // A point moved by a part's motion that lands farther than this outside a
   // silhouette is not explained by that motion there. The base's alignment is
-  // good to about a pixel; a moving limb leaves its silhouette by tens.
-  double outside_silhouette_px = 3.0;
+  // good to about a pixel and real silhouettes are noisy by one or two (3 px
+  // mislabels the base under the `realistic` noise profile); a moving limb
+  // leaves its silhouette by tens.
+  double outside_silhouette_px = 5.0;
   // Segmentation and alignment rounds; the rounds stop early when at most
   // label_change_fraction of the reference points change part.
   int max_rounds = 3;
