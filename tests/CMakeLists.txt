@@ -297,3 +297,22 @@ add_test(NAME cli.hull_non_utf8_scenario
          COMMAND sfsat hull ${hostile_dir}/non_utf8 --frame 1 -o ${hostile_dir}/non_utf8_hull)
 set_tests_properties(cli.hull_non_utf8_scenario PROPERTIES FIXTURES_REQUIRED cli_non_utf8
                      PASS_REGULAR_EXPRESSION "hull: wrote")
+
+# The same with the body swaying by up to 1 degree, at the full 640x480 (8 cameras, 40
+# frames): the base's sway is estimated, and the elbow comes back within the joint targets
+# (centre within 10 mm, axis within 5 degrees).
+add_test(NAME cli.render_elbow_exercise_sway
+         COMMAND sfsat render calib_right_elbow_sway -o ${cli_dir}/elbow_sway --quiet)
+set_tests_properties(cli.render_elbow_exercise_sway PROPERTIES
+                     FIXTURES_SETUP cli_elbow_sway TIMEOUT 300)
+add_test(NAME cli.model_joint_sway
+         COMMAND sfsat model joint ${cli_dir}/elbow_sway --joint right_elbow
+                 -o ${cli_dir}/elbow_sway_joint)
+set_tests_properties(cli.model_joint_sway PROPERTIES FIXTURES_REQUIRED cli_elbow_sway
+                     FIXTURES_SETUP cli_elbow_sway_joint TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "model joint: wrote")
+add_test(NAME cli.eval_joint_sway
+         COMMAND sfsat eval joint ${cli_dir}/elbow_sway_joint ${cli_dir}/elbow_sway)
+set_tests_properties(cli.eval_joint_sway PROPERTIES FIXTURES_REQUIRED cli_elbow_sway_joint
+                     TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "centre error +[0-9]\\.[0-9] +mm.*axis error +[0-4]\\.[0-9]+ +deg")

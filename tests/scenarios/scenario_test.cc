@@ -46,6 +46,7 @@ const std::vector<LibraryEntry>& Library() {
       {"ci/punch_small", 8},
       {"ci/turntable_small", 30},
       {"ci/calib_left_elbow_small", 12},
+      {"calib_right_elbow_sway", 40},
   };
   return kLibrary;
 }
