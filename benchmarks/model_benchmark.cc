@@ -124,8 +124,8 @@ void BM_AlignToReferenceFrame(benchmark::State& state) {
   int iterations = 0;
   for (auto _ : state) {
     Rigid3d motion = start;
-    const ReferenceAlignmentSummary s = OrDie(
-        AlignToReferenceFrame(reference, frame, TwoThreadAlignment(), &motion), "align");
+    const ReferenceAlignmentSummary s =
+        OrDie(AlignToReferenceFrame(reference, frame, TwoThreadAlignment(), &motion), "align");
     iterations = s.num_lm_iterations;
   }
   state.counters["lm_iterations"] = iterations;
@@ -140,9 +140,8 @@ BENCHMARK(BM_AlignToReferenceFrame)
 void BM_CoarseYawSearch(benchmark::State& state) {
   const RigidFrame reference = Prepare(0), frame = Prepare(1);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        OrDie(SearchYaw(reference, frame, TwoThreadAlignment(), CoarseYawSearchOptions()),
-              "search"));
+    benchmark::DoNotOptimize(OrDie(
+        SearchYaw(reference, frame, TwoThreadAlignment(), CoarseYawSearchOptions()), "search"));
   }
 }
 BENCHMARK(BM_CoarseYawSearch)

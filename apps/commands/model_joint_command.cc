@@ -33,22 +33,23 @@ struct ModelJointOptions {
 };
 
 const std::vector<std::string>& ExerciseJoints() {
-  static const std::vector<std::string> joints = {
-      "left_shoulder", "right_shoulder", "left_elbow", "right_elbow",
-      "left_hip",      "right_hip",      "left_knee",  "right_knee", "spine"};
+  static const std::vector<std::string> joints = {"left_shoulder", "right_shoulder", "left_elbow",
+                                                  "right_elbow",   "left_hip",       "right_hip",
+                                                  "left_knee",     "right_knee",     "spine"};
   return joints;
 }
 
 JointKind KindOfJoint(const std::string& joint) {
-  const bool hinge = joint.find("elbow") != std::string::npos ||
-                     joint.find("knee") != std::string::npos;
+  const bool hinge =
+      joint.find("elbow") != std::string::npos || joint.find("knee") != std::string::npos;
   return hinge ? JointKind::kHinge : JointKind::kBall;
 }
 
 std::string OptionsTable() { return OptionsTableMarkdown(OptionRows(OneJointOptions())); }
 
 Status RunModelJoint(const ModelJointOptions& o) {
-  if (o.threads < 1) return Status::Error("--threads: expected >= 1, got " + std::to_string(o.threads));
+  if (o.threads < 1)
+    return Status::Error("--threads: expected >= 1, got " + std::to_string(o.threads));
   OptionSources sources = o.sources;
   nlohmann::json& flags = sources.flags;
   flags["num_threads"] = o.threads;
@@ -66,9 +67,8 @@ Status RunModelJoint(const ModelJointOptions& o) {
   log("reading " + o.sequence);
   SFSAT_ASSIGN_OR_RETURN(const TurntableInput input, ReadTurntableInput(reader, {}, o.threads));
   const JointKind kind = KindOfJoint(o.joint);
-  log(o.joint + " (" + JointKindName(kind) + " joint) from " +
-      std::to_string(input.frames.size()) + " frames x " + std::to_string(input.rig().size()) +
-      " cameras");
+  log(o.joint + " (" + JointKindName(kind) + " joint) from " + std::to_string(input.frames.size()) +
+      " frames x " + std::to_string(input.rig().size()) + " cameras");
   StatusOr<OneJointResult> result = EstimateOneJoint(input, kind, options, log);
   if (!result.ok()) return result.status().WithContext(o.joint);
   const JointEstimate& j = result->joint;
@@ -94,7 +94,8 @@ Status RunModelJoint(const ModelJointOptions& o) {
 
 void SetUpModelJoint(CLI::App& cmd, CommandAction* action) {
   auto o = std::make_shared<ModelJointOptions>();
-  cmd.add_option("sequence", o->sequence, "Sequence of the joint's exercise (e.g. calib_right_elbow)")
+  cmd.add_option("sequence", o->sequence,
+                 "Sequence of the joint's exercise (e.g. calib_right_elbow)")
       ->required();
   cmd.add_option("--joint", o->joint,
                  "The joint the exercise moves (spine: the waist exercise, calib_waist)")

@@ -158,9 +158,9 @@ StatusOr<JointEvaluation> EvaluateJoint(const JointDirectory& d, const GroundTru
   const int parent_index = torso_joint ? 0 : static_cast<int>(GetPartInfo(child).parent) - 1;
   // Motions from the reference frame: P_j P_ref^-1.
   const auto limb_motion = [&](int frame) {
-    return torso_joint ? role_motions[frame] * role_motions[reference].Inverse()
-                       : gt.frames[frame].part_motion[child_index] *
-                             ref.part_motion[child_index].Inverse();
+    return torso_joint
+               ? role_motions[frame] * role_motions[reference].Inverse()
+               : gt.frames[frame].part_motion[child_index] * ref.part_motion[child_index].Inverse();
   };
   double largest = -1;
   std::vector<double> rotation_errors, translation_errors;
@@ -262,22 +262,24 @@ nlohmann::json JointEvaluationToJson(const JointEvaluation& e, const JointDirect
 
 std::string JointEvaluationTable(const JointEvaluation& e, const JointDirectory& d,
                                  const std::string& title) {
-  std::vector<MetricRow> rows = {
-      {"joint", d.joint + " (" + d.kind + ")", ""},
-      {"centre error", FormatFixed(e.centre_error_mm, 1), "mm"},
-      {"centre error x / y / z",
-       FormatFixed(1e3 * e.centre_error_m.x(), 1) + " / " + FormatFixed(1e3 * e.centre_error_m.y(), 1) +
-           " / " + FormatFixed(1e3 * e.centre_error_m.z(), 1),
-       "mm"}};
+  std::vector<MetricRow> rows = {{"joint", d.joint + " (" + d.kind + ")", ""},
+                                 {"centre error", FormatFixed(e.centre_error_mm, 1), "mm"},
+                                 {"centre error x / y / z",
+                                  FormatFixed(1e3 * e.centre_error_m.x(), 1) + " / " +
+                                      FormatFixed(1e3 * e.centre_error_m.y(), 1) + " / " +
+                                      FormatFixed(1e3 * e.centre_error_m.z(), 1),
+                                  "mm"}};
   if (e.hinge) rows.push_back({"axis error", FormatFixed(e.axis_error_deg, 2), "deg"});
   rows.push_back({"range of motion (true)",
-                  FormatFixed(d.range_deg, 1) + " (" + FormatFixed(e.true_range_deg, 1) + ")", "deg"});
-  rows.push_back({"frames (dropped)",
-                  std::to_string(e.num_frames) + " (" + std::to_string(d.dropped_frames.size()) + ")",
-                  ""});
-  rows.push_back({"base rotation RMS / max",
-                  FormatFixed(e.base_rotation_rms_deg, 3) + " / " + FormatFixed(e.base_rotation_max_deg, 3),
+                  FormatFixed(d.range_deg, 1) + " (" + FormatFixed(e.true_range_deg, 1) + ")",
                   "deg"});
+  rows.push_back(
+      {"frames (dropped)",
+       std::to_string(e.num_frames) + " (" + std::to_string(d.dropped_frames.size()) + ")", ""});
+  rows.push_back(
+      {"base rotation RMS / max",
+       FormatFixed(e.base_rotation_rms_deg, 3) + " / " + FormatFixed(e.base_rotation_max_deg, 3),
+       "deg"});
   rows.push_back({"base translation RMS / max",
                   FormatFixed(e.base_translation_rms_mm, 2) + " / " +
                       FormatFixed(e.base_translation_max_mm, 2),
@@ -287,12 +289,14 @@ std::string JointEvaluationTable(const JointEvaluation& e, const JointDirectory&
     return FormatMetricTable(title, rows);
   }
   rows.push_back({"points on true part", FormatFixed(e.points_on_true_part, 4), "fraction"});
-  rows.push_back({"... beyond 3 cm of the joint",
-                  FormatFixed(e.points_on_true_part_far, 4) + " of " + std::to_string(e.num_points_far),
-                  "fraction"});
-  rows.push_back({"... within 3 cm",
-                  FormatFixed(e.points_on_true_part_near, 4) + " of " + std::to_string(e.num_points_near),
-                  "fraction"});
+  rows.push_back(
+      {"... beyond 3 cm of the joint",
+       FormatFixed(e.points_on_true_part_far, 4) + " of " + std::to_string(e.num_points_far),
+       "fraction"});
+  rows.push_back(
+      {"... within 3 cm",
+       FormatFixed(e.points_on_true_part_near, 4) + " of " + std::to_string(e.num_points_near),
+       "fraction"});
   return FormatMetricTable(title, rows);
 }
 

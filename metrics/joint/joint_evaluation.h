@@ -64,9 +64,9 @@ struct JointEvaluation {
   // False for a torso joint (the spine): the mesh's part labels do not split
   // the torso.
   bool segmentation_scored = true;
-  double points_on_true_part = 0;        // fraction, all points
-  double points_on_true_part_far = 0;    // beyond near_joint_m of the true centre
-  double points_on_true_part_near = 0;   // within it
+  double points_on_true_part = 0;       // fraction, all points
+  double points_on_true_part_far = 0;   // beyond near_joint_m of the true centre
+  double points_on_true_part_near = 0;  // within it
   int num_points_far = 0, num_points_near = 0;
   int num_frames = 0;
 };

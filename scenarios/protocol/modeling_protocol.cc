@@ -43,10 +43,9 @@ std::vector<ExerciseKey> ExerciseKeys(const std::string& joint, double scale) {
   if (joint == "waist") {
     // The upper body about the spine joint: bend forward, sideways to either side,
     // back a little, then a twist either way about the spine (legs still).
-    return {{0.00, v(0, 0, 0)},   {0.14, v(35, 0, 0)},  {0.28, v(0, 0, 0)},
-            {0.40, v(0, 25, 0)},  {0.52, v(0, -25, 0)}, {0.62, v(0, 0, 0)},
-            {0.70, v(-15, 0, 0)}, {0.78, v(0, 0, 0)},   {0.87, v(0, 0, 35)},
-            {0.95, v(0, 0, -35)}, {1.00, v(0, 0, 0)}};
+    return {{0.00, v(0, 0, 0)},   {0.14, v(35, 0, 0)},  {0.28, v(0, 0, 0)},   {0.40, v(0, 25, 0)},
+            {0.52, v(0, -25, 0)}, {0.62, v(0, 0, 0)},   {0.70, v(-15, 0, 0)}, {0.78, v(0, 0, 0)},
+            {0.87, v(0, 0, 35)},  {0.95, v(0, 0, -35)}, {1.00, v(0, 0, 0)}};
   }
   // knee
   return {{0.00, v(0, 0, 0)},
@@ -95,11 +94,11 @@ std::map<std::string, Eigen::Quaterniond> ReferenceRotations(const ProtocolMotio
 }  // namespace
 
 const std::vector<std::string>& ProtocolExercises() {
-  static const std::vector<std::string> kExercises = {
-      "calib_left_shoulder", "calib_right_shoulder", "calib_left_elbow",
-      "calib_right_elbow",   "calib_left_hip",       "calib_right_hip",
-      "calib_left_knee",     "calib_right_knee",     "calib_waist",
-      "turntable"};
+  static const std::vector<std::string> kExercises = {"calib_left_shoulder", "calib_right_shoulder",
+                                                      "calib_left_elbow",    "calib_right_elbow",
+                                                      "calib_left_hip",      "calib_right_hip",
+                                                      "calib_left_knee",     "calib_right_knee",
+                                                      "calib_waist",         "turntable"};
   return kExercises;
 }
 

@@ -89,7 +89,8 @@ TEST(SolveJointFromMotions, RefusesAPartThatDoesNotTurn) {
 
 TEST(SolveJointFromMotions, RefusesABallJointThatTurnsAboutOneAxis) {
   std::vector<Rigid3d> motions;
-  for (int j = 1; j <= 6; ++j) motions.push_back(TurnAbout(kCentre, Eigen::Vector3d::UnitY(), 15.0 * j));
+  for (int j = 1; j <= 6; ++j)
+    motions.push_back(TurnAbout(kCentre, Eigen::Vector3d::UnitY(), 15.0 * j));
   auto joint = SolveJointFromMotions(JointKind::kBall, motions, HingeLocator());
   ASSERT_FALSE(joint.ok());
   EXPECT_NE(joint.message().find("have rank 2"), std::string::npos) << joint.message();
@@ -97,9 +98,8 @@ TEST(SolveJointFromMotions, RefusesABallJointThatTurnsAboutOneAxis) {
 }
 
 TEST(SolveJointFromMotions, NeedsTwoFrames) {
-  auto joint = SolveJointFromMotions(JointKind::kBall,
-                                     {TurnAbout(kCentre, Eigen::Vector3d::UnitY(), 30.0)},
-                                     HingeLocator());
+  auto joint = SolveJointFromMotions(
+      JointKind::kBall, {TurnAbout(kCentre, Eigen::Vector3d::UnitY(), 30.0)}, HingeLocator());
   ASSERT_FALSE(joint.ok());
   EXPECT_EQ(joint.message(), "a joint needs the motions of at least 2 frames, got 1");
 }

@@ -68,10 +68,10 @@ TEST(WriteOneJoint, RoundTripsThroughTheMetricsReader) {
     EXPECT_LT(GeodesicAngleRad(d->frames[j].limb_from_reference.rotation,
                                r.frames[j].limb_from_reference.rotation),
               1e-9);
-    EXPECT_LT((d->frames[j].base_from_reference.translation -
-               r.frames[j].base_from_reference.translation)
-                  .norm(),
-              1e-12);
+    EXPECT_LT(
+        (d->frames[j].base_from_reference.translation - r.frames[j].base_from_reference.translation)
+            .norm(),
+        1e-12);
   }
   EXPECT_EQ(d->moving, (std::vector<int>{0, 0, 0, 1, 1}));
   EXPECT_TRUE(fs::exists(dir + "/motions.csv"));
@@ -90,13 +90,15 @@ TEST(ReadJointDirectory, NamesTheFileAndTheField) {
   EXPECT_EQ(write("[1, 2]").message(), dir + "/joint.json: not a JSON object");
   EXPECT_EQ(write("{\"format\": \"x\"}").message(),
             dir + "/joint.json: format: expected \"sfsat-one-joint\"");
-  EXPECT_EQ(write("{\"format\": \"sfsat-one-joint\", \"joint\": \"left_knee\", \"kind\": \"hinge\", "
-                  "\"centre_m\": [1, 2], \"axis\": [1, 0, 0]}")
-                .message(),
-            dir + "/joint.json: centre_m: expected an array of 3 numbers");
-  EXPECT_EQ(write("{\"format\": \"sfsat-one-joint\", \"joint\": \"left_knee\", \"kind\": \"slide\"}")
-                .message(),
-            dir + "/joint.json: kind: expected \"ball\" or \"hinge\"");
+  EXPECT_EQ(
+      write("{\"format\": \"sfsat-one-joint\", \"joint\": \"left_knee\", \"kind\": \"hinge\", "
+            "\"centre_m\": [1, 2], \"axis\": [1, 0, 0]}")
+          .message(),
+      dir + "/joint.json: centre_m: expected an array of 3 numbers");
+  EXPECT_EQ(
+      write("{\"format\": \"sfsat-one-joint\", \"joint\": \"left_knee\", \"kind\": \"slide\"}")
+          .message(),
+      dir + "/joint.json: kind: expected \"ball\" or \"hinge\"");
   EXPECT_EQ(write("{\"format\": \"sfsat-one-joint\", \"joint\": \"left_knee\", \"kind\": \"ball\", "
                   "\"centre_m\": [1, 2, 3], \"axis\": [1, 0, 0], \"frames\": [{\"frame\": -1}]}")
                 .message(),

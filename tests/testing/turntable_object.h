@@ -21,7 +21,8 @@ inline Scene TurntableObject() {
 // through axis_xy (world metres).
 inline Rigid3d TurntableMotion(int j, double step_deg, const Eigen::Vector2d& axis_xy) {
   const Eigen::Vector3d axis(axis_xy.x(), axis_xy.y(), 0.0);
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(j * step_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond q(
+      Eigen::AngleAxisd(j * step_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
   return Rigid3d(q, axis - q * axis);
 }
 

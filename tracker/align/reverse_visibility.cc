@@ -38,7 +38,8 @@ std::vector<std::vector<uint8_t>> HullVisibilityFlags(
                 NumWorkers(num_threads, static_cast<int64_t>(cameras.size())), [&](int64_t k, int) {
                   const Eigen::Vector3d centre = cameras[k].CenterInWorld();
                   for (size_t i = 0; i < points_in_world.size(); ++i) {
-                    const std::optional<Eigen::Vector2d> uv = cameras[k].Project(points_in_world[i]);
+                    const std::optional<Eigen::Vector2d> uv =
+                        cameras[k].Project(points_in_world[i]);
                     flags[k][i] = uv && cameras[k].InImage(*uv) &&
                                   VisibleThroughHull(hull.grid, points_in_world[i], centre,
                                                      start_offset_voxels);

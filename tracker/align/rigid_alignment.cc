@@ -56,9 +56,10 @@ class RigidResidualBuilder : public AlignmentResidualBuilder {
                std::vector<uint8_t>* visibility) const {
     const RigidTerm& term = terms_[t];
     const std::vector<ColoredSurfacePoint>& points = *term.points;
-    const std::vector<std::vector<uint8_t>> visible = HullVisibilityFlags(
-        *term.source_hull, *term.source_bricks, MovedCameras(target_cameras_[t], target_from_source),
-        positions_[t], options_.visibility_start_offset_voxels, options_.num_threads);
+    const std::vector<std::vector<uint8_t>> visible =
+        HullVisibilityFlags(*term.source_hull, *term.source_bricks,
+                            MovedCameras(target_cameras_[t], target_from_source), positions_[t],
+                            options_.visibility_start_offset_voxels, options_.num_threads);
     for (size_t k = 0; k < visible.size(); ++k) {
       std::vector<Eigen::Vector3d> seen, colors;
       for (size_t i = 0; i < points.size(); ++i) {

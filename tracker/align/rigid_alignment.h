@@ -85,8 +85,7 @@ struct RigidAlignmentOptions {
   static void VisitFields(Visitor& v) {
     using O = RigidAlignmentOptions;
     v.Field("use_forward", &O::use_forward, "", "the forward term: frame a's CSPs into frame b");
-    v.Field("use_backward", &O::use_backward, "",
-            "the backward term: frame b's CSPs into frame a");
+    v.Field("use_backward", &O::use_backward, "", "the backward term: frame b's CSPs into frame a");
     v.Field("use_silhouette", &O::use_silhouette, "", "distance-to-silhouette residuals");
     v.Field("use_color", &O::use_color, "", "color residuals");
     v.Field("tau", &O::tau, "RGB²/px²",

@@ -1,7 +1,7 @@
 #include "tracker/model/joint_from_motions.h"
 
-#include <Eigen/Geometry>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -31,8 +31,8 @@ namespace {
 // One least-squares solve over the frames with keep[j]; fills everything but
 // the dropped list.
 StatusOr<JointEstimate> SolveOnce(JointKind kind, const std::vector<Rigid3d>& relative,
-                                  const std::vector<bool>& keep,
-                                  const HingeLocator& hinge, const JointSolveOptions& options) {
+                                  const std::vector<bool>& keep, const HingeLocator& hinge,
+                                  const JointSolveOptions& options) {
   JointEstimate estimate;
   estimate.kind = kind;
   JointConditioning& c = estimate.conditioning;
@@ -195,8 +195,8 @@ StatusOr<JointEstimate> SolveJointFromMotions(JointKind kind, const std::vector<
       }
     }
     std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
-    const double limit =
-        std::max(options.outlier_factor * residuals[residuals.size() / 2], options.outlier_floor_mm);
+    const double limit = std::max(options.outlier_factor * residuals[residuals.size() / 2],
+                                  options.outlier_floor_mm);
     if (worst_mm <= limit || residuals.size() <= 2) break;
     keep[worst] = false;
   }

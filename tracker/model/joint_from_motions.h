@@ -67,11 +67,11 @@ struct JointSolveOptions {
 };
 
 struct JointConditioning {
-  double range_deg = 0;                     // largest relative rotation angle
+  double range_deg = 0;                                       // largest relative rotation angle
   Eigen::Vector3d singular_values = Eigen::Vector3d::Zero();  // descending
-  int rank = 0;  // singular values above min_singular_ratio of the largest
-  int num_frames = 0;          // motions given
-  std::vector<int> dropped;    // indices into the motions given: outlier frames
+  int rank = 0;              // singular values above min_singular_ratio of the largest
+  int num_frames = 0;        // motions given
+  std::vector<int> dropped;  // indices into the motions given: outlier frames
 };
 
 struct JointEstimate {
@@ -96,8 +96,8 @@ struct JointEstimate {
 struct HingeLocator {
   Eigen::Vector3d limb_centroid_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d limb_direction = Eigen::Vector3d::UnitZ();  // unit
-  std::vector<Eigen::Vector3d> limb_points_m;      // the moving part's points
-  std::vector<Eigen::Vector3d> boundary_points_m;  // of both parts near the other
+  std::vector<Eigen::Vector3d> limb_points_m;                 // the moving part's points
+  std::vector<Eigen::Vector3d> boundary_points_m;             // of both parts near the other
 };
 
 // relative[j] = N_j (see the header); hinge: where the centre lies on the axis

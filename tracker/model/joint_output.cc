@@ -89,7 +89,8 @@ Status WriteOneJoint(const std::string& dir, const OneJointResult& result,
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Status::Error(dir + ": cannot create the output directory: " + ec.message());
-  SFSAT_RETURN_IF_ERROR(WriteTextFile(dir + "/joint.json", JsonText(OneJointJson(result, info)) + "\n"));
+  SFSAT_RETURN_IF_ERROR(
+      WriteTextFile(dir + "/joint.json", JsonText(OneJointJson(result, info)) + "\n"));
   SFSAT_RETURN_IF_ERROR(WriteTextFile(dir + "/motions.csv", MotionsCsv(result)));
   PlyMesh mesh;
   for (size_t i = 0; i < result.reference_points.size(); ++i) {
@@ -101,19 +102,18 @@ Status WriteOneJoint(const std::string& dir, const OneJointResult& result,
   }
   PlyWriteOptions ply;
   ply.binary = info.binary_ply;
-  ply.comments = {"sfsat model joint: the reference frame's CSPs (metres, Z up) by part: grey "
-                  "base (part 0), red moving part (part 1)"};
+  ply.comments = {
+      "sfsat model joint: the reference frame's CSPs (metres, Z up) by part: grey "
+      "base (part 0), red moving part (part 1)"};
   SFSAT_RETURN_IF_ERROR(WritePly(dir + "/csps_segmented.ply", mesh, ply));
   const std::string picture_path = dir + "/joint.png";
   if (!cv::imwrite(picture_path, JointPicture(result))) {
     return Status::Error(picture_path + ": cannot write");
   }
-  const nlohmann::json config = {{"format", kJointFormatName},
-                                 {"version", kJointFormatVersion},
-                                 {"sequence", info.sequence},
-                                 {"joint", info.joint},
-                                 {"options", OptionsToJson(options)},
-                                 {"provenance", info.provenance}};
+  const nlohmann::json config = {
+      {"format", kJointFormatName},        {"version", kJointFormatVersion},
+      {"sequence", info.sequence},         {"joint", info.joint},
+      {"options", OptionsToJson(options)}, {"provenance", info.provenance}};
   return WriteTextFile(dir + "/config.json", JsonText(config) + "\n");
 }
 

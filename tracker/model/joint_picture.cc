@@ -24,15 +24,15 @@ void DrawPanel(const std::vector<Dot>& dots, const JointEstimate& joint, int rig
   const double scale = (size - 2 * margin) / extent;
   const Eigen::Vector3d centre = box.center();
   const auto pixel = [&](const Eigen::Vector3d& p) {
-    return cv::Point(
-        static_cast<int>(std::lround(size / 2 + right_sign * scale * (p[right_axis] - centre[right_axis]))),
-        static_cast<int>(std::lround(size / 2 - scale * (p[2] - centre[2]))));
+    return cv::Point(static_cast<int>(std::lround(
+                         size / 2 + right_sign * scale * (p[right_axis] - centre[right_axis]))),
+                     static_cast<int>(std::lround(size / 2 - scale * (p[2] - centre[2]))));
   };
   for (const Dot& d : dots) cv::circle(panel, pixel(d.position), 1, d.bgr, cv::FILLED);
   const cv::Scalar green(60, 220, 60);
   if (joint.kind == JointKind::kHinge) {
-    cv::line(panel, pixel(joint.centre_m - 0.15 * joint.axis), pixel(joint.centre_m + 0.15 * joint.axis),
-             green, 1, cv::LINE_AA);
+    cv::line(panel, pixel(joint.centre_m - 0.15 * joint.axis),
+             pixel(joint.centre_m + 0.15 * joint.axis), green, 1, cv::LINE_AA);
   }
   cv::circle(panel, pixel(joint.centre_m), 5, green, cv::FILLED, cv::LINE_AA);
   cv::putText(panel, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,

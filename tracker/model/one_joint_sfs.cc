@@ -46,10 +46,10 @@ double SilhouetteExcessPx(const FrameObservation& frame, const Eigen::Vector3d& 
   for (const PreparedCamera& camera : frame.cameras) {
     const std::optional<Eigen::Vector2d> uv = camera.camera.Project(p_in_world);
     if (!uv || !camera.camera.InImage(*uv)) continue;
-    const int col = std::clamp(static_cast<int>(std::lround(uv->x())), 0,
-                               camera.distance_px.cols - 1);
-    const int row = std::clamp(static_cast<int>(std::lround(uv->y())), 0,
-                               camera.distance_px.rows - 1);
+    const int col =
+        std::clamp(static_cast<int>(std::lround(uv->x())), 0, camera.distance_px.cols - 1);
+    const int row =
+        std::clamp(static_cast<int>(std::lround(uv->y())), 0, camera.distance_px.rows - 1);
     excess = std::max(excess, static_cast<double>(camera.distance_px.at<float>(row, col)));
   }
   return excess;
@@ -149,10 +149,12 @@ std::vector<Eigen::Vector3d> BoundaryPoints(const std::vector<ColoredSurfacePoin
 // its motion relative to the base in the two frames before.
 Rigid3d PredictLimb(const std::vector<OneJointFrame>& frames, size_t j) {
   const Rigid3d& base = frames[j].base_from_reference;
-  if (j < 2) return base * frames[j - 1].base_from_reference.Inverse() *
-                    frames[j - 1].limb_from_reference;
-  const Rigid3d n1 = frames[j - 1].base_from_reference.Inverse() * frames[j - 1].limb_from_reference;
-  const Rigid3d n2 = frames[j - 2].base_from_reference.Inverse() * frames[j - 2].limb_from_reference;
+  if (j < 2)
+    return base * frames[j - 1].base_from_reference.Inverse() * frames[j - 1].limb_from_reference;
+  const Rigid3d n1 =
+      frames[j - 1].base_from_reference.Inverse() * frames[j - 1].limb_from_reference;
+  const Rigid3d n2 =
+      frames[j - 2].base_from_reference.Inverse() * frames[j - 2].limb_from_reference;
   return base * (n1 * n2.Inverse() * n1);
 }
 
@@ -182,13 +184,12 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
   say("preparing " + std::to_string(num_frames) + " frames");
   // Frames are independent: prepared num_threads at a time.
   std::vector<std::optional<StatusOr<RigidFrame>>> prepared(num_frames);
-  ParallelFor(static_cast<int64_t>(num_frames),
-              NumWorkers(options.num_threads, static_cast<int64_t>(num_frames)),
-              [&](int64_t j, int) {
-                const TurntableFrameImages& f = input.frames[j];
-                prepared[j] = PrepareRigidFrame(f.frame, f.rig, f.images_bgr, f.masks,
-                                                options.frames);
-              });
+  ParallelFor(
+      static_cast<int64_t>(num_frames),
+      NumWorkers(options.num_threads, static_cast<int64_t>(num_frames)), [&](int64_t j, int) {
+        const TurntableFrameImages& f = input.frames[j];
+        prepared[j] = PrepareRigidFrame(f.frame, f.rig, f.images_bgr, f.masks, options.frames);
+      });
   std::vector<RigidFrame> frames;
   frames.reserve(num_frames);
   for (std::optional<StatusOr<RigidFrame>>& frame : prepared) {
@@ -222,9 +223,9 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
         OneJointFrame& f = result.frames[j];
         // A last estimate that turned further than the base can sway followed the
         // moving part: the frame's points are then labelled by the identity.
-        const bool plausible = RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation,
-                                                         Eigen::Quaterniond::Identity())) <=
-                               options.max_base_turn_deg;
+        const bool plausible =
+            RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation,
+                                      Eigen::Quaterniond::Identity())) <= options.max_base_turn_deg;
         const std::vector<uint8_t> labels =
             all_points ? std::vector<uint8_t>(frames[j].points.size(), 0)
                        : FrameLabels(reference, frames[j],
@@ -232,11 +233,11 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
         const std::vector<ColoredSurfacePoint> to = Select(frames[j].points, labels, 0);
         f.num_base_csps = static_cast<int>(to.size());
         f.base_from_reference = Rigid3d();
-        SFSAT_ASSIGN_OR_RETURN(f.base_alignment,
-                               AlignPart(reference, reference_base, frames[j], to,
-                                         options.alignment, options.frames.min_points,
-                                         "frame " + std::to_string(f.frame) + ", base part",
-                                         &f.base_from_reference));
+        SFSAT_ASSIGN_OR_RETURN(
+            f.base_alignment,
+            AlignPart(reference, reference_base, frames[j], to, options.alignment,
+                      options.frames.min_points, "frame " + std::to_string(f.frame) + ", base part",
+                      &f.base_from_reference));
         return Status::Ok();
       });
     };
@@ -247,18 +248,17 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
       limb_motions.push_back(f.limb_from_reference);
     }
     // Labels of the reference points.
-    const ExcessOverFrames base_excess =
-        ReferenceExcess(frames, reference.points, base_motions, 4 * threshold, threshold,
-                        options.num_threads);
+    const ExcessOverFrames base_excess = ReferenceExcess(
+        frames, reference.points, base_motions, 4 * threshold, threshold, options.num_threads);
     std::vector<uint8_t> labels(reference.points.size(), 0);
     if (first) {
       for (size_t i = 0; i < labels.size(); ++i) labels[i] = base_excess.max_px[i] > threshold;
     } else {
-      const ExcessOverFrames limb_excess =
-          ReferenceExcess(frames, reference.points, limb_motions, 4 * threshold, threshold,
-                          options.num_threads);
+      const ExcessOverFrames limb_excess = ReferenceExcess(
+          frames, reference.points, limb_motions, 4 * threshold, threshold, options.num_threads);
       for (size_t i = 0; i < labels.size(); ++i) {
-        labels[i] = base_excess.max_px[i] > threshold && limb_excess.sum_sq[i] < base_excess.sum_sq[i];
+        labels[i] =
+            base_excess.max_px[i] > threshold && limb_excess.sum_sq[i] < base_excess.sum_sq[i];
       }
     }
     int changed = 0, num_moving = 0;
@@ -270,9 +270,9 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     bool swapped = false;
     double largest_base_turn_deg = 0;
     for (const OneJointFrame& f : result.frames) {
-      largest_base_turn_deg = std::max(
-          largest_base_turn_deg, RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation,
-                                                           Eigen::Quaterniond::Identity())));
+      largest_base_turn_deg = std::max(largest_base_turn_deg,
+                                       RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation,
+                                                                 Eigen::Quaterniond::Identity())));
     }
     if (first && largest_base_turn_deg > options.max_base_turn_deg) {
       // The first alignment followed the part that moves (the upper body of the
@@ -293,8 +293,7 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     if (swapped) SFSAT_RETURN_IF_ERROR(align_base(false));
     if (num_moving < options.min_moving_points) {
       return Status::Error("only " + std::to_string(num_moving) + " of the reference frame's " +
-                           std::to_string(labels.size()) +
-                           " CSPs move with the limb (at least " +
+                           std::to_string(labels.size()) + " CSPs move with the limb (at least " +
                            std::to_string(options.min_moving_points) +
                            " needed): does the exercise move the joint?");
     }
@@ -308,11 +307,11 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
           FrameLabels(reference, frames[j], f.base_from_reference, threshold);
       const std::vector<ColoredSurfacePoint> to = Select(frames[j].points, frame_labels, 1);
       f.num_limb_csps = static_cast<int>(to.size());
-      SFSAT_ASSIGN_OR_RETURN(f.limb_alignment,
-                             AlignPart(reference, reference_limb, frames[j], to, options.alignment,
-                                       options.frames.min_points,
-                                       "frame " + std::to_string(f.frame) + ", moving part",
-                                       &f.limb_from_reference));
+      SFSAT_ASSIGN_OR_RETURN(
+          f.limb_alignment,
+          AlignPart(reference, reference_limb, frames[j], to, options.alignment,
+                    options.frames.min_points, "frame " + std::to_string(f.frame) + ", moving part",
+                    &f.limb_from_reference));
       return Status::Ok();
     };
     // The first round follows the limb frame by frame (each start is predicted
@@ -327,8 +326,8 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
   result.moving = moving;
   for (const OneJointFrame& f : result.frames) {
     // The base only sways: a base that turns further does not stand still.
-    const double turn_deg = RadToDeg(
-        GeodesicAngleRad(f.base_from_reference.rotation, Eigen::Quaterniond::Identity()));
+    const double turn_deg =
+        RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation, Eigen::Quaterniond::Identity()));
     if (turn_deg > options.max_base_turn_deg) {
       std::ostringstream message;
       message.precision(3);
@@ -361,8 +360,7 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
       message.precision(3);
       message << "the base motions keep the base's " << base << " points inside every "
               << "silhouette in only " << 100.0 * result.base_explained_fraction
-              << " % of the frames (at least "
-              << 100.0 * options.min_base_explained_fraction
+              << " % of the frames (at least " << 100.0 * options.min_base_explained_fraction
               << " % expected): the subject does not stand still apart from one joint (does it "
                  "move as a whole, or does more than one joint move?)";
       return Status::Error(message.str());
@@ -380,8 +378,7 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     relative.push_back(result.frames[j].base_from_reference.Inverse() *
                        result.frames[j].limb_from_reference);
   }
-  SFSAT_ASSIGN_OR_RETURN(result.joint,
-                         SolveJointFromMotions(kind, relative, hinge, options.joint));
+  SFSAT_ASSIGN_OR_RETURN(result.joint, SolveJointFromMotions(kind, relative, hinge, options.joint));
   result.total_time_s = SecondsSince(start);
   return result;
 }

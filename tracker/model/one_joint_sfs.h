@@ -29,8 +29,8 @@
 //     base, later from the last estimate (independently).
 //  4. The joint from the relative motions (joint_from_motions.h): a point for a
 //     ball joint, an axis for a hinge with the centre where the moving limb's
-//     long axis (through the middle of its points' extent) meets it; frames whose motions disagree with the joint are
-//     dropped.
+//     long axis (through the middle of its points' extent) meets it; frames whose motions disagree
+//     with the joint are dropped.
 //
 // Reads only images, masks and calibration (never gt/). World metres.
 #pragma once

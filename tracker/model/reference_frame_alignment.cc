@@ -26,16 +26,15 @@ StatusOr<ReferenceAlignmentSummary> AlignToReferenceFrame(const RigidFrame& refe
                                                           const RigidFrame& frame,
                                                           const RigidAlignmentOptions& options,
                                                           Rigid3d* frame_from_reference) {
-  const std::string where =
-      "frame " + std::to_string(frame.frame) + " to reference frame " +
-      std::to_string(reference.frame);
+  const std::string where = "frame " + std::to_string(frame.frame) + " to reference frame " +
+                            std::to_string(reference.frame);
   if (frame.sfs.observation.cameras.size() != reference.sfs.observation.cameras.size()) {
     return Status::Error(where + ": " + std::to_string(frame.sfs.observation.cameras.size()) +
                          " cameras against " +
                          std::to_string(reference.sfs.observation.cameras.size()));
   }
-  StatusOr<RigidAlignmentSummary> aligned = AlignRigid(
-      reference.AlignmentFrame(), frame.AlignmentFrame(), options, frame_from_reference);
+  StatusOr<RigidAlignmentSummary> aligned =
+      AlignRigid(reference.AlignmentFrame(), frame.AlignmentFrame(), options, frame_from_reference);
   if (!aligned.ok()) return aligned.status().WithContext(where);
   return SummarizeAlignment(*aligned, options);
 }

@@ -50,8 +50,7 @@ struct RigidFrameOptions {
     v.Group("sfs", &RigidFrameOptions::sfs);
     v.Field("max_points", &RigidFrameOptions::max_points, "",
             "CSPs per frame used by the alignment, 0 all (`--max-points`)");
-    v.Field("min_points", &RigidFrameOptions::min_points, "",
-            "a frame with fewer CSPs is refused");
+    v.Field("min_points", &RigidFrameOptions::min_points, "", "a frame with fewer CSPs is refused");
   }
 };
 

@@ -88,8 +88,7 @@ struct TurntableAlignmentOptions {
     v.Field("constant_velocity", &O::constant_velocity, "",
             "start each frame from the constant-velocity prediction (`--no-constant-velocity`)");
     v.Group("loop_closure", &O::loop_closure);
-    v.Field("prepare_ahead", &O::prepare_ahead, "",
-            "prepare the next frame on a second thread");
+    v.Field("prepare_ahead", &O::prepare_ahead, "", "prepare the next frame on a second thread");
   }
 };
 
@@ -166,6 +165,5 @@ using AlignmentProgress = std::function<void(int done, int total)>;
 StatusOr<TurntableAlignment> AlignTurntable(int num_frames, const RigidFramePreparer& prepare,
                                             const TurntableAlignmentOptions& options,
                                             const AlignmentProgress& progress = nullptr);
-
 
 }  // namespace sfsat
