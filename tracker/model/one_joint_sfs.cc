@@ -34,6 +34,11 @@ Status OneJointOptions::Check() const {
 
 namespace {
 
+// The angle (degrees) a motion turns by.
+double TurnDeg(const Rigid3d& motion) {
+  return RadToDeg(GeodesicAngleRad(motion.rotation, Eigen::Quaterniond::Identity()));
+}
+
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -223,9 +228,7 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
         OneJointFrame& f = result.frames[j];
         // A last estimate that turned further than the base can sway followed the
         // moving part: the frame's points are then labelled by the identity.
-        const bool plausible =
-            RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation,
-                                      Eigen::Quaterniond::Identity())) <= options.max_base_turn_deg;
+        const bool plausible = TurnDeg(f.base_from_reference) <= options.max_base_turn_deg;
         const std::vector<uint8_t> labels =
             all_points ? std::vector<uint8_t>(frames[j].points.size(), 0)
                        : FrameLabels(reference, frames[j],
@@ -270,9 +273,7 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
     bool swapped = false;
     double largest_base_turn_deg = 0;
     for (const OneJointFrame& f : result.frames) {
-      largest_base_turn_deg = std::max(largest_base_turn_deg,
-                                       RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation,
-                                                                 Eigen::Quaterniond::Identity())));
+      largest_base_turn_deg = std::max(largest_base_turn_deg, TurnDeg(f.base_from_reference));
     }
     if (first && largest_base_turn_deg > options.max_base_turn_deg) {
       // The first alignment followed the part that moves (the upper body of the
@@ -326,8 +327,7 @@ StatusOr<OneJointResult> EstimateOneJoint(const TurntableInput& input, JointKind
   result.moving = moving;
   for (const OneJointFrame& f : result.frames) {
     // The base only sways: a base that turns further does not stand still.
-    const double turn_deg =
-        RadToDeg(GeodesicAngleRad(f.base_from_reference.rotation, Eigen::Quaterniond::Identity()));
+    const double turn_deg = TurnDeg(f.base_from_reference);
     if (turn_deg > options.max_base_turn_deg) {
       std::ostringstream message;
       message.precision(3);
