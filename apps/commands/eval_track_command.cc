@@ -27,6 +27,9 @@ void SetUpEvalTrack(CLI::App& cmd, CommandAction* action) {
   cmd.add_option("sequence", o->sequence, "The tracked sequence (with gt/)")->required();
   cmd.add_option("-o,--output", o->output, "Metrics JSON (default DIR/eval.json)");
   cmd.add_flag("--plots", o->plots, "Write SVG plots of estimated vs true angles per DOF");
+  cmd.add_option("--reference-sequence", o->evaluation.reference_sequence,
+                 "For a model built from images: the sequence of its reference frame (default: "
+                 "the model's provenance.sequence)");
   cmd.add_option("--plots-dir", o->plots_dir, "Where --plots writes (default DIR/plots)");
   cmd.add_option("--lost-position-mm", o->evaluation.lost_position_error_mm,
                  "A limb is over threshold when a joint is farther than this from the truth")

@@ -1,14 +1,16 @@
 // sfsat model oracle SEQUENCE --frame N -o MODEL: the oracle articulated model
 // (metrics/oracle/oracle_model.h), built from the sequence's ground truth, written
 // in the model format of docs/model_format.md. The paper's modeling pipeline adds
-// further subcommands: `shape` (apps/commands/model_shape_command.h) and `joint`
-// (apps/commands/model_joint_command.h).
+// further subcommands: `shape` (apps/commands/model_shape_command.h), `joint`
+// (apps/commands/model_joint_command.h) and `build`, the whole model
+// (apps/commands/model_build_command.h).
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/command_registry.h"
+#include "apps/commands/model_build_command.h"
 #include "apps/commands/model_joint_command.h"
 #include "apps/commands/model_shape_command.h"
 #include "core/model/articulated_model_io.h"
@@ -71,9 +73,15 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
       "joint", "One joint from its exercise sequence: articulated SFS across time (Part II §2.2)");
   auto joint_action = std::make_shared<CommandAction>();
   SetUpModelJoint(*joint, joint_action.get());
-  *action = [o, shape, shape_action, joint, joint_action]() {
+  CLI::App* build = cmd.add_subcommand(
+      "build",
+      "The whole model from a subject folder: shape, joints, registration, merge (Part II §2)");
+  auto build_action = std::make_shared<CommandAction>();
+  SetUpModelBuild(*build, build_action.get());
+  *action = [o, shape, shape_action, joint, joint_action, build, build_action]() {
     if (shape->parsed()) return (*shape_action)();
     if (joint->parsed()) return (*joint_action)();
+    if (build->parsed()) return (*build_action)();
     return RunOracle(*o);
   };
 }
@@ -82,6 +90,7 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
 }  // namespace sfsat
 
 SFSAT_REGISTER_COMMAND(model,
-                       "Build an articulated model (oracle: from ground truth; shape: the body "
-                       "shape from a turntable; joint: one joint from its exercise)",
+                       "Build an articulated model (oracle: from ground truth; build: from images "
+                       "of a subject; shape: the body shape from a turntable; joint: one joint "
+                       "from its exercise)",
                        sfsat::SetUp);

@@ -182,7 +182,6 @@ void AddSampledPoints(const PlyMesh& mesh, const GroundTruthFrame& truth,
 Status PlaceJointsAndEndSites(const Skeleton& skeleton, const GroundTruthFrame& truth,
                               const std::string& gt_dir, const TrunkSegments& segments,
                               ArticulatedModel* model) {
-  const std::vector<Rigid3d> rest = skeleton.WorldFromJointRest();
   for (ModelJoint& joint : model->joints) {
     const int j = skeleton.FindRole(joint.role);
     if (j < 0) {
@@ -191,11 +190,7 @@ Status PlaceJointsAndEndSites(const Skeleton& skeleton, const GroundTruthFrame& 
     }
     joint.position_in_reference_m = truth.world_from_joint[j].translation;
     if (joint.type == JointType::kHinge) {
-      const int parent = skeleton.joint(j).parent;
-      const Eigen::Quaterniond motion =
-          parent < 0 ? Eigen::Quaterniond::Identity()
-                     : truth.world_from_joint[parent].rotation * rest[parent].rotation.conjugate();
-      joint.hinge_axis_in_reference = (motion * Eigen::Vector3d::UnitX()).normalized();
+      joint.hinge_axis_in_reference = TrueHingeAxis(skeleton, truth, j);
     }
   }
   // End sites: the tracked model has no DOF for them, but their error shows what the
@@ -243,6 +238,15 @@ nlohmann::json ReferencePartMotionsJson(const GroundTruthFrame& truth,
 }
 
 }  // namespace
+
+Eigen::Vector3d TrueHingeAxis(const Skeleton& skeleton, const GroundTruthFrame& truth, int j) {
+  const int parent = skeleton.joint(j).parent;
+  if (parent < 0) return Eigen::Vector3d::UnitX();
+  const Rigid3d rest = skeleton.WorldFromJointRest()[parent];
+  const Eigen::Quaterniond motion =
+      truth.world_from_joint[parent].rotation * rest.rotation.conjugate();
+  return (motion * Eigen::Vector3d::UnitX()).normalized();
+}
 
 Status OracleModelOptions::Check() const {
   if (!(spacing_m >= 0.001 && spacing_m <= 0.1)) {

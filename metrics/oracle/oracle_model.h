@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "core/ground_truth/ground_truth.h"
 #include "core/model/articulated_model.h"
 #include "core/util/status.h"
 
@@ -55,6 +56,10 @@ struct OracleModelOptions {
 
 StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int frame,
                                             const OracleModelOptions& options);
+
+// The true hinge axis of skeleton joint j at a frame (see the top): world +X at
+// the rest pose, carried by the motion of j's parent joint. Unit.
+Eigen::Vector3d TrueHingeAxis(const Skeleton& skeleton, const GroundTruthFrame& truth, int j);
 // The signature of the issue: options with the given spacing.
 StatusOr<ArticulatedModel> BuildOracleModel(const std::string& sequence_dir, int frame,
                                             double spacing_m);

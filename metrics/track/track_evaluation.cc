@@ -466,6 +466,22 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
   return eval;
 }
 
+StatusOr<nlohmann::json> ReferencePartMotionsOfFrame(const std::string& sequence_dir, int frame) {
+  const std::string gt_dir = (fs::path(sequence_dir) / "gt").string();
+  SFSAT_ASSIGN_OR_RETURN(const GroundTruth gt, ReadGroundTruthTables(gt_dir));
+  if (frame < 0 || frame >= static_cast<int>(gt.frames.size())) {
+    return Status::Error(gt_dir + ": no frame " + std::to_string(frame));
+  }
+  nlohmann::json motions = nlohmann::json::array();
+  for (int part = 1; part <= kNumBodyParts; ++part) {
+    const Rigid3d& m = gt.frames[frame].part_motion[part - 1];
+    motions.push_back({{"part", part},
+                       {"q_wxyz", {m.rotation.w(), m.rotation.x(), m.rotation.y(), m.rotation.z()}},
+                       {"t_m", {m.translation.x(), m.translation.y(), m.translation.z()}}});
+  }
+  return motions;
+}
+
 StatusOr<TrackEvaluation> EvaluateTrackDirectory(const std::string& track_dir,
                                                  const std::string& sequence_dir,
                                                  const TrackEvaluationOptions& options) {
@@ -481,6 +497,25 @@ StatusOr<TrackEvaluation> EvaluateTrackDirectory(const std::string& track_dir,
                          "sfsat render have gt/)");
   }
   SFSAT_ASSIGN_OR_RETURN(const GroundTruth gt, ReadGroundTruthTables(gt_dir.string()));
+  nlohmann::json& provenance = track->model_provenance;
+  if (provenance.is_object() && !provenance.contains("reference_part_motions")) {
+    std::string reference = options.reference_sequence;
+    if (reference.empty() && provenance.contains("sequence") &&
+        provenance["sequence"].is_string()) {
+      reference = provenance["sequence"].get<std::string>();
+    }
+    const int frame = provenance.contains("frame") && provenance["frame"].is_number_integer()
+                          ? provenance["frame"].get<int>()
+                          : 0;
+    if (!reference.empty()) {
+      StatusOr<nlohmann::json> motions = ReferencePartMotionsOfFrame(reference, frame);
+      if (!motions.ok()) {
+        return motions.status().WithContext(
+            "the model's reference frame (model_provenance.sequence, or --reference-sequence)");
+      }
+      provenance["reference_part_motions"] = std::move(*motions);
+    }
+  }
   StatusOr<TrackEvaluation> eval = EvaluateTrack(*track, gt, options);
   if (!eval.ok()) return eval.status().WithContext("scoring " + track_dir);
   return eval;

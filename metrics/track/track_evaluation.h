@@ -7,8 +7,11 @@
 // (model_provenance.reference_part_motions, written by the oracle model builder),
 // so the true motion in the tracker's terms is
 //   M_p_true(t) = D_p(t) * D_p(ref)^-1.
-// A model without reference_part_motions cannot be scored (its reference pose is
-// unknown relative to the ground truth): EvaluateTrack says so.
+// A model built from images (`sfsat model build`) does not know D_p(ref); it
+// records its reference sequence and frame (provenance.sequence, .frame), and
+// EvaluateTrackDirectory reads them from that sequence's gt/. A model with
+// neither cannot be scored (its reference pose is unknown relative to the
+// ground truth): the evaluation says so.
 //
 // What is measured, per tracked frame (frame numbers index gt/ frames):
 //  - joint rotation: Q_b = R(M_a)^-1 R(M_b) for each joint (parent a, child b),
@@ -55,6 +58,11 @@ struct TrackEvaluationOptions {
   // A run of over-threshold frames counts as lost from this length on (3): shorter
   // runs are glitches.
   int lost_min_frames = 3;
+  // The sequence whose frame is the model's reference frame, for a model that
+  // does not record its reference part motions (a model built from images):
+  // empty takes the model's provenance.sequence. Its gt/ at provenance.frame
+  // gives D_p(ref).
+  std::string reference_sequence;
 
   Status Check() const;
 };
@@ -156,7 +164,13 @@ StatusOr<std::vector<std::pair<int, Rigid3d>>> ReferencePartMotions(
 StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTruth& gt,
                                         const TrackEvaluationOptions& options);
 
-// Reads DIR (ReadTrackResult) and SEQUENCE/gt (ReadGroundTruthTables) and scores.
+// The true part motions of the 9 body parts at a frame of a sequence's gt/, as
+// model_provenance.reference_part_motions.
+StatusOr<nlohmann::json> ReferencePartMotionsOfFrame(const std::string& sequence_dir, int frame);
+
+// Reads DIR (ReadTrackResult) and SEQUENCE/gt (ReadGroundTruthTables) and scores;
+// a model without reference part motions takes them from its reference
+// sequence (TrackEvaluationOptions::reference_sequence).
 // Errors say which of the two is wrong ("not a complete track output", "the
 // sequence has no gt/").
 StatusOr<TrackEvaluation> EvaluateTrackDirectory(const std::string& track_dir,

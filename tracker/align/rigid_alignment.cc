@@ -29,9 +29,11 @@ struct RigidTerm {
 // frame's own hull (see the header).
 class RigidResidualBuilder : public AlignmentResidualBuilder {
  public:
-  RigidResidualBuilder(const KinematicChain& chain, const RigidAlignmentOptions& options,
+  // The points move with part `part` of the chain (0: a rigid body; 1: the limb
+  // of a base-and-limb chain).
+  RigidResidualBuilder(const KinematicChain& chain, int part, const RigidAlignmentOptions& options,
                        std::vector<RigidTerm> terms)
-      : chain_(chain), options_(options), terms_(std::move(terms)) {
+      : chain_(chain), part_(part), options_(options), terms_(std::move(terms)) {
     for (const RigidTerm& term : terms_) {
       std::vector<Eigen::Vector3d> positions;
       positions.reserve(term.points->size());
@@ -43,7 +45,7 @@ class RigidResidualBuilder : public AlignmentResidualBuilder {
 
   Status AddPointResiduals(const std::vector<double>& state, AlignmentProblem* problem,
                            std::vector<uint8_t>* visibility) override {
-    const Rigid3d b_from_a = PartTransformsRigid3d(chain_, state)[0];
+    const Rigid3d b_from_a = PartTransformsRigid3d(chain_, state)[part_];
     for (size_t t = 0; t < terms_.size(); ++t) {
       AddTerm(t, terms_[t].inverse ? b_from_a.Inverse() : b_from_a, problem, visibility);
     }
@@ -68,12 +70,13 @@ class RigidResidualBuilder : public AlignmentResidualBuilder {
         seen.push_back(points[i].position_in_world);
         colors.push_back(points[i].color_rgb.cast<double>());
       }
-      problem->AddPartPoints(0, term.target->cameras[k], &(*term.target_packed)[k], term.inverse,
-                             std::move(seen), std::move(colors));
+      problem->AddPartPoints(part_, term.target->cameras[k], &(*term.target_packed)[k],
+                             term.inverse, std::move(seen), std::move(colors));
     }
   }
 
   const KinematicChain& chain_;
+  const int part_;
   const RigidAlignmentOptions& options_;
   std::vector<RigidTerm> terms_;
   std::vector<std::vector<Eigen::Vector3d>> positions_;  // per term: its points' positions
@@ -124,6 +127,45 @@ const std::vector<PackedCameraImage>* PackedOf(const RigidAlignmentFrame& frame,
   return storage;
 }
 
+// The terms of an alignment of frame a to frame b; packed images and bricks a
+// frame lacks are built into the storage.
+struct TermStorage {
+  std::vector<PackedCameraImage> packed_a, packed_b;
+  OccupancyBricks bricks_a, bricks_b;
+};
+
+StatusOr<std::vector<RigidTerm>> RigidTerms(const RigidAlignmentFrame& a,
+                                            const RigidAlignmentFrame& b,
+                                            const RigidAlignmentOptions& options,
+                                            const std::string& name, TermStorage* storage) {
+  SFSAT_RETURN_IF_ERROR(options.Check().WithContext(name + " options"));
+  std::vector<RigidTerm> terms;
+  if (options.use_forward) {
+    SFSAT_RETURN_IF_ERROR(CheckTermFrames(a, b, options, name + ": forward term"));
+    terms.push_back({a.csps, a.hull, BricksOf(a, options.num_threads, &storage->bricks_a),
+                     b.observation, PackedOf(b, &storage->packed_b), false});
+  }
+  if (options.use_backward) {
+    SFSAT_RETURN_IF_ERROR(CheckTermFrames(b, a, options, name + ": backward term"));
+    terms.push_back({b.csps, b.hull, BricksOf(b, options.num_threads, &storage->bricks_b),
+                     a.observation, PackedOf(a, &storage->packed_a), true});
+  }
+  return terms;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The torso block's values for the motion m about pivot c:
+// x_b = R (x_a - c) + c + t' = R x_a + t, so t' = t - c + R c.
+std::vector<double> TorsoBlockValues(const Rigid3d& m, const Eigen::Vector3d& pivot) {
+  const Eigen::AngleAxisd rotation(m.rotation.normalized());
+  const Eigen::Vector3d angle_axis = rotation.angle() * rotation.axis();
+  const Eigen::Vector3d shift = m.translation - pivot + m.rotation * pivot;
+  return {angle_axis[0], angle_axis[1], angle_axis[2], shift[0], shift[1], shift[2]};
+}
+
 }  // namespace
 
 Status RigidAlignmentOptions::Check() const {
@@ -157,14 +199,10 @@ StatusOr<RigidAlignmentSummary> AlignRigid(const RigidAlignmentFrame& a,
                                            const RigidAlignmentFrame& b,
                                            const RigidAlignmentOptions& options,
                                            Rigid3d* b_from_a) {
-  SFSAT_RETURN_IF_ERROR(options.Check().WithContext("AlignRigid options"));
-  if (options.use_forward) {
-    SFSAT_RETURN_IF_ERROR(CheckTermFrames(a, b, options, "AlignRigid: forward term"));
-  }
-  if (options.use_backward) {
-    SFSAT_RETURN_IF_ERROR(CheckTermFrames(b, a, options, "AlignRigid: backward term"));
-  }
   const auto start = std::chrono::steady_clock::now();
+  TermStorage storage;
+  SFSAT_ASSIGN_OR_RETURN(std::vector<RigidTerm> terms,
+                         RigidTerms(a, b, options, "AlignRigid", &storage));
   // The pivot: the centroid of the points the motion is about (frame a's, or
   // frame b's mapped back when only the backward term is on).
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
@@ -173,32 +211,54 @@ StatusOr<RigidAlignmentSummary> AlignRigid(const RigidAlignmentFrame& a,
   pivot /= static_cast<double>(pivot_points.size());
   if (!options.use_forward) pivot = b_from_a->Inverse() * pivot;
   const KinematicChain chain = KinematicChain::RigidBody(pivot);
+  std::vector<double> state = TorsoBlockValues(*b_from_a, pivot);
 
-  // x_b = R (x_a - c) + c + t' = R x_a + t, so t' = t - c + R c.
-  const Eigen::AngleAxisd rotation(b_from_a->rotation.normalized());
-  const Eigen::Vector3d angle_axis = rotation.angle() * rotation.axis();
-  const Eigen::Vector3d shift = b_from_a->translation - pivot + b_from_a->rotation * pivot;
-  std::vector<double> state = {angle_axis[0], angle_axis[1], angle_axis[2],
-                               shift[0],      shift[1],      shift[2]};
-
-  std::vector<PackedCameraImage> packed_a, packed_b;
-  OccupancyBricks bricks_a, bricks_b;
-  std::vector<RigidTerm> terms;
-  if (options.use_forward) {
-    terms.push_back({a.csps, a.hull, BricksOf(a, options.num_threads, &bricks_a), b.observation,
-                     PackedOf(b, &packed_b), false});
-  }
-  if (options.use_backward) {
-    terms.push_back({b.csps, b.hull, BricksOf(b, options.num_threads, &bricks_b), a.observation,
-                     PackedOf(a, &packed_a), true});
-  }
-  RigidResidualBuilder builder(chain, options, std::move(terms));
+  RigidResidualBuilder builder(chain, 0, options, std::move(terms));
   StatusOr<RigidAlignmentSummary> summary =
       RunAlignmentLoop(chain, AlignmentLoopSettingsOf(options), {true}, &builder, &state);
   if (!summary.ok()) return summary.status().WithContext("AlignRigid");
   *b_from_a = PartTransformsRigid3d(chain, state)[0];
-  summary->solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary->solve_time_s = SecondsSince(start);
+  return summary;
+}
+
+StatusOr<RigidAlignmentSummary> AlignRigidAboutPoint(const RigidAlignmentFrame& a,
+                                                     const RigidAlignmentFrame& b,
+                                                     const RigidAlignmentOptions& options,
+                                                     const Rigid3d& body_b_from_a,
+                                                     const Eigen::Vector3d& pivot_in_a,
+                                                     Eigen::Quaterniond* rotation_in_a) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!pivot_in_a.allFinite()) {
+    return Status::Error("AlignRigidAboutPoint: the pivot is not finite");
+  }
+  TermStorage storage;
+  SFSAT_ASSIGN_OR_RETURN(std::vector<RigidTerm> terms,
+                         RigidTerms(a, b, options, "AlignRigidAboutPoint", &storage));
+  // A base part held at body_b_from_a and a limb on a ball joint at the pivot.
+  ArticulatedModel two_parts;
+  two_parts.parts = {{1, "base", 0}, {2, "limb", 1}};
+  ModelJoint joint;
+  joint.role = "pivot";
+  joint.child_part_id = 2;
+  joint.type = JointType::kBall;
+  joint.position_in_reference_m = pivot_in_a;
+  two_parts.joints = {joint};
+  two_parts.torso_pivot_in_reference_m = pivot_in_a;
+  SFSAT_ASSIGN_OR_RETURN(const KinematicChain chain, KinematicChain::FromModel(two_parts));
+  std::vector<double> state = TorsoBlockValues(body_b_from_a, pivot_in_a);
+  const Eigen::AngleAxisd start_rotation(rotation_in_a->normalized());
+  const Eigen::Vector3d angle_axis = start_rotation.angle() * start_rotation.axis();
+  state.insert(state.end(), {angle_axis[0], angle_axis[1], angle_axis[2]});
+
+  RigidResidualBuilder builder(chain, 1, options, std::move(terms));
+  StatusOr<RigidAlignmentSummary> summary =
+      RunAlignmentLoop(chain, AlignmentLoopSettingsOf(options), {false, true}, &builder, &state);
+  if (!summary.ok()) return summary.status().WithContext("AlignRigidAboutPoint");
+  const Eigen::Vector3d aa(state[6], state[7], state[8]);
+  *rotation_in_a = aa.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(aa.norm(), aa.normalized()))
+                                 : Eigen::Quaterniond::Identity();
+  summary->solve_time_s = SecondsSince(start);
   return summary;
 }
 

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -147,5 +148,20 @@ bool VisibleAfterMotion(const VoxelGrid& hull_a, const Rigid3d& b_from_a,
 StatusOr<RigidAlignmentSummary> AlignRigid(const RigidAlignmentFrame& a,
                                            const RigidAlignmentFrame& b,
                                            const RigidAlignmentOptions& options, Rigid3d* b_from_a);
+
+// Aligns frame a's points to frame b by a rotation about a fixed point alone (the
+// limb of a one-joint object turning about its joint): b_from_a is
+//   body_b_from_a * T(p) R T(-p),
+// p = pivot_in_a (frame a's world), R = *rotation_in_a (frame a's axes), with the
+// body motion held fixed and R estimated, starting from and updating
+// *rotation_in_a. The residuals, visibility and loop are AlignRigid's, on a
+// two-part chain whose base block is held constant. The caller gives the points
+// of the turning part as a.csps (and b.csps when the backward term is on).
+StatusOr<RigidAlignmentSummary> AlignRigidAboutPoint(const RigidAlignmentFrame& a,
+                                                     const RigidAlignmentFrame& b,
+                                                     const RigidAlignmentOptions& options,
+                                                     const Rigid3d& body_b_from_a,
+                                                     const Eigen::Vector3d& pivot_in_a,
+                                                     Eigen::Quaterniond* rotation_in_a);
 
 }  // namespace sfsat
