@@ -13,6 +13,7 @@
 #include "core/io/json_fields.h"
 #include "core/io/text_file.h"
 #include "core/model/articulated_model_io.h"
+#include "core/skeleton/body_model.h"
 #include "metrics/model/model_evaluation.h"
 #include "metrics/oracle/oracle_model.h"
 #include "metrics/shape/reference_mesh.h"
@@ -62,8 +63,14 @@ Status RunEvalModel(const EvalModelOptions& o) {
   if (!o.no_oracle) {
     std::cerr << "eval model: building the oracle model of " << sequence << " frame " << frame
               << " to score beside it\n";
+    // The oracle with the model's trunk segments, so that every joint has a line.
+    OracleModelOptions oracle_options;
+    for (const ModelPart& part : model.parts) {
+      const std::string role = TrunkSegmentRole(part.name);
+      if (!role.empty()) oracle_options.trunk_joints.push_back(role);
+    }
     SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel oracle_model,
-                           BuildOracleModel(sequence, frame, OracleModelOptions()));
+                           BuildOracleModel(sequence, frame, oracle_options));
     SFSAT_ASSIGN_OR_RETURN(oracle, EvaluateModel(oracle_model, gt, frame, mesh.mesh, options));
   }
   SFSAT_ASSIGN_OR_RETURN(const nlohmann::json symmetry, SymmetryResiduals(o.model_dir));

@@ -47,15 +47,18 @@ nlohmann::json ThreadKeys(int threads) {
   j["joint"]["num_threads"] = threads;
   j["joint"]["alignment"]["num_threads"] = threads;
   SetSfsThreadKeys(threads, &j["joint"]["frames"]["sfs"]);
-  j["registration"]["alignment"]["num_threads"] = threads;
+  j["registration"]["body_alignment"]["num_threads"] = threads;
+  j["registration"]["limb_alignment"]["num_threads"] = threads;
   return j;
 }
 
 // The sequences the build reads; a missing one is named with what to render.
-Status CheckSubjectDir(const std::string& subject) {
+Status CheckSubjectDir(const std::string& subject, const SubjectModelOptions& options) {
   std::vector<std::string> missing;
   std::vector<std::string> names = {"turntable"};
-  for (const std::string& role : LimbJointRoles()) names.push_back(ExerciseSequenceName(role));
+  for (const std::string& role : SubjectJointRoles(options)) {
+    names.push_back(ExerciseSequenceName(role));
+  }
   for (const std::string& name : names) {
     if (!fs::exists(fs::path(subject) / name / "sequence.json")) missing.push_back(name);
   }
@@ -63,8 +66,9 @@ Status CheckSubjectDir(const std::string& subject) {
   std::string list;
   for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
   return Status::Error(subject + ": missing sequence(s) " + list +
-                       " (a subject folder holds the turntable and the eight exercises of the "
-                       "modeling protocol, as `sfsat render --suite default` writes them)");
+                       " (a subject folder holds the turntable and the exercises of the "
+                       "modeling protocol, as `sfsat render --suite default` writes them; "
+                       "calib_waist when waist is on)");
 }
 
 Status RunModelBuild(const ModelBuildOptions& o) {
@@ -76,7 +80,7 @@ Status RunModelBuild(const ModelBuildOptions& o) {
   SubjectModelOptions options;
   SFSAT_RETURN_IF_ERROR(
       ApplyOptionSources(sources, &options).WithContext("sfsat model build options"));
-  SFSAT_RETURN_IF_ERROR(CheckSubjectDir(o.subject));
+  SFSAT_RETURN_IF_ERROR(CheckSubjectDir(o.subject, options));
   const auto log = [&](const std::string& message) {
     if (!o.quiet) std::cerr << "model build: " << message << "\n";
   };

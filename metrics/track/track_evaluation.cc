@@ -466,18 +466,28 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
   return eval;
 }
 
-StatusOr<nlohmann::json> ReferencePartMotionsOfFrame(const std::string& sequence_dir, int frame) {
+StatusOr<nlohmann::json> ReferencePartMotionsOfFrame(const std::string& sequence_dir, int frame,
+                                                     const std::vector<ModelPart>& parts) {
   const std::string gt_dir = (fs::path(sequence_dir) / "gt").string();
   SFSAT_ASSIGN_OR_RETURN(const GroundTruth gt, ReadGroundTruthTables(gt_dir));
   if (frame < 0 || frame >= static_cast<int>(gt.frames.size())) {
     return Status::Error(gt_dir + ": no frame " + std::to_string(frame));
   }
   nlohmann::json motions = nlohmann::json::array();
-  for (int part = 1; part <= kNumBodyParts; ++part) {
-    const Rigid3d& m = gt.frames[frame].part_motion[part - 1];
+  const auto add = [&](int part, const Rigid3d& m) {
     motions.push_back({{"part", part},
                        {"q_wxyz", {m.rotation.w(), m.rotation.x(), m.rotation.y(), m.rotation.z()}},
                        {"t_m", {m.translation.x(), m.translation.y(), m.translation.z()}}});
+  };
+  for (int part = 1; part <= kNumBodyParts; ++part) {
+    add(part, gt.frames[frame].part_motion[part - 1]);
+  }
+  for (const ModelPart& part : parts) {
+    const std::string role = TrunkSegmentRole(part.name);
+    if (role.empty()) continue;
+    StatusOr<std::vector<Rigid3d>> segment = JointRoleMotions(gt, role);
+    if (!segment.ok()) return segment.status().WithContext("part '" + part.name + "'");
+    add(part.id, (*segment)[frame]);
   }
   return motions;
 }
@@ -508,7 +518,8 @@ StatusOr<TrackEvaluation> EvaluateTrackDirectory(const std::string& track_dir,
                           ? provenance["frame"].get<int>()
                           : 0;
     if (!reference.empty()) {
-      StatusOr<nlohmann::json> motions = ReferencePartMotionsOfFrame(reference, frame);
+      StatusOr<nlohmann::json> motions =
+          ReferencePartMotionsOfFrame(reference, frame, track->parts);
       if (!motions.ok()) {
         return motions.status().WithContext(
             "the model's reference frame (model_provenance.sequence, or --reference-sequence)");

@@ -164,9 +164,11 @@ StatusOr<std::vector<std::pair<int, Rigid3d>>> ReferencePartMotions(
 StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTruth& gt,
                                         const TrackEvaluationOptions& options);
 
-// The true part motions of the 9 body parts at a frame of a sequence's gt/, as
+// The true part motions of the 9 body parts, and of the trunk segments among
+// `parts` (torso_<role>), at a frame of a sequence's gt/, as
 // model_provenance.reference_part_motions.
-StatusOr<nlohmann::json> ReferencePartMotionsOfFrame(const std::string& sequence_dir, int frame);
+StatusOr<nlohmann::json> ReferencePartMotionsOfFrame(const std::string& sequence_dir, int frame,
+                                                     const std::vector<ModelPart>& parts);
 
 // Reads DIR (ReadTrackResult) and SEQUENCE/gt (ReadGroundTruthTables) and scores;
 // a model without reference part motions takes them from its reference

@@ -1,7 +1,7 @@
 # The default subject (builtin:default avatar): the modeling protocol and every motion
 # of the library, at the library's full settings (8 cameras, 640x480).
 name: default
-description: "default subject: modeling protocol (8 one-joint exercises + turntable) and the motion library"
+description: "default subject: modeling protocol (8 one-joint exercises, the waist, the turntable) and the motion library"
 modeling:
   - calib_left_shoulder
   - calib_right_shoulder
@@ -11,6 +11,7 @@ modeling:
   - calib_right_hip
   - calib_left_knee
   - calib_right_knee
+  - calib_waist
   - turntable
 motions:
   - kick

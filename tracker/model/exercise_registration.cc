@@ -7,13 +7,16 @@
 namespace sfsat {
 namespace {
 
-// Distance from x to the segment [a, b].
-double DistanceToSegment(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
-                         const Eigen::Vector3d& b) {
+// Whether x lies along the bone from a to b: it projects onto the segment beyond
+// a (not behind the proximal joint, where the body is) and lies within radius of
+// the bone's line.
+bool AlongBone(const Eigen::Vector3d& x, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+               double radius) {
   const Eigen::Vector3d ab = b - a;
   const double length2 = ab.squaredNorm();
-  const double s = length2 > 0 ? std::clamp((x - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
-  return (x - (a + s * ab)).norm();
+  if (!(length2 > 0)) return false;
+  const double s = (x - a).dot(ab) / length2;
+  return s > 0 && s <= 1 && (x - (a + s * ab)).norm() < radius;
 }
 
 double RotationDeg(const Eigen::Quaterniond& q) {
@@ -23,7 +26,8 @@ double RotationDeg(const Eigen::Quaterniond& q) {
 }  // namespace
 
 Status ExerciseRegistrationOptions::Check() const {
-  SFSAT_RETURN_IF_ERROR(alignment.Check().WithContext("alignment"));
+  SFSAT_RETURN_IF_ERROR(body_alignment.Check().WithContext("body_alignment"));
+  SFSAT_RETURN_IF_ERROR(limb_alignment.Check().WithContext("limb_alignment"));
   if (!(limb_radius_m > 0 && limb_radius_m <= 0.5)) {
     return Status::Error("limb_radius_m: expected a distance in (0, 0.5] m");
   }
@@ -49,8 +53,8 @@ StatusOr<ExerciseRegistration> RegisterExercise(
     const ColoredSurfacePoint& p = joint.reference_points[i];
     bool limb = joint.moving[i] != 0;
     if (!limb && proximal_joint_in_reference) {
-      limb = DistanceToSegment(p.position_in_world, *proximal_joint_in_reference,
-                               joint.joint.centre_m) < options.limb_radius_m;
+      limb = AlongBone(p.position_in_world, *proximal_joint_in_reference, joint.joint.centre_m,
+                       options.limb_radius_m);
     }
     (limb ? limb_points : body_points).push_back(p);
   }
@@ -71,10 +75,10 @@ StatusOr<ExerciseRegistration> RegisterExercise(
   const Eigen::Vector3d offset = reference.hull_centroid_m - exercise_frame0.hull_centroid_m;
   if (offset.norm() > 0.1) reference_from_exercise.translation = offset;
   StatusOr<RigidAlignmentSummary> body =
-      AlignRigid(exercise, model_frame, options.alignment, &reference_from_exercise);
+      AlignRigid(exercise, model_frame, options.body_alignment, &reference_from_exercise);
   if (!body.ok()) return body.status().WithContext("exercise registration: body");
   out.reference_from_exercise = reference_from_exercise;
-  out.body_alignment = SummarizeAlignment(*body, options.alignment);
+  out.body_alignment = SummarizeAlignment(*body, options.body_alignment);
   out.reference_from_exercise_joint = reference_from_exercise;
 
   if (proximal_joint_in_reference) {
@@ -89,12 +93,12 @@ StatusOr<ExerciseRegistration> RegisterExercise(
     limb.csps = &limb_points;
     Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
     StatusOr<RigidAlignmentSummary> turned = AlignRigidAboutPoint(
-        limb, model_frame, options.alignment, reference_from_exercise, pivot, &rotation);
+        limb, model_frame, options.limb_alignment, reference_from_exercise, pivot, &rotation);
     if (!turned.ok()) return turned.status().WithContext("exercise registration: straight limb");
     out.limb_rotated = true;
     out.limb_rotation = rotation;
     out.limb_rotation_deg = RotationDeg(rotation);
-    out.limb_alignment = SummarizeAlignment(*turned, options.alignment);
+    out.limb_alignment = SummarizeAlignment(*turned, options.limb_alignment);
     const Rigid3d about_pivot(rotation, pivot - rotation * pivot);
     out.reference_from_exercise_joint = reference_from_exercise * about_pivot;
   }

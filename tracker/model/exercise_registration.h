@@ -37,27 +37,33 @@
 namespace sfsat {
 
 struct ExerciseRegistrationOptions {
-  // Both alignments (forward term only: see the header).
-  RigidAlignmentOptions alignment = [] {
-    RigidAlignmentOptions a;
-    a.use_backward = false;
-    return a;
-  }();
-  // Elbow and knee exercises: base points within this distance of the segment
-  // from the proximal joint to the exercise's joint are the proximal bone's (an
-  // upper arm or thigh is at most about 8 cm thick).
+  // The body's and the straight limb's alignments (forward term only: see the
+  // header).
+  RigidAlignmentOptions body_alignment = ForwardOnly();
+  RigidAlignmentOptions limb_alignment = ForwardOnly();
+  // Elbow and knee exercises: base points within this distance of the bone
+  // from the proximal joint to the exercise's joint, and projecting onto it
+  // beyond the proximal joint, are the proximal bone's (an upper arm or thigh is
+  // at most about 8 cm thick).
   double limb_radius_m = 0.12;
   // Fewer body or limb points than this is an error: the alignment would be
   // unconstrained.
-  int min_points = 100;
+  int min_points = 30;
 
   Status Check() const;
+
+  static RigidAlignmentOptions ForwardOnly() {
+    RigidAlignmentOptions a;
+    a.use_backward = false;
+    return a;
+  }
 
   // The configuration keys (core/io/option_fields.h).
   template <typename Visitor>
   static void VisitFields(Visitor& v) {
     using O = ExerciseRegistrationOptions;
-    v.Group("alignment", &O::alignment);
+    v.Group("body_alignment", &O::body_alignment);
+    v.Group("limb_alignment", &O::limb_alignment);
     v.Field("limb_radius_m", &O::limb_radius_m, "m",
             "elbow and knee exercises: base points this close to the proximal bone are the "
             "limb's");

@@ -126,13 +126,15 @@ StatusOr<std::vector<ModelEndSite>> EstimateEndSites(const std::vector<Eigen::Ve
       add(limb.role, limb.part, joint + s * d);
     }
   }
-  // Head: the middle of the torso points in the neck's slab.
+  // Head: the middle of the trunk's points (torso or trunk segment) in the
+  // neck's slab.
   const double head_height = sole + options.head_height_fraction * stature;
   std::vector<Eigen::Vector3d> neck;
   for (size_t i = 0; i < points.size(); ++i) {
     const double h = points[i].dot(axes.up);
-    if (part_ids[i] == static_cast<int>(BodyPart::kTorso) &&
-        std::abs(h - head_height) < 0.02 * stature) {
+    const bool trunk = part_ids[i] == static_cast<int>(BodyPart::kTorso) ||
+                       part_ids[i] >= kFirstTrunkSegmentPartId;
+    if (trunk && std::abs(h - head_height) < 0.02 * stature) {
       neck.push_back(points[i]);
     }
   }

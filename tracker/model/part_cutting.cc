@@ -207,7 +207,7 @@ StatusOr<PartCutting> CutIntoParts(const VoxelGrid& hull,
   }
   const Limb* limbs[4] = {&arms[0], &arms[1], &legs[0], &legs[1]};
   cut.part_ids.assign(points.size(), part(BodyPart::kTorso));
-  cut.points_per_part.assign(kNumBodyParts, 0);
+  cut.points_per_part.assign(kNumBodyParts + 1, 0);
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& x = points[i];
     int id = part(BodyPart::kTorso);
@@ -225,6 +225,20 @@ StatusOr<PartCutting> CutIntoParts(const VoxelGrid& hull,
     ++cut.points_per_part[id - 1];
   }
   return cut;
+}
+
+void SplitTrunkAtSpine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& spine,
+                       const BodyAxes& axes, PartCutting* cut) {
+  const int torso = static_cast<int>(BodyPart::kTorso);
+  if (cut->points_per_part.size() < static_cast<size_t>(kNumBodyParts) + 1) {
+    cut->points_per_part.resize(kNumBodyParts + 1, 0);
+  }
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (cut->part_ids[i] != torso || (points[i] - spine).dot(axes.up) < 0) continue;
+    cut->part_ids[i] = kFirstTrunkSegmentPartId;
+    --cut->points_per_part[torso - 1];
+    ++cut->points_per_part[kNumBodyParts];
+  }
 }
 
 }  // namespace sfsat

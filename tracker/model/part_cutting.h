@@ -77,12 +77,20 @@ struct PartCutting {
   ArmCut left_arm, right_arm;
   Eigen::Vector3d left_leg_normal = Eigen::Vector3d::Zero();
   Eigen::Vector3d right_leg_normal = Eigen::Vector3d::Zero();
-  std::vector<int> points_per_part;  // index part id - 1
+  // Index part id - 1 for the body parts; index kNumBodyParts: the trunk
+  // segment (SplitTrunkAtSpine).
+  std::vector<int> points_per_part;
 };
 
 StatusOr<PartCutting> CutIntoParts(const VoxelGrid& hull,
                                    const std::vector<Eigen::Vector3d>& points,
                                    const SkeletonJoints& joints, const BodyAxes& axes,
                                    const PartCuttingOptions& options);
+
+// The trunk segment of a waist (beyond the paper): the torso points at or above
+// the horizontal plane through the spine joint move to part
+// kFirstTrunkSegmentPartId (torso_spine), as the oracle model splits its torso.
+void SplitTrunkAtSpine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& spine,
+                       const BodyAxes& axes, PartCutting* cut);
 
 }  // namespace sfsat

@@ -60,7 +60,16 @@ Status SubjectModelOptions::Check() const {
   return Status::Ok();
 }
 
-std::string ExerciseSequenceName(const std::string& role) { return "calib_" + role; }
+std::string ExerciseSequenceName(const std::string& role) {
+  return role == "spine" ? "calib_waist" : "calib_" + role;
+}
+
+std::vector<std::string> SubjectJointRoles(const SubjectModelOptions& options) {
+  std::vector<std::string> roles = {"left_shoulder", "right_shoulder", "left_hip",  "right_hip",
+                                    "left_elbow",    "right_elbow",    "left_knee", "right_knee"};
+  if (options.waist) roles.push_back("spine");
+  return roles;
+}
 
 JointKind KindOfJointRole(const std::string& role) {
   const bool hinge =
@@ -99,10 +108,7 @@ StatusOr<SubjectModel> BuildSubjectModel(const SubjectModelInputs& inputs,
 
   const auto joints_start = std::chrono::steady_clock::now();
   // Proximal joints first: the elbows and knees turn about them.
-  const std::vector<std::string> order = {"left_shoulder", "right_shoulder", "left_hip",
-                                          "right_hip",     "left_elbow",     "right_elbow",
-                                          "left_knee",     "right_knee"};
-  for (const std::string& role : order) {
+  for (const std::string& role : SubjectJointRoles(options)) {
     const std::string sequence = ExerciseSequenceName(role);
     log(role + ": reading " + sequence);
     StatusOr<TurntableInput> exercise = inputs.read_exercise(role);
@@ -164,12 +170,19 @@ StatusOr<SubjectModel> BuildSubjectModel(const SubjectModelInputs& inputs,
       Fixed(out.cutting.left_arm.angle_deg, 0) + " and " +
       Fixed(out.cutting.right_arm.angle_deg, 0) + " deg)");
 
+  if (options.waist)
+    SplitTrunkAtSpine(positions, out.merged.at("spine").centre_m, out.axes, &out.cutting);
+
   ArticulatedModel& model = out.model;
-  model = DefaultBodyModelStructure();
+  model = options.waist ? TrunkSegmentBodyModelStructure({"spine"}) : DefaultBodyModelStructure();
   SFSAT_RETURN_IF_ERROR(PlaceJoints(out.merged, &model));
   SFSAT_ASSIGN_OR_RETURN(model.end_sites,
                          EstimateEndSites(positions, out.cutting.part_ids, out.merged, out.axes,
                                           options.end_sites, &out.warnings));
+  // The head rides on the trunk segment.
+  for (ModelEndSite& site : model.end_sites) {
+    if (options.waist && site.role == "head") site.part_id = kFirstTrunkSegmentPartId;
+  }
   model.points.reserve(positions.size());
   for (size_t k = 0; k < positions.size(); ++k) {
     ModelPoint point;

@@ -40,6 +40,11 @@ struct SubjectModelOptions {
   EndSiteOptions end_sites;
   // The two symmetry rules of the merge (off: the joints as registered).
   bool symmetry = true;
+  // Beyond the paper: the spine joint from the waist exercise (calib_waist) and a
+  // trunk segment above it (torso_spine, core/model/articulated_model.h
+  // TrunkSegmentBodyModelStructure): the torso points above the horizontal
+  // plane through the spine joint turn about it; 25 DOF instead of 22.
+  bool waist = true;
 
   Status Check() const;
 
@@ -54,11 +59,17 @@ struct SubjectModelOptions {
     v.Group("end_sites", &O::end_sites);
     v.Field("symmetry", &O::symmetry, "",
             "equal shoulder and hip heights, averaged upper arm and thigh lengths");
+    v.Field("waist", &O::waist, "",
+            "the spine joint from calib_waist and a trunk segment above it (25 DOF)");
   }
 };
 
-// The modeling protocol's exercise of a limb joint: "calib_<role>".
+// The modeling protocol's exercise of a joint: "calib_<role>", "calib_waist" for
+// the spine.
 std::string ExerciseSequenceName(const std::string& role);
+// The joints a build estimates, in processing order (proximal first; the spine
+// last when options.waist).
+std::vector<std::string> SubjectJointRoles(const SubjectModelOptions& options);
 JointKind KindOfJointRole(const std::string& role);
 
 struct SubjectJoint {

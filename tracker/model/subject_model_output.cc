@@ -83,6 +83,10 @@ nlohmann::json ModelingJson(const SubjectModel& subject, const SubjectOutputInfo
   for (int p = 0; p < kNumBodyParts && p < static_cast<int>(cut.points_per_part.size()); ++p) {
     points_per_part[PartTable()[p].name] = cut.points_per_part[p];
   }
+  if (cut.points_per_part.size() > static_cast<size_t>(kNumBodyParts) &&
+      cut.points_per_part[kNumBodyParts] > 0) {
+    points_per_part[TrunkSegmentPartName("spine")] = cut.points_per_part[kNumBodyParts];
+  }
   const auto arm = [](const ArmCut& a) {
     return nlohmann::json{
         {"angle_deg", a.angle_deg}, {"normal", Vector(a.normal)}, {"voxels_cut", a.voxels_cut}};
