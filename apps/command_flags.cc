@@ -35,6 +35,11 @@ void AddHullShorthandFlags(CLI::App& cmd, HullShorthandFlags* f) {
   cmd.add_option("--threads", f->threads, "SFS threads (= --set sfs.<stage>.num_threads=N)");
 }
 
+void AddForceFlag(CLI::App& cmd, bool* force) {
+  cmd.add_flag("--force", *force,
+               "Replace a non-empty output folder that is not an earlier output of this command");
+}
+
 void AddRenderOverrideOptions(CLI::App& cmd, RenderOverrides* o) {
   cmd.add_option("--frames", o->frames, "Render only the first N frames");
   cmd.add_option("--cameras", o->cameras, "Use N cameras on the scenario's ring");
@@ -53,6 +58,7 @@ void AddRenderOverrideOptions(CLI::App& cmd, RenderOverrides* o) {
   cmd.add_option("--msaa", o->msaa, "Anti-aliasing samples of the color image (1 or 4)")
       ->capture_default_str();
   cmd.add_flag("-q,--quiet", o->quiet, "No progress output");
+  AddForceFlag(cmd, &o->force);
 }
 
 }  // namespace sfsat

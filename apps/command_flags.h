@@ -22,8 +22,12 @@ void AddOptionsTableFlag(CLI::App& cmd, std::function<std::string()> table);
 // --conservative, --outside-unconstrained, --no-csps, --threads.
 void AddHullShorthandFlags(CLI::App& cmd, HullShorthandFlags* flags);
 
+// --force: replace a non-empty output folder that is not an earlier output of
+// the command (core/io/output_folder.h).
+void AddForceFlag(CLI::App& cmd, bool* force);
+
 // --frames, --cameras, --size, --backend, --noise, --seed, --sheet-frame,
-// --posed-mesh-every, --msaa, --quiet.
+// --posed-mesh-every, --msaa, --quiet, --force.
 void AddRenderOverrideOptions(CLI::App& cmd, RenderOverrides* overrides);
 
 }  // namespace sfsat

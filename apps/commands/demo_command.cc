@@ -90,7 +90,8 @@ Status RunDemo(const DemoOptions& o) {
   EvalHullOptions hull;
   hull.sequence = hull_sequence->dir;
   hull.frame = std::min(o.hull_frame, hull_sequence->summary.num_frames - 1);
-  hull.output = (fs::path(hull_sequence->dir) / "eval_hull").string();
+  // Beside the sequence, not inside it: no command writes into its input.
+  hull.output = (fs::path(o.output) / (o.hull_sequence + "_eval_hull")).string();
   std::cerr << "sfsat demo: visual hull + CSPs of " << o.hull_sequence << " frame " << hull.frame
             << "\n";
   SFSAT_ASSIGN_OR_RETURN(const HullEvaluationRun run, RunHullEvaluation(hull));

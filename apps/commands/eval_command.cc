@@ -42,6 +42,7 @@ void SetUpEvalHull(CLI::App& cmd, CommandAction* action) {
   cmd.add_option("sequence", o->sequence, "Sequence directory (with gt/)")->required();
   cmd.add_option("--frame", o->frame, "Frame index")->capture_default_str();
   cmd.add_option("-o,--output", o->output, "Write metrics.json and summary.json here");
+  AddForceFlag(cmd, &o->force);
   AddOptionSourceFlags(cmd, &o->options, "sfs.hull.voxel_size_m=0.01");
   AddHullShorthandFlags(cmd, &command->flags);
   AddOptionsTableFlag(cmd, HullOptionsTable);

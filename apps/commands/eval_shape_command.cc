@@ -10,9 +10,11 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/command_flags.h"
 #include "apps/eval_subcommands.h"
 #include "core/ground_truth/ground_truth.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/text_file.h"
 #include "core/sequence/sequence.h"
 #include "metrics/report/metrics_json.h"
@@ -29,6 +31,7 @@ struct EvalShapeOptions {
   std::string output;
   double mesh_spacing_mm = 2.0;
   int threads = 2;
+  bool force = false;
 };
 
 // The single-frame hull of the reference frame with the refined hull's grid
@@ -110,12 +113,10 @@ Status RunEvalShape(const EvalShapeOptions& o) {
       o.sequence + "  reference frame " + std::to_string(reference) + "  voxel " +
           FormatFixed(shape.hull.geometry.voxel_size_m * 1e3, 1) + " mm");
   if (!o.output.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(o.output, ec);
-    if (ec) return Status::Error(o.output + ": cannot create directory: " + ec.message());
-    const std::string path = o.output + "/metrics.json";
-    SFSAT_RETURN_IF_ERROR(WriteTextFile(path, JsonText(metrics) + "\n"));
-    std::cerr << "eval shape: wrote " << path << "\n";
+    SFSAT_RETURN_IF_ERROR(WriteJsonOutputFolder(
+        o.output, {.kind = "shape evaluation", .inputs = {o.shape, o.sequence}, .force = o.force},
+        "metrics.json", metrics));
+    std::cerr << "eval shape: wrote " << o.output << "/metrics.json\n";
   }
   return Status::Ok();
 }
@@ -125,6 +126,7 @@ void SetUpEvalShape(CLI::App& cmd, CommandAction* action) {
   cmd.add_option("shape", o->shape, "Output directory of sfsat model shape")->required();
   cmd.add_option("sequence", o->sequence, "The turntable sequence (with gt/)")->required();
   cmd.add_option("-o,--output", o->output, "Write metrics.json here");
+  AddForceFlag(cmd, &o->force);
   cmd.add_option("--mesh-spacing-mm", o->mesh_spacing_mm,
                  "Spacing of the reference surface samples (mm)")
       ->capture_default_str();

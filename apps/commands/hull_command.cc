@@ -26,6 +26,7 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   AddHullShorthandFlags(cmd, &o->flags);
   AddOptionsTableFlag(cmd, HullOptionsTable);
   cmd.add_flag("--ascii", o->run.ascii, "Write ASCII PLY instead of binary");
+  AddForceFlag(cmd, &o->run.force);
   *action = [o]() {
     HullFrameRunOptions run = o->run;
     run.options.flags = HullShorthandKeys(o->flags);

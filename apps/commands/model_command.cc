@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "apps/command_flags.h"
 #include "apps/command_registry.h"
 #include "apps/commands/model_joint_command.h"
 #include "apps/commands/model_shape_command.h"
+#include "core/io/output_folder.h"
 #include "core/model/articulated_model_io.h"
 #include "metrics/oracle/oracle_model.h"
 
@@ -24,6 +26,7 @@ struct OracleCommandOptions {
   double spacing_mm = 5.0;
   unsigned seed = 1;
   std::vector<std::string> trunk_joints;
+  bool force = false;
 };
 
 Status RunOracle(const OracleCommandOptions& o) {
@@ -35,9 +38,13 @@ Status RunOracle(const OracleCommandOptions& o) {
             << o.spacing_mm << " mm";
   for (const std::string& role : o.trunk_joints) std::cerr << ", trunk joint " << role;
   std::cerr << "\n";
+  const OutputFolderOptions output{.kind = "model", .inputs = {o.sequence}, .force = o.force};
+  SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, output));
   SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel model,
                          BuildOracleModel(o.sequence, o.frame, options));
-  SFSAT_RETURN_IF_ERROR(WriteArticulatedModel(o.output, model));
+  SFSAT_ASSIGN_OR_RETURN(OutputFolder folder, OutputFolder::Prepare(o.output, output));
+  SFSAT_RETURN_IF_ERROR(WriteArticulatedModel(folder.path(), model));
+  SFSAT_RETURN_IF_ERROR(folder.Commit());
   std::cerr << "model oracle: wrote " << o.output << ": " << model.parts.size() << " parts, "
             << model.joints.size() << " joints (" << model.NumDof() << " DOF), "
             << model.points.size() << " points, " << model.reference_cameras.size()
@@ -58,6 +65,7 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   oracle->add_option("--spacing-mm", o->spacing_mm, "Surface point spacing (mm)")
       ->capture_default_str();
   oracle->add_option("--seed", o->seed, "Seed of the surface sampler")->capture_default_str();
+  AddForceFlag(*oracle, &o->force);
   oracle
       ->add_option("--trunk-joints", o->trunk_joints,
                    "Split the torso at these torso joints, bottom up (e.g. spine,chest): each "

@@ -12,6 +12,7 @@
 #include "apps/command_flags.h"
 #include "apps/pipeline/option_sources.h"
 #include "core/io/option_fields.h"
+#include "core/io/output_folder.h"
 #include "core/sequence/sequence.h"
 #include "tracker/model/joint_output.h"
 #include "tracker/model/one_joint_sfs.h"
@@ -30,6 +31,7 @@ struct ModelJointOptions {
   OptionSources sources;
   int threads = 2;
   bool ascii = false, quiet = false;
+  bool force = false;
 };
 
 const std::vector<std::string>& ExerciseJoints() {
@@ -63,6 +65,9 @@ Status RunModelJoint(const ModelJointOptions& o) {
   const auto log = [&](const std::string& message) {
     if (!o.quiet) std::cerr << "model joint: " << message << "\n";
   };
+  const OutputFolderOptions folder_options{
+      .kind = "joint", .inputs = {o.sequence}, .force = o.force};
+  SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, folder_options));
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(o.sequence));
   log("reading " + o.sequence);
   SFSAT_ASSIGN_OR_RETURN(const TurntableInput input, ReadTurntableInput(reader, {}, o.threads));
@@ -85,7 +90,9 @@ Status RunModelJoint(const ModelJointOptions& o) {
   info.sequence = o.sequence;
   info.binary_ply = !o.ascii;
   info.provenance = {{"generator", "sfsat model joint"}, {"commit", SFSAT_GIT_COMMIT}};
-  SFSAT_RETURN_IF_ERROR(WriteOneJoint(o.output, *result, options, info));
+  SFSAT_ASSIGN_OR_RETURN(OutputFolder folder, OutputFolder::Prepare(o.output, folder_options));
+  SFSAT_RETURN_IF_ERROR(WriteOneJoint(folder.path(), *result, options, info));
+  SFSAT_RETURN_IF_ERROR(folder.Commit());
   log("wrote " + o.output);
   return Status::Ok();
 }
@@ -108,6 +115,7 @@ void SetUpModelJoint(CLI::App& cmd, CommandAction* action) {
       ->capture_default_str();
   cmd.add_flag("--ascii", o->ascii, "Write ASCII PLY instead of binary");
   cmd.add_flag("-q,--quiet", o->quiet, "No progress output");
+  AddForceFlag(cmd, &o->force);
   *action = [o]() { return RunModelJoint(*o); };
 }
 

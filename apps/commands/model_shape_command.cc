@@ -16,6 +16,7 @@
 #include "apps/pipeline/hull_run_options.h"
 #include "apps/pipeline/option_sources.h"
 #include "core/io/option_fields.h"
+#include "core/io/output_folder.h"
 #include "core/sequence/sequence.h"
 #include "core/util/progress_bar.h"
 #include "tracker/model/shape_output.h"
@@ -55,6 +56,7 @@ struct ModelShapeOptions {
   OptionSources sources;
   ModelShapeFlags flags;
   bool ascii = false, quiet = false;
+  bool force = false;
 };
 
 nlohmann::json ShorthandKeys(const ModelShapeFlags& f) {
@@ -143,6 +145,9 @@ StatusOr<TurntableShapeOptions> ToShapeOptions(const ModelShapeOptions& o) {
 
 Status RunModelShape(const ModelShapeOptions& o) {
   SFSAT_ASSIGN_OR_RETURN(const TurntableShapeOptions options, ToShapeOptions(o));
+  const OutputFolderOptions folder_options{
+      .kind = "shape", .inputs = {o.sequence}, .force = o.force};
+  SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, folder_options));
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(o.sequence));
   std::vector<int> frames;
   SFSAT_RETURN_IF_ERROR(ParseFrames(o.frames, reader.info().num_frames, &frames));
@@ -189,7 +194,9 @@ Status RunModelShape(const ModelShapeOptions& o) {
   output.binary_ply = !o.ascii;
   output.sequence = o.sequence;
   output.provenance = {{"generator", "sfsat model shape"}, {"commit", SFSAT_GIT_COMMIT}};
-  SFSAT_RETURN_IF_ERROR(WriteTurntableShape(o.output, *shape, options, output));
+  SFSAT_ASSIGN_OR_RETURN(OutputFolder folder, OutputFolder::Prepare(o.output, folder_options));
+  SFSAT_RETURN_IF_ERROR(WriteTurntableShape(folder.path(), *shape, options, output));
+  SFSAT_RETURN_IF_ERROR(folder.Commit());
   log("wrote " + o.output);
   return Status::Ok();
 }
@@ -265,6 +272,7 @@ void SetUpModelShape(CLI::App& cmd, CommandAction* action) {
       ->capture_default_str();
   cmd.add_flag("--ascii", o->ascii, "Write ASCII PLY instead of binary");
   cmd.add_flag("-q,--quiet", o->quiet, "No progress output");
+  AddForceFlag(cmd, &o->force);
   *action = [o]() { return RunModelShape(*o); };
 }
 

@@ -90,6 +90,7 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   cmd.add_option("--overlay-camera", o->run.overlay_camera, "Camera name or index for overlays");
   AddShorthandFlags(cmd, &o->flags);
   cmd.add_flag("-q,--quiet", o->run.quiet, "No progress on stderr");
+  AddForceFlag(cmd, &o->run.force);
   *action = [o]() { return RunTrackCommand(*o); };
 }
 

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/text_file.h"
 #include "core/sequence/sequence.h"
 #include "metrics/report/metrics_json.h"
@@ -24,6 +25,9 @@ StatusOr<HullEvaluationRun> RunHullEvaluation(const EvalHullOptions& o) {
   evaluation_options.inside.tolerance_voxels = o.inside_tolerance_voxels;
   SFSAT_RETURN_IF_ERROR(evaluation_options.Check().WithContext("sfsat eval hull options"));
 
+  const OutputFolderOptions output{
+      .kind = "hull evaluation", .inputs = {o.sequence, o.mesh}, .force = o.force};
+  if (!o.output.empty()) SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, output));
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(o.sequence));
   if (o.frame < 0 || o.frame >= reader.info().num_frames) {
     return Status::Error("--frame " + std::to_string(o.frame) + " is out of range: " + o.sequence +
@@ -95,15 +99,13 @@ StatusOr<HullEvaluationRun> RunHullEvaluation(const EvalHullOptions& o) {
     std::cerr << "eval hull: warning: the reference mesh extends beyond the hull's grid\n";
   }
   if (!o.output.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(o.output, ec);
-    if (ec) return Status::Error(o.output + ": cannot create directory: " + ec.message());
-    const std::string metrics_path = o.output + "/metrics.json";
-    SFSAT_RETURN_IF_ERROR(WriteTextFile(metrics_path, JsonText(metrics) + "\n"));
+    SFSAT_ASSIGN_OR_RETURN(OutputFolder folder, OutputFolder::Prepare(o.output, output));
+    SFSAT_RETURN_IF_ERROR(WriteTextFile(folder.path() + "/metrics.json", JsonText(metrics) + "\n"));
     nlohmann::json summary = HullSummaryJson(hull, pipeline);
     summary["sequence"] = o.sequence;
-    SFSAT_RETURN_IF_ERROR(WriteTextFile(o.output + "/summary.json", JsonText(summary) + "\n"));
-    std::cerr << "eval hull: wrote " << metrics_path << "\n";
+    SFSAT_RETURN_IF_ERROR(WriteTextFile(folder.path() + "/summary.json", JsonText(summary) + "\n"));
+    SFSAT_RETURN_IF_ERROR(folder.Commit());
+    std::cerr << "eval hull: wrote " << o.output << "/metrics.json\n";
   }
   run.metrics = std::move(metrics);
   return run;

@@ -23,6 +23,7 @@ struct EvalHullOptions {
   std::string mesh;       // explicit reference mesh (already posed at the frame)
   double mesh_spacing_mm = 2.0;
   double inside_tolerance_voxels = 0.5;
+  bool force = false;  // replace a non-empty output that is not a hull evaluation
 };
 
 struct HullEvaluationRun {

@@ -8,6 +8,7 @@
 
 #include "apps/pipeline/hull_run_options.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/ply.h"
 #include "core/io/text_file.h"
 #include "core/sequence/sequence.h"
@@ -57,6 +58,8 @@ Status RunHullFrame(const HullFrameRunOptions& o) {
   SFSAT_ASSIGN_OR_RETURN(const HullRunOptions run, HullRunOptionsFrom(o.options));
   const HullPipelineOptions options = ToHullPipelineOptions(run);
 
+  const OutputFolderOptions output{.kind = "hull", .inputs = {o.sequence}, .force = o.force};
+  SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, output));
   std::cerr << "hull: opening " << o.sequence << "\n";
   SFSAT_ASSIGN_OR_RETURN(SequenceReader reader, SequenceReader::Open(o.sequence));
   std::cerr << "hull: frame " << o.frame << ", " << reader.calibration().size()
@@ -69,10 +72,12 @@ Status RunHullFrame(const HullFrameRunOptions& o) {
             << result.csps.num_csps << " CSPs in " << result.csps.time_s * 1e3
             << " ms (visibility maps " << result.visibility_index_time_s * 1e3 << " ms)\n";
 
-  SFSAT_RETURN_IF_ERROR(WriteHullPlys(o.output, result, o.ascii));
+  SFSAT_ASSIGN_OR_RETURN(OutputFolder folder, OutputFolder::Prepare(o.output, output));
+  SFSAT_RETURN_IF_ERROR(WriteHullPlys(folder.path(), result, o.ascii));
   nlohmann::json summary = HullSummaryJson(result, options);
   summary["sequence"] = o.sequence;
-  SFSAT_RETURN_IF_ERROR(WriteTextFile(o.output + "/summary.json", JsonText(summary) + "\n"));
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(folder.path() + "/summary.json", JsonText(summary) + "\n"));
+  SFSAT_RETURN_IF_ERROR(folder.Commit());
   std::cerr << "hull: wrote " << o.output << "/{hull_surface.ply,csps.ply,summary.json}\n";
   return Status::Ok();
 }

@@ -19,6 +19,7 @@ struct HullFrameRunOptions {
   int frame = 0;
   OptionSources options;  // HullRunOptions keys (apps/pipeline/hull_run_options.h)
   bool ascii = false;     // ASCII PLY instead of binary
+  bool force = false;     // replace a non-empty output that is not a hull output
 };
 
 // Writes the two PLYs of a frame's result into dir (created if needed).

@@ -3,9 +3,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 
 #include "apps/pipeline/subject.h"
+#include "core/io/contained_path.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/text_file.h"
 #include "renderer/gl/gl_context.h"
 #include "scenarios/scenario/scenario.h"
@@ -50,8 +53,10 @@ Status ApplyLighting(const std::map<std::string, double>& lighting, LightingOpti
   return options->Check().WithContext("lighting");
 }
 
+// Renders spec into out_dir (a fresh folder) and marks it a complete sequence
+// output; messages name shown_dir, where the folder ends up.
 StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::string& out_dir,
-                                      const RenderOverrides& o) {
+                                      const std::string& shown_dir, const RenderOverrides& o) {
   SFSAT_ASSIGN_OR_RETURN(Avatar avatar, BuildAvatar(spec.avatar));
   SFSAT_ASSIGN_OR_RETURN(std::vector<SkeletonPose> poses, GenerateMotion(spec, avatar.skeleton));
   const CameraRig rig = MakeRingRig(spec.rig);
@@ -92,13 +97,14 @@ StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::strin
                       {"render_camera_frames_per_s", summary.render_camera_frames_per_s},
                       {"total_camera_frames_per_s", summary.total_camera_frames_per_s}};
   SFSAT_RETURN_IF_ERROR(WriteJson(fs::path(out_dir) / "config.json", config));
+  SFSAT_RETURN_IF_ERROR(WriteOutputMarker(out_dir, "sequence"));
   if (!o.quiet) {
     std::cerr << "rendered " << spec.name << ": " << summary.num_frames << " frames x "
               << summary.num_cameras << " cameras in " << summary.total_seconds << " s ("
               << summary.render_camera_frames_per_s << " camera-frames/s rendering, "
-              << summary.total_camera_frames_per_s << " overall) -> " << out_dir << "\n";
+              << summary.total_camera_frames_per_s << " overall) -> " << shown_dir << "\n";
   }
-  return RenderedSequence{spec.name, out_dir, summary};
+  return RenderedSequence{spec.name, shown_dir, summary};
 }
 
 }  // namespace
@@ -111,7 +117,12 @@ StatusOr<RenderedSequence> RenderScenarioByName(const std::string& name_or_path,
   ScenarioOverrides overrides;
   SFSAT_RETURN_IF_ERROR(ToScenarioOverrides(o, &overrides));
   SFSAT_RETURN_IF_ERROR(ApplyOverrides(overrides, &spec));
-  return RenderSpec(spec, out_dir, o);
+  SFSAT_ASSIGN_OR_RETURN(
+      OutputFolder folder,
+      OutputFolder::Prepare(out_dir, {.kind = "sequence", .inputs = {path}, .force = o.force}));
+  SFSAT_ASSIGN_OR_RETURN(RenderedSequence rendered, RenderSpec(spec, folder.path(), out_dir, o));
+  SFSAT_RETURN_IF_ERROR(folder.Commit());
+  return rendered;
 }
 
 StatusOr<std::vector<RenderedSequence>> RenderSuite(const std::string& name_or_path,
@@ -121,23 +132,44 @@ StatusOr<std::vector<RenderedSequence>> RenderSuite(const std::string& name_or_p
   SFSAT_ASSIGN_OR_RETURN(const SuiteSpec suite, ReadSuite(path));
   ScenarioOverrides overrides;
   SFSAT_RETURN_IF_ERROR(ToScenarioOverrides(o, &overrides));
-  std::vector<RenderedSequence> out;
-  int index = 0;
+  // Every scenario is read and its name checked before anything is rendered: the
+  // name becomes a folder inside out_dir.
+  std::vector<ScenarioSpec> specs;
+  std::set<std::string> names;
   for (const std::string& scenario_path : suite.scenario_paths) {
-    ++index;
     SFSAT_ASSIGN_OR_RETURN(ScenarioSpec spec, ReadScenario(scenario_path));
     SFSAT_RETURN_IF_ERROR(ApplyOverrides(suite.overrides, &spec).WithContext(suite.source_path));
     SFSAT_RETURN_IF_ERROR(ApplyOverrides(overrides, &spec));
+    SFSAT_RETURN_IF_ERROR(CheckPathComponent(spec.name, "field 'name': scenario name")
+                              .WithContext(scenario_path)
+                              .WithContext(suite.source_path));
+    if (!names.insert(spec.name).second) {
+      return Status::Error(suite.source_path + ": two scenarios are named '" + spec.name +
+                           "' (the second in " + scenario_path +
+                           "); each renders into OUTPUT/<name>, so names must be unique");
+    }
+    specs.push_back(std::move(spec));
+  }
+  std::vector<std::string> inputs = suite.scenario_paths;
+  inputs.push_back(path);
+  SFSAT_ASSIGN_OR_RETURN(
+      OutputFolder folder,
+      OutputFolder::Prepare(out_dir, {.kind = "suite", .inputs = inputs, .force = o.force}));
+  std::vector<RenderedSequence> out;
+  for (size_t index = 0; index < specs.size(); ++index) {
+    const ScenarioSpec& spec = specs[index];
     if (!o.quiet) {
-      std::cerr << "suite " << suite.name << ": [" << index << "/" << suite.scenario_paths.size()
-                << "] " << spec.name << "\n";
+      std::cerr << "suite " << suite.name << ": [" << index + 1 << "/" << specs.size() << "] "
+                << spec.name << "\n";
     }
     SFSAT_ASSIGN_OR_RETURN(RenderedSequence seq,
-                           RenderSpec(spec, (fs::path(out_dir) / spec.name).string(), o));
+                           RenderSpec(spec, (fs::path(folder.path()) / spec.name).string(),
+                                      (fs::path(out_dir) / spec.name).string(), o));
     out.push_back(std::move(seq));
   }
   nlohmann::json suite_json = SuiteToJson(suite);
-  SFSAT_RETURN_IF_ERROR(WriteJson(fs::path(out_dir) / "suite.json", suite_json));
+  SFSAT_RETURN_IF_ERROR(WriteJson(fs::path(folder.path()) / "suite.json", suite_json));
+  SFSAT_RETURN_IF_ERROR(folder.Commit());
   return out;
 }
 

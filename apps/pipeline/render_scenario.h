@@ -23,8 +23,16 @@ struct RenderOverrides {
   int posed_mesh_every = 1;
   int msaa = 1;  // RenderOptions::color_samples (off by default, see there)
   bool quiet = false;
+  // Replace a non-empty output folder that is not an earlier output of this kind
+  // (core/io/output_folder.h).
+  bool force = false;
 };
 
+// Both write their output folder as a whole (core/io/output_folder.h): into a
+// staging folder beside out_dir, renamed over it once complete. A scenario's
+// folder is a "sequence" output; a suite's folder is a "suite" output holding one
+// sequence folder per scenario, named after the scenario (a plain file name,
+// unique within the suite).
 struct RenderedSequence {
   std::string name;
   std::string dir;

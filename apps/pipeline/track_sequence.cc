@@ -7,6 +7,7 @@
 #include "apps/pipeline/initial_state.h"
 #include "apps/pipeline/track_outputs.h"
 #include "core/io/option_fields.h"
+#include "core/io/output_folder.h"
 #include "core/model/articulated_model_io.h"
 #include "core/sequence/sequence.h"
 #include "tracker/track/sequence_tracker.h"
@@ -59,6 +60,13 @@ StatusOr<TrackResult> RunTrack(const TrackRunOptions& o) {
               << "-" << last << ", " << sequence.calibration().size() << " cameras\n";
   }
   SFSAT_ASSIGN_OR_RETURN(const SequenceTracker tracker, SequenceTracker::Create(model, options));
+  // The whole output is written into a staging folder and replaces o.output
+  // only when complete (core/io/output_folder.h).
+  SFSAT_ASSIGN_OR_RETURN(
+      OutputFolder folder,
+      OutputFolder::Prepare(
+          o.output,
+          {.kind = "track", .inputs = {o.model, o.sequence, o.init_file}, .force = o.force}));
   if (!o.quiet) {
     std::cerr << "track: " << tracker.model().points.size() << " model points after thinning to "
               << options.model.point_spacing_m * 1e3 << " mm\n";
@@ -75,20 +83,16 @@ StatusOr<TrackResult> RunTrack(const TrackRunOptions& o) {
   result.model_dir = o.model;
   result.sequence_dir = o.sequence;
 
-  std::error_code ec;
-  fs::create_directories(o.output, ec);
-  if (ec) return Status::Error(o.output + ": cannot create directory: " + ec.message());
-  // Remove a previous run's completion mark first, so a failure below never
-  // leaves an old "complete" track.json beside new files.
-  fs::remove(fs::path(o.output) / "track.json", ec);
-  SFSAT_RETURN_IF_ERROR(WriteTrackBvh((fs::path(o.output) / "motion.bvh").string(), tracker.model(),
+  const std::string& dir = folder.path();
+  SFSAT_RETURN_IF_ERROR(WriteTrackBvh((fs::path(dir) / "motion.bvh").string(), tracker.model(),
                                       result, sequence.info().fps));
   std::vector<int> overlay_frames = o.overlay_frames;
   if (overlay_frames.empty()) overlay_frames = {o.first_frame, (o.first_frame + last) / 2, last};
-  SFSAT_RETURN_IF_ERROR(WriteTrackOverlays(o.output, sequence, overlay_camera, tracker.model(),
-                                           result, overlay_frames));
+  SFSAT_RETURN_IF_ERROR(
+      WriteTrackOverlays(dir, sequence, overlay_camera, tracker.model(), result, overlay_frames));
   // The TrackResult files last: track.json with "complete" is the final write.
-  SFSAT_RETURN_IF_ERROR(WriteTrackResult(o.output, result));
+  SFSAT_RETURN_IF_ERROR(WriteTrackResult(dir, result));
+  SFSAT_RETURN_IF_ERROR(folder.Commit());
   return result;
 }
 

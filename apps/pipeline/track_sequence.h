@@ -26,6 +26,7 @@ struct TrackRunOptions {
   std::vector<int> overlay_frames;  // empty: first, middle, last
   std::string overlay_camera;       // name or index; empty: the first camera
   bool quiet = false;               // no progress on stderr
+  bool force = false;               // replace a non-empty output that is not a track output
 };
 
 // The shorthand flags of `sfsat track`, each a name for keys of TrackerOptions.

@@ -9,6 +9,7 @@
 #include "core/geometry/rotation.h"
 #include "core/io/csv_table.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/text_file.h"
 
 namespace sfsat {
@@ -327,6 +328,9 @@ StatusOr<GroundTruth> ReadSkeletonJson(const std::string& path) {
 
 StatusOr<GroundTruth> ReadGroundTruthTables(const std::string& gt_dir) {
   const fs::path dir(gt_dir);
+  // gt/ lies inside a sequence folder; one an interrupted render left elsewhere
+  // is reported as such rather than as a missing file.
+  SFSAT_RETURN_IF_ERROR(CheckNotInterrupted(dir.parent_path().string(), "sequence"));
   SFSAT_ASSIGN_OR_RETURN(GroundTruth gt, ReadSkeletonJson((dir / "skeleton.json").string()));
   const Skeleton& skeleton = gt.skeleton;
   const int num_joints = skeleton.num_joints();

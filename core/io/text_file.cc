@@ -59,6 +59,15 @@ Status WriteTextFile(const std::string& path, const std::string& text) {
   return Status::Ok();
 }
 
+Status WriteTextFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(tmp, text));
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return Status::Error(path + ": cannot rename from " + tmp + ": " + ec.message());
+  return Status::Ok();
+}
+
 StatusOr<std::string> ReadTextFile(const std::string& path) {
   SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   std::ifstream in(path, std::ios::binary);

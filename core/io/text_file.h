@@ -25,6 +25,9 @@ bool IsDirectory(const std::string& path);
 // is opened, so a caller that builds it first never leaves a partial file behind
 // for a failure while building.
 Status WriteTextFile(const std::string& path, const std::string& text);
+// As WriteTextFile, through path + ".tmp" and a rename, so a reader sees either
+// the old file or the whole new one.
+Status WriteTextFileAtomically(const std::string& path, const std::string& text);
 // Reads a whole file; refuses anything but a regular file (CheckNotSpecialFile).
 StatusOr<std::string> ReadTextFile(const std::string& path);
 

@@ -11,6 +11,7 @@
 #include "core/camera/calibration_io.h"
 #include "core/image/image_io.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/text_file.h"
 #include "core/model/model_points_ply.h"
 #include "core/model/model_structure_json.h"
@@ -93,6 +94,8 @@ Status WriteArticulatedModel(const std::string& dir, const ArticulatedModel& mod
   const Status valid = model.Validate();
   if (!valid.ok()) return valid.WithContext("WriteArticulatedModel(" + dir + ")");
   std::error_code ec;
+  // The folder reads as incomplete from here until the marker is written last.
+  fs::remove(fs::path(dir) / kOutputMarkerFile, ec);
   fs::create_directories(fs::path(dir) / "images", ec);
   fs::create_directories(fs::path(dir) / "masks", ec);
   if (ec) return Status::Error(dir + ": cannot create directory: " + ec.message());
@@ -112,12 +115,13 @@ Status WriteArticulatedModel(const std::string& dir, const ArticulatedModel& mod
     SFSAT_RETURN_IF_ERROR(WritePng(image_path, model.reference_images[i]));
     SFSAT_RETURN_IF_ERROR(WritePng(mask_path, model.reference_masks[i]));
   }
-  return Status::Ok();
+  return WriteOutputMarker(dir, "model");
 }
 
 StatusOr<ArticulatedModel> ReadArticulatedModel(const std::string& dir) {
   const std::string json_path = (fs::path(dir) / "model.json").string();
   SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(json_path));
+  SFSAT_RETURN_IF_ERROR(CheckCompleteOutput(dir, "model"));
   std::ifstream in(json_path);
   if (!in) return Status::Error(json_path + ": cannot open (not a model directory?)");
   std::stringstream buffer;

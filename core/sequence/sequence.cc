@@ -9,7 +9,9 @@
 
 #include "core/camera/calibration_io.h"
 #include "core/image/image_io.h"
+#include "core/io/contained_path.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/text_file.h"
 
 namespace sfsat {
@@ -45,9 +47,7 @@ Status CheckInfo(const SequenceInfo& info, const CameraRig& rig) {
   std::set<std::string> seen;
   for (int i = 0; i < rig.size(); ++i) {
     const std::string& name = info.camera_names[i];
-    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") {
-      return Status::Error("sequence: camera name '" + name + "' is not a valid folder name");
-    }
+    SFSAT_RETURN_IF_ERROR(CheckPathComponent(name, "sequence: camera name"));
     if (!seen.insert(name).second)
       return Status::Error("sequence: duplicate camera '" + name + "'");
     if (rig.cameras[i].name != name) {
@@ -78,22 +78,6 @@ nlohmann::json InfoToJson(const SequenceInfo& info, bool complete) {
   j["provenance"] = info.provenance.is_null() ? nlohmann::json::object() : info.provenance;
   j["complete"] = complete;
   return j;
-}
-
-// Writes through a temporary file and a rename so a reader never sees half a file.
-Status WriteTextAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status::Error(tmp + ": cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) return Status::Error(tmp + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) return Status::Error(path + ": cannot rename from " + tmp + ": " + ec.message());
-  return Status::Ok();
 }
 
 bool IsCompleteSequence(const std::string& dir) {
@@ -157,6 +141,9 @@ StatusOr<SequenceInfo> InfoFromJson(const std::string& path, const nlohmann::jso
     if (!name.is_string() || name.get<std::string>().empty()) {
       return Status::Error(field("camera_names") + ": expected a non-empty list of strings");
     }
+    // Each name is a folder under images/ and masks/.
+    SFSAT_RETURN_IF_ERROR(
+        CheckPathComponent(name.get<std::string>(), field("camera_names") + ": camera"));
     info.camera_names.push_back(name.get<std::string>());
   }
   if (!j["scenario"].is_string()) return Status::Error(field("scenario") + ": expected a string");
@@ -267,11 +254,17 @@ Status SequenceWriter::Finalize() const {
       }
     }
   }
-  return WriteTextAtomically(Join(dir_, kInfoFile), JsonText(InfoToJson(info_, true)) + "\n");
+  return WriteTextFileAtomically(Join(dir_, kInfoFile), JsonText(InfoToJson(info_, true)) + "\n");
 }
 
 StatusOr<SequenceReader> SequenceReader::Open(const std::string& dir) {
   const std::string info_path = Join(dir, kInfoFile);
+  SFSAT_RETURN_IF_ERROR(CheckNotInterrupted(dir, "sequence"));
+  if (IsDirectory(dir) && !IsRegularFile(info_path)) {
+    return Status::Error(info_path +
+                         ": missing: the folder is not a sequence, or an incomplete one (its "
+                         "writer did not finish); re-render it");
+  }
   SFSAT_ASSIGN_OR_RETURN(const nlohmann::json j, ReadJsonFile(info_path));
   SFSAT_ASSIGN_OR_RETURN(SequenceInfo info, InfoFromJson(info_path, j));
   const std::string intri = Join(dir, "intri.yml");

@@ -7,6 +7,7 @@
 
 #include "core/geometry/rotation.h"
 #include "core/geometry/swing_twist.h"
+#include "core/io/output_folder.h"
 #include "core/io/text_file.h"
 #include "metrics/track/similarity_alignment.h"
 
@@ -475,6 +476,7 @@ StatusOr<TrackEvaluation> EvaluateTrackDirectory(const std::string& track_dir,
         track_dir + " is not a complete track output (sfsat track -o DIR): " + track.message());
   }
   const fs::path gt_dir = fs::path(sequence_dir) / "gt";
+  SFSAT_RETURN_IF_ERROR(CheckNotInterrupted(sequence_dir, "sequence"));
   if (!IsDirectory(gt_dir.string())) {
     return Status::Error(gt_dir.string() +
                          ": missing: the sequence has no ground truth (sequences written by "

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <sstream>
 
 #include "core/geometry/rotation.h"
+#include "core/io/contained_path.h"
 #include "core/io/json_fields.h"
 #include "core/io/text_file.h"
 #include "renderer/avatar/gltf_accessors.h"
@@ -57,21 +59,20 @@ bool DecodeImageWithOpenCv(tinygltf::Image* image, const int image_index, std::s
   return true;
 }
 
-// The JSON of a .gltf file (the whole text) or of a .glb (its first chunk), nested
-// at most kMaxGltfJsonDepth deep: tinygltf converts extras and extensions
-// recursively.
-Status CheckGltfJsonDepth(const std::string& path, bool binary) {
+// The JSON of a .gltf file (the whole text) or of a .glb (its first chunk); empty
+// when a .glb's header is unreadable (tinygltf then names the problem).
+std::string GltfJsonText(const std::string& path, bool binary) {
   std::ifstream in(path, std::ios::binary);
   std::string json_text;
   if (binary) {
     unsigned char header[20] = {};
     in.read(reinterpret_cast<char*>(header), sizeof(header));
-    if (in.gcount() != sizeof(header)) return Status::Ok();  // tinygltf names the problem
+    if (in.gcount() != sizeof(header)) return json_text;
     uint32_t chunk_length = 0;
     std::memcpy(&chunk_length, header + 12, 4);
     std::error_code ec;
     const uintmax_t file_size = std::filesystem::file_size(path, ec);
-    if (ec || chunk_length > file_size - sizeof(header)) return Status::Ok();  // as above
+    if (ec || chunk_length > file_size - sizeof(header)) return json_text;
     json_text.resize(chunk_length);
     in.read(json_text.data(), chunk_length);
   } else {
@@ -79,7 +80,42 @@ Status CheckGltfJsonDepth(const std::string& path, bool binary) {
     buffer << in.rdbuf();
     json_text = buffer.str();
   }
-  return CheckJsonNestingDepth(json_text, path, kMaxGltfJsonDepth);
+  return json_text;
+}
+
+// The URI with its %XX escapes decoded, as a file name ("a%2Fb" is "a/b").
+std::string PercentDecoded(const std::string& uri) {
+  std::string out;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(uri[i + 1]) &&
+        std::isxdigit(uri[i + 2])) {
+      out.push_back(static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16)));
+      i += 2;
+    } else {
+      out.push_back(uri[i]);
+    }
+  }
+  return out;
+}
+
+// Every external buffer and image URI names a file inside the glTF file's
+// folder: relative, without "..", so a hostile file cannot make the loader read
+// elsewhere (data: URIs are embedded and need no file).
+Status CheckGltfUris(const std::string& path, const std::string& json_text) {
+  const nlohmann::json j = nlohmann::json::parse(json_text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object()) return Status::Ok();  // tinygltf names the problem
+  for (const char* list : {"buffers", "images"}) {
+    if (!j.contains(list) || !j[list].is_array()) continue;
+    for (size_t i = 0; i < j[list].size(); ++i) {
+      const nlohmann::json& entry = j[list][i];
+      if (!entry.is_object() || !entry.contains("uri") || !entry["uri"].is_string()) continue;
+      const std::string uri = entry["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      SFSAT_RETURN_IF_ERROR(CheckRelativePathInside(
+          PercentDecoded(uri), path + ": field '" + list + "[" + Str(i) + "].uri'"));
+    }
+  }
+  return Status::Ok();
 }
 
 // Parses a .glb (by its magic) or .gltf file into `model`.
@@ -94,7 +130,9 @@ Status ParseGltfFile(const std::string& path, const GltfWarn& warn, tinygltf::Mo
     in.read(magic, 4);
     binary = in.gcount() == 4 && std::memcmp(magic, "glTF", 4) == 0;
   }
-  SFSAT_RETURN_IF_ERROR(CheckGltfJsonDepth(path, binary));
+  const std::string json_text = GltfJsonText(path, binary);
+  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(json_text, path, kMaxGltfJsonDepth));
+  SFSAT_RETURN_IF_ERROR(CheckGltfUris(path, json_text));
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&DecodeImageWithOpenCv, nullptr);
   std::string err, warn_text;

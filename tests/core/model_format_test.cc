@@ -11,6 +11,7 @@
 #include <random>
 
 #include "core/camera/rig.h"
+#include "core/io/output_folder.h"
 #include "core/model/articulated_model.h"
 #include "core/model/articulated_model_io.h"
 #include "core/model/model_points_ply.h"
@@ -21,10 +22,13 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
+// A fresh folder already marked a complete model, so that hostile tests which
+// write model files by hand reach the check of those files.
 std::string TestDir(const std::string& name) {
   const fs::path dir = fs::path(SFSAT_TEST_TMP_DIR) / "model_format" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
+  EXPECT_TRUE(WriteOutputMarker(dir.string(), "model").ok());
   return dir.string();
 }
 
@@ -238,6 +242,26 @@ TEST(ModelFormatTest, WriterRefusesInvalidModel) {
   m.parts[0].parent_id = 3;
   const Status status = WriteArticulatedModel(TestDir("invalid_write"), m);
   EXPECT_THAT(status.message(), HasSubstr("parts[0].parent"));
+}
+
+// A folder without the completion marker (a writer that did not finish, or files
+// copied by hand) is refused before any of its files is read, even when
+// model.json and the images are all present.
+TEST(ModelFormatTest, UnmarkedFolderIsRefusedAsIncomplete) {
+  const std::string dir = TestDir("unmarked");
+  ASSERT_TRUE(WriteArticulatedModel(dir, MakeModel()).ok());
+  ASSERT_TRUE(ReadArticulatedModel(dir).ok());
+  fs::remove(fs::path(dir) / kOutputMarkerFile);
+  EXPECT_EQ(ReadArticulatedModel(dir).status().message(),
+            dir +
+                ": incomplete model folder (no valid sfsat_output.json: its writer did not "
+                "finish); write it again");
+  EXPECT_THAT(ReadArticulatedModel(dir + "/none").status().message(),
+              HasSubstr("not found (expected a model folder)"));
+  // A marker of another kind of output is refused as well.
+  ASSERT_TRUE(WriteOutputMarker(dir, "sequence").ok());
+  EXPECT_EQ(ReadArticulatedModel(dir).status().message(),
+            dir + ": holds an sfsat sequence output, expected a model");
 }
 
 TEST(ModelFormatTest, HostileModelJson) {

@@ -145,8 +145,10 @@ TEST(SequenceTest, IncompleteSequenceIsRefused) {
   ASSERT_TRUE(writer.ok());
   auto reader = SequenceReader::Open(dir);
   ASSERT_FALSE(reader.ok());
-  EXPECT_NE(reader.message().find(dir + "/sequence.json: cannot open"), std::string::npos)
-      << reader.message();
+  // The writer has not finished: the folder holds no sequence.json yet.
+  EXPECT_EQ(reader.message(), dir +
+                                  "/sequence.json: missing: the folder is not a sequence, or an "
+                                  "incomplete one (its writer did not finish); re-render it");
   // A sequence.json that says complete: false (e.g. written by another tool).
   WriteSequence(dir, rig, SmallInfo(rig));
   std::ifstream in(dir + "/sequence.json");
@@ -226,6 +228,35 @@ TEST_F(SequenceHostileTest, BadFields) {
   j = json_;
   j["width"] = 64;
   EXPECT_NE(OpenError(j).find("disagrees with the image size 64x24"), std::string::npos);
+}
+
+// Camera names become folders under images/ and masks/: a name that leaves them
+// is refused, naming the field.
+TEST_F(SequenceHostileTest, CameraNamesStayInsideTheSequence) {
+  for (const std::string name : {"..", "../../etc", "/abs", "."}) {
+    nlohmann::json j = json_;
+    j["camera_names"] = {name, "cam01"};
+    const std::string message = OpenError(j);
+    EXPECT_EQ(message.rfind(dir_ + "/sequence.json: field 'camera_names': camera '" + name +
+                                "': not a plain file name (",
+                            0),
+              0u)
+        << message;
+  }
+}
+
+// A render that was interrupted left only its staging folder beside the target:
+// the reader says the sequence is incomplete rather than missing.
+TEST(SequenceTest, InterruptedRenderIsReportedIncomplete) {
+  const std::string dir = TestDir("interrupted");
+  fs::create_directories(dir + ".partial-777/images/cam00");
+  std::ofstream(dir + ".partial-777/images/cam00/000000.png") << "\x89PNG";
+  auto reader = SequenceReader::Open(dir);
+  ASSERT_FALSE(reader.ok());
+  EXPECT_NE(reader.message().find(dir + ": incomplete sequence (its writer was interrupted"),
+            std::string::npos)
+      << reader.message();
+  fs::remove_all(dir + ".partial-777");
 }
 
 TEST_F(SequenceHostileTest, MalformedJson) {

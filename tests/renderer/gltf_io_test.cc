@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "core/geometry/rotation.h"
 #include "renderer/avatar/procedural_avatar.h"
@@ -425,6 +426,39 @@ TEST(GltfIoTest, HostileInputsNameFileAndField) {
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.message().find("empty.glb"), std::string::npos);
   }
+}
+
+// A buffer or image URI naming a file outside the glTF file's folder is refused
+// before anything is opened, with the field named.
+TEST(GltfIoTest, UrisLeavingTheFolderAreRefused) {
+  const std::string dir = TmpDir("uris");
+  const std::string tiny = WriteTinyGltf(dir + "/tiny.gltf", true, true);
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(tiny));
+  ASSERT_TRUE(LoadGltfAvatar(tiny, nullptr).ok());
+  const std::string path = dir + "/hostile.gltf";
+  const auto load_with = [&](const char* list, const std::string& uri) {
+    nlohmann::json edited = j;
+    if (std::string(list) == "images") edited["images"] = {{{"uri", uri}}};
+    if (std::string(list) == "buffers") edited["buffers"][0]["uri"] = uri;
+    std::ofstream(path) << edited.dump();
+    auto a = LoadGltfAvatar(path, nullptr);
+    return a.ok() ? std::string("loaded") : a.message();
+  };
+  EXPECT_EQ(load_with("buffers", "../../../etc/passwd"),
+            path +
+                ": field 'buffers[0].uri' '../../../etc/passwd': leaves its folder (a '..' "
+                "component)");
+  EXPECT_EQ(load_with("buffers", "/etc/passwd"),
+            path + ": field 'buffers[0].uri' '/etc/passwd': leaves its folder (an absolute path)");
+  // Percent escapes are decoded before the check, as a loader would.
+  EXPECT_EQ(load_with("buffers", "%2E%2E/secret.bin"),
+            path +
+                ": field 'buffers[0].uri' '../secret.bin': leaves its folder (a '..' "
+                "component)");
+  EXPECT_EQ(load_with("images", "sub/../../skin.png"),
+            path +
+                ": field 'images[0].uri' 'sub/../../skin.png': leaves its folder (a '..' "
+                "component)");
 }
 
 // The message of loading the tiny skinned triangle after `edit`.
