@@ -287,6 +287,49 @@ add_test(NAME cli.track_rejects_model_symlink_loop
 set_tests_properties(cli.track_rejects_model_symlink_loop PROPERTIES
   FIXTURES_REQUIRED cli_kick_small
   PASS_REGULAR_EXPRESSION "sfsat track: error: .*loop_a/model.json: cannot access \\(Too many levels of symbolic links\\)")
+# Outputs are written as a whole and never into an input. A render interrupted at
+# any moment leaves a target that every reader refuses as incomplete, and the
+# re-run equals a clean render byte for byte (render_interrupted_rerun.cmake).
+add_test(NAME cli.render_interrupted_then_rerun_is_byte_identical
+         COMMAND ${CMAKE_COMMAND} -DSFSAT=$<TARGET_FILE:sfsat> -DDIR=${cli_dir}/interrupted
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupted_rerun.cmake)
+set_tests_properties(cli.render_interrupted_then_rerun_is_byte_identical PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "equal the clean render")
+add_test(NAME cli.model_oracle_refuses_output_into_its_sequence
+         COMMAND sfsat model oracle ${cli_dir}/turntable_small --frame 0
+                 -o ${cli_dir}/turntable_small)
+set_tests_properties(cli.model_oracle_refuses_output_into_its_sequence PROPERTIES
+                     FIXTURES_REQUIRED cli_turntable_small
+                     PASS_REGULAR_EXPRESSION "sfsat model: error: .*turntable_small: the output folder is or lies inside the input .*turntable_small; write the output elsewhere")
+add_test(NAME cli.track_refuses_output_into_its_sequence
+         COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/kick_track_small/track --quiet)
+set_tests_properties(cli.track_refuses_output_into_its_sequence PROPERTIES
+                     FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
+                     PASS_REGULAR_EXPRESSION "sfsat track: error: .*kick_track_small/track: the output folder is or lies inside the input .*kick_track_small; write the output elsewhere")
+# Suite scenario names become folders of the suite output: one that leaves it, and
+# two scenarios of one name, are refused before anything is rendered.
+foreach(name "../x" "/abs" "twin")
+  string(MAKE_C_IDENTIFIER "${name}" name_id)
+  file(WRITE ${hostile_dir}/named_${name_id}.yaml
+       "name: \"${name}\"\nrig: {num_cameras: 2, width: 40, height: 30}\n"
+       "motion: {type: keyframes, path: ${PROJECT_SOURCE_DIR}/scenarios/library/motions/kick.yaml}\n"
+       "num_frames: 2\n")
+endforeach()
+file(WRITE ${hostile_dir}/escape_suite.yaml
+     "name: escape\nmotions:\n  - named____x.yaml\n  - named__abs.yaml\n")
+file(WRITE ${hostile_dir}/twin_suite.yaml
+     "name: twins\nmotions:\n  - named_twin.yaml\n  - named_twin.yaml\n")
+add_test(NAME cli.render_suite_rejects_escaping_scenario_name
+         COMMAND sfsat render --suite ${hostile_dir}/escape_suite.yaml -o ${hostile_dir}/suite_out
+                 --quiet)
+set_tests_properties(cli.render_suite_rejects_escaping_scenario_name PROPERTIES
+  PASS_REGULAR_EXPRESSION "sfsat render: error: .*escape_suite.yaml: .*named____x.yaml: field 'name': scenario name '../x': not a plain file name \\(contains a path separator\\)")
+add_test(NAME cli.render_suite_rejects_duplicate_scenario_names
+         COMMAND sfsat render --suite ${hostile_dir}/twin_suite.yaml -o ${hostile_dir}/suite_out
+                 --quiet)
+set_tests_properties(cli.render_suite_rejects_duplicate_scenario_names PROPERTIES
+  PASS_REGULAR_EXPRESSION "sfsat render: error: .*twin_suite.yaml: two scenarios are named 'twin' \\(the second in .*named_twin.yaml\\); each renders into OUTPUT/<name>, so names must be unique")
 # Bytes that are not UTF-8 in a scenario's name and description reach config.json
 # and sequence.json as U+FFFD; the sequence is complete and reads back.
 add_test(NAME cli.render_non_utf8_scenario

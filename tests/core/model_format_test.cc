@@ -264,6 +264,18 @@ TEST(ModelFormatTest, UnmarkedFolderIsRefusedAsIncomplete) {
             dir + ": holds an sfsat sequence output, expected a model");
 }
 
+// A rewrite that fails part-way leaves a folder that reads as incomplete, never
+// the old reference images under a new model.json.
+TEST(ModelFormatTest, FailedRewriteIsRefusedAsIncomplete) {
+  const std::string dir = TestDir("failed_rewrite");
+  const ArticulatedModel model = MakeModel();
+  ASSERT_TRUE(WriteArticulatedModel(dir, model).ok());
+  fs::remove_all(fs::path(dir) / "masks");
+  std::ofstream(fs::path(dir) / "masks") << "a file where the masks folder goes";
+  ASSERT_FALSE(WriteArticulatedModel(dir, model).ok());
+  EXPECT_THAT(ReadArticulatedModel(dir).message(), HasSubstr(": incomplete model folder"));
+}
+
 TEST(ModelFormatTest, HostileModelJson) {
   using nlohmann::json;
   EXPECT_THAT(ReadArticulatedModel(TestDir("empty_dir")).message(),
