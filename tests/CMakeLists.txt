@@ -300,13 +300,19 @@ add_test(NAME cli.model_oracle_refuses_output_into_its_sequence
                  -o ${cli_dir}/turntable_small)
 set_tests_properties(cli.model_oracle_refuses_output_into_its_sequence PROPERTIES
                      FIXTURES_REQUIRED cli_turntable_small
-                     PASS_REGULAR_EXPRESSION "sfsat model: error: .*turntable_small: the output folder is or lies inside the input .*turntable_small; write the output elsewhere")
+                     PASS_REGULAR_EXPRESSION "sfsat model: error: .*turntable_small: the output is or lies inside the input .*turntable_small; write the output elsewhere")
 add_test(NAME cli.track_refuses_output_into_its_sequence
          COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small
                  -o ${cli_dir}/kick_track_small/track --quiet)
 set_tests_properties(cli.track_refuses_output_into_its_sequence PROPERTIES
                      FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
-                     PASS_REGULAR_EXPRESSION "sfsat track: error: .*kick_track_small/track: the output folder is or lies inside the input .*kick_track_small; write the output elsewhere")
+                     PASS_REGULAR_EXPRESSION "sfsat track: error: .*kick_track_small/track: the output is or lies inside the input .*kick_track_small; write the output elsewhere")
+add_test(NAME cli.eval_track_refuses_output_into_the_sequence
+         COMMAND sfsat eval track ${cli_dir}/kick_trunk_small_track ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/kick_track_small/eval.json)
+set_tests_properties(cli.eval_track_refuses_output_into_the_sequence PROPERTIES
+                     FIXTURES_REQUIRED cli_kick_trunk_small_track
+                     PASS_REGULAR_EXPRESSION "kick_track_small/eval.json: the output is or lies inside the input .*kick_track_small; write the output elsewhere")
 # Suite scenario names become folders of the suite output: one that leaves it, and
 # two scenarios of one name, are refused before anything is rendered.
 foreach(name "../x" "/abs" "twin")

@@ -66,7 +66,7 @@ Status RunModelJoint(const ModelJointOptions& o) {
     if (!o.quiet) std::cerr << "model joint: " << message << "\n";
   };
   const OutputFolderOptions folder_options{
-      .kind = "joint", .inputs = {o.sequence}, .force = o.force};
+      .kind = "joint", .inputs = {o.sequence, o.sources.config_file}, .force = o.force};
   SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, folder_options));
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(o.sequence));
   log("reading " + o.sequence);

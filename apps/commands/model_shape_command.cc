@@ -146,7 +146,7 @@ StatusOr<TurntableShapeOptions> ToShapeOptions(const ModelShapeOptions& o) {
 Status RunModelShape(const ModelShapeOptions& o) {
   SFSAT_ASSIGN_OR_RETURN(const TurntableShapeOptions options, ToShapeOptions(o));
   const OutputFolderOptions folder_options{
-      .kind = "shape", .inputs = {o.sequence}, .force = o.force};
+      .kind = "shape", .inputs = {o.sequence, o.sources.config_file}, .force = o.force};
   SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, folder_options));
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(o.sequence));
   std::vector<int> frames;

@@ -25,8 +25,9 @@ StatusOr<HullEvaluationRun> RunHullEvaluation(const EvalHullOptions& o) {
   evaluation_options.inside.tolerance_voxels = o.inside_tolerance_voxels;
   SFSAT_RETURN_IF_ERROR(evaluation_options.Check().WithContext("sfsat eval hull options"));
 
-  const OutputFolderOptions output{
-      .kind = "hull evaluation", .inputs = {o.sequence, o.mesh}, .force = o.force};
+  const OutputFolderOptions output{.kind = "hull evaluation",
+                                   .inputs = {o.sequence, o.mesh, o.options.config_file},
+                                   .force = o.force};
   if (!o.output.empty()) SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, output));
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(o.sequence));
   if (o.frame < 0 || o.frame >= reader.info().num_frames) {

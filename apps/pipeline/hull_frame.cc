@@ -58,7 +58,8 @@ Status RunHullFrame(const HullFrameRunOptions& o) {
   SFSAT_ASSIGN_OR_RETURN(const HullRunOptions run, HullRunOptionsFrom(o.options));
   const HullPipelineOptions options = ToHullPipelineOptions(run);
 
-  const OutputFolderOptions output{.kind = "hull", .inputs = {o.sequence}, .force = o.force};
+  const OutputFolderOptions output{
+      .kind = "hull", .inputs = {o.sequence, o.options.config_file}, .force = o.force};
   SFSAT_RETURN_IF_ERROR(CheckOutputTarget(o.output, output));
   std::cerr << "hull: opening " << o.sequence << "\n";
   SFSAT_ASSIGN_OR_RETURN(SequenceReader reader, SequenceReader::Open(o.sequence));

@@ -64,9 +64,10 @@ StatusOr<TrackResult> RunTrack(const TrackRunOptions& o) {
   // only when complete (core/io/output_folder.h).
   SFSAT_ASSIGN_OR_RETURN(
       OutputFolder folder,
-      OutputFolder::Prepare(
-          o.output,
-          {.kind = "track", .inputs = {o.model, o.sequence, o.init_file}, .force = o.force}));
+      OutputFolder::Prepare(o.output,
+                            {.kind = "track",
+                             .inputs = {o.model, o.sequence, o.init_file, o.options.config_file},
+                             .force = o.force}));
   if (!o.quiet) {
     std::cerr << "track: " << tracker.model().points.size() << " model points after thinning to "
               << options.model.point_spacing_m * 1e3 << " mm\n";

@@ -85,24 +85,30 @@ bool IsEmptyFolder(const std::string& dir) {
 
 }  // namespace
 
+Status CheckOutsideInputs(const std::string& path, const std::vector<std::string>& inputs) {
+  const fs::path canonical_path = CanonicalPath(path);
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    const fs::path canonical_input = CanonicalPath(input);
+    if (IsSameOrInside(canonical_path, canonical_input)) {
+      return Status::Error(path + ": the output is or lies inside the input " + input +
+                           "; write the output elsewhere");
+    }
+    if (IsSameOrInside(canonical_input, canonical_path)) {
+      return Status::Error(path + ": the output contains the input " + input +
+                           "; write the output elsewhere");
+    }
+  }
+  return Status::Ok();
+}
+
 Status CheckOutputTarget(const std::string& target, const OutputFolderOptions& options) {
   if (target.empty()) return Status::Error("empty output folder path");
   const fs::path canonical_target = CanonicalPath(target);
   if (canonical_target == canonical_target.root_path()) {
     return Status::Error(target + ": cannot write an output over the root folder");
   }
-  for (const std::string& input : options.inputs) {
-    if (input.empty()) continue;
-    const fs::path canonical_input = CanonicalPath(input);
-    if (IsSameOrInside(canonical_target, canonical_input)) {
-      return Status::Error(target + ": the output folder is or lies inside the input " + input +
-                           "; write the output elsewhere");
-    }
-    if (IsSameOrInside(canonical_input, canonical_target)) {
-      return Status::Error(target + ": the output folder contains the input " + input +
-                           "; write the output elsewhere");
-    }
-  }
+  SFSAT_RETURN_IF_ERROR(CheckOutsideInputs(target, options.inputs));
   std::error_code ec;
   const fs::file_status status = fs::status(target, ec);
   if (status.type() == fs::file_type::not_found) return Status::Ok();

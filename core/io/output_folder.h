@@ -40,6 +40,11 @@ struct OutputFolderOptions {
   bool force = false;
 };
 
+// OK when path is none of inputs, lies inside none of them and contains none of
+// them (after resolving ".", ".." and symbolic links); otherwise an error naming
+// both. For outputs that are single files as well as folders.
+Status CheckOutsideInputs(const std::string& path, const std::vector<std::string>& inputs);
+
 // The checks of Prepare without creating anything: the target path is not
 // empty, is not an input, does not lie inside or contain one, and is missing,
 // an empty folder, an earlier output of options.kind, or options.force is set.

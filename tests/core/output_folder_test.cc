@@ -118,17 +118,16 @@ TEST(OutputFolderTest, RefusesTargetsOverlappingAnInput) {
   const std::string input = base + "/seq";
   WriteFile(fs::path(input) / "sequence.json", "{}");
   const OutputFolderOptions options{.kind = "model", .inputs = {input}};
-  EXPECT_EQ(CheckOutputTarget(input, options).message(),
-            input + ": the output folder is or lies inside the input " + input +
-                "; write the output elsewhere");
+  EXPECT_EQ(
+      CheckOutputTarget(input, options).message(),
+      input + ": the output is or lies inside the input " + input + "; write the output elsewhere");
   // Other spellings of the same folder are recognised.
   EXPECT_THAT(CheckOutputTarget(base + "/./seq/", options).message(),
               HasSubstr("is or lies inside the input"));
   EXPECT_THAT(CheckOutputTarget(input + "/../seq/model", options).message(),
               HasSubstr("is or lies inside the input"));
-  EXPECT_EQ(
-      CheckOutputTarget(base, options).message(),
-      base + ": the output folder contains the input " + input + "; write the output elsewhere");
+  EXPECT_EQ(CheckOutputTarget(base, options).message(),
+            base + ": the output contains the input " + input + "; write the output elsewhere");
   // force does not lift these: replacing the target would destroy the input.
   EXPECT_FALSE(CheckOutputTarget(input, {.kind = "model", .inputs = {input}, .force = true}).ok());
   EXPECT_TRUE(CheckOutputTarget(base + "/seq_model", options).ok());
@@ -136,6 +135,15 @@ TEST(OutputFolderTest, RefusesTargetsOverlappingAnInput) {
   fs::create_directory_symlink(input, base + "/link");
   EXPECT_THAT(CheckOutputTarget(base + "/link", options).message(),
               HasSubstr("is or lies inside the input"));
+}
+
+// A single output file is checked the same way.
+TEST(OutputFolderTest, OutputFilesStayOutsideTheInputs) {
+  const std::string base = TestDir("files");
+  EXPECT_EQ(CheckOutsideInputs(base + "/seq/eval.json", {base + "/track", base + "/seq"}).message(),
+            base + "/seq/eval.json: the output is or lies inside the input " + base +
+                "/seq; write the output elsewhere");
+  EXPECT_TRUE(CheckOutsideInputs(base + "/track/eval.json", {base + "/seq", ""}).ok());
 }
 
 TEST(OutputFolderTest, RefusesANonEmptyFolderOfSomethingElseUnlessForced) {
