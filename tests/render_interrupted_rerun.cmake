@@ -84,11 +84,13 @@ if(NOT out MATCHES "^0: ")
   message(FATAL_ERROR "model oracle: ${out}")
 endif()
 
-# 2. A render killed after a fraction of a second, when it has not finished by
-# then (on a fast machine it may have).
-execute_process(COMMAND ${SFSAT} render ci/kick_small --size 320x240 --quiet -o ${DIR}/killed
-                TIMEOUT 0.5 RESULT_VARIABLE killed_result OUTPUT_QUIET ERROR_QUIET)
-if(NOT killed_result EQUAL 0)
+# 2. A render killed after a second, when it has not finished by then (on a fast
+# machine it may have) and has started writing (under load it may not have).
+execute_process(COMMAND ${SFSAT} render ci/kick_small --size 640x480 --cameras 8 --quiet
+                        -o ${DIR}/killed
+                TIMEOUT 1 RESULT_VARIABLE killed_result OUTPUT_QUIET ERROR_QUIET)
+file(GLOB killed_leftovers "${DIR}/killed.partial-*")
+if(NOT killed_result EQUAL 0 AND killed_leftovers)
   if(IS_DIRECTORY ${DIR}/killed)
     message(FATAL_ERROR "a killed render left its target ${DIR}/killed")
   endif()

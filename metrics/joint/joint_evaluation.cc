@@ -6,6 +6,7 @@
 
 #include "core/geometry/rotation.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/ply.h"
 #include "core/io/text_file.h"
 #include "core/skeleton/body_model.h"
@@ -69,6 +70,7 @@ StatusOr<JointDirectory> ReadJointDirectory(const std::string& dir) {
   d.dir = dir;
   const std::string path = dir + "/joint.json";
   SFSAT_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(path));
+  SFSAT_RETURN_IF_ERROR(CheckCompleteOutput(dir, "joint"));
   SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, path));
   d.json = nlohmann::json::parse(text, nullptr, false);
   if (d.json.is_discarded() || !d.json.is_object()) {

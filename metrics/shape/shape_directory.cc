@@ -7,6 +7,7 @@
 #include "core/geometry/rotation.h"
 #include "core/io/csv_table.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/ply.h"
 #include "core/io/text_file.h"
 
@@ -103,6 +104,7 @@ StatusOr<ShapeDirectory> ReadShapeDirectory(const std::string& dir) {
   out.dir = dir;
   const std::string summary_path = dir + "/summary.json";
   SFSAT_ASSIGN_OR_RETURN(out.summary, ReadJson(summary_path));
+  SFSAT_RETURN_IF_ERROR(CheckCompleteOutput(dir, "shape"));
   SFSAT_ASSIGN_OR_RETURN(out.config, ReadJson(dir + "/config.json"));
   if (out.summary.value("format", std::string()) != "sfsat-turntable-shape") {
     return Status::Error(summary_path +

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/geometry/rotation.h"
+#include "core/io/output_folder.h"
 #include "metrics/joint/joint_evaluation.h"
 
 namespace sfsat {
@@ -105,6 +106,21 @@ TEST(ReadJointDirectory, NamesTheFileAndTheField) {
             dir + "/joint.json: frames[0]: frame: expected an integer >= 0");
   fs::remove(dir + "/joint.json");
   EXPECT_NE(ReadJointDirectory(dir).message().find(dir + "/joint.json"), std::string::npos);
+}
+
+// A folder whose writer did not finish (no completion marker) is refused as
+// incomplete, even with every file in place.
+TEST(ReadJointDirectory, RefusesAFolderWithoutTheMarker) {
+  const std::string dir = Dir("unmarked");
+  JointOutputInfo info;
+  info.joint = "left_knee";
+  ASSERT_TRUE(WriteOneJoint(dir, SmallResult(), OneJointOptions(), info).ok());
+  ASSERT_TRUE(ReadJointDirectory(dir).ok());
+  fs::remove(fs::path(dir) / kOutputMarkerFile);
+  EXPECT_EQ(ReadJointDirectory(dir).message(),
+            dir +
+                ": incomplete joint folder (no valid sfsat_output.json: its writer did not "
+                "finish); write it again");
 }
 
 }  // namespace

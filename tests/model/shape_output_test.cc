@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/geometry/rotation.h"
+#include "core/io/output_folder.h"
 #include "metrics/shape/shape_directory.h"
 #include "tests/testing/turntable_test_scene.h"
 
@@ -68,6 +69,12 @@ TEST(ReadShapeDirectory, NamesTheMissingOrWrongFile) {
   fs::create_directories(dir);
   EXPECT_EQ(ReadShapeDirectory(dir).message(), dir + "/summary.json: cannot open");
   std::ofstream(dir + "/summary.json") << "{\"format\": \"sfsat-track\"}";
+  // Without the completion marker the folder is incomplete, whatever it holds.
+  EXPECT_EQ(ReadShapeDirectory(dir).message(),
+            dir +
+                ": incomplete shape folder (no valid sfsat_output.json: its writer did not "
+                "finish); write it again");
+  ASSERT_TRUE(WriteOutputMarker(dir, "shape").ok());
   std::ofstream(dir + "/config.json") << "{}";
   EXPECT_NE(ReadShapeDirectory(dir).message().find(
                 "summary.json: format: expected \"sfsat-turntable-shape\""),

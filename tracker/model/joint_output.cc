@@ -7,6 +7,7 @@
 #include "core/geometry/rotation.h"
 #include "core/io/json_fields.h"
 #include "core/io/option_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/ply.h"
 #include "core/io/text_file.h"
 #include "tracker/model/joint_picture.h"
@@ -89,6 +90,8 @@ Status WriteOneJoint(const std::string& dir, const OneJointResult& result,
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Status::Error(dir + ": cannot create the output directory: " + ec.message());
+  // Incomplete from here until the marker is written last.
+  std::filesystem::remove(std::filesystem::path(dir) / kOutputMarkerFile, ec);
   SFSAT_RETURN_IF_ERROR(
       WriteTextFile(dir + "/joint.json", JsonText(OneJointJson(result, info)) + "\n"));
   SFSAT_RETURN_IF_ERROR(WriteTextFile(dir + "/motions.csv", MotionsCsv(result)));
@@ -114,7 +117,8 @@ Status WriteOneJoint(const std::string& dir, const OneJointResult& result,
       {"format", kJointFormatName},        {"version", kJointFormatVersion},
       {"sequence", info.sequence},         {"joint", info.joint},
       {"options", OptionsToJson(options)}, {"provenance", info.provenance}};
-  return WriteTextFile(dir + "/config.json", JsonText(config) + "\n");
+  SFSAT_RETURN_IF_ERROR(WriteTextFile(dir + "/config.json", JsonText(config) + "\n"));
+  return WriteOutputMarker(dir, "joint");
 }
 
 }  // namespace sfsat

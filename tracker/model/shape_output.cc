@@ -8,6 +8,7 @@
 #include "core/io/csv_table.h"
 #include "core/io/json_fields.h"
 #include "core/io/option_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/ply.h"
 #include "core/io/text_file.h"
 #include "tracker/model/alignment_picture.h"
@@ -204,6 +205,8 @@ Status WriteTurntableShape(const std::string& dir, const TurntableShape& shape,
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Status::Error(dir + ": cannot create directory: " + ec.message());
+  // Incomplete from here until the marker is written last.
+  std::filesystem::remove(std::filesystem::path(dir) / kOutputMarkerFile, ec);
   SFSAT_RETURN_IF_ERROR(WriteText(dir + "/motions.csv", MotionsCsv(shape)));
 
   PlyWriteOptions ply;
@@ -262,7 +265,8 @@ Status WriteTurntableShape(const std::string& dir, const TurntableShape& shape,
   nlohmann::json config = {{"format", kShapeFormatName},        {"version", kShapeFormatVersion},
                            {"sequence", output.sequence},       {"frames", shape.frames},
                            {"options", OptionsToJson(options)}, {"provenance", output.provenance}};
-  return WriteText(dir + "/config.json", JsonText(config) + "\n");
+  SFSAT_RETURN_IF_ERROR(WriteText(dir + "/config.json", JsonText(config) + "\n"));
+  return WriteOutputMarker(dir, "shape");
 }
 
 }  // namespace sfsat
