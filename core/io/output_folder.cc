@@ -109,6 +109,14 @@ Status CheckOutputTarget(const std::string& target, const OutputFolderOptions& o
     return Status::Error(target + ": cannot write an output over the root folder");
   }
   SFSAT_RETURN_IF_ERROR(CheckOutsideInputs(target, options.inputs));
+  // Replacing the target removes it, and with it everything below.
+  std::error_code cwd_error;
+  const fs::path cwd = fs::current_path(cwd_error);
+  if (!cwd_error && IsSameOrInside(CanonicalPath(cwd.string()), canonical_target)) {
+    return Status::Error(target +
+                         ": the output folder contains the current folder; write the "
+                         "output elsewhere");
+  }
   std::error_code ec;
   const fs::file_status status = fs::status(target, ec);
   if (status.type() == fs::file_type::not_found) return Status::Ok();

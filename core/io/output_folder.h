@@ -15,8 +15,10 @@
 // identical outputs.
 //
 // Prepare refuses a target that is, lies inside, or contains one of the
-// command's input paths, and a non-empty folder that is not an earlier output
-// of the same kind unless force is set.
+// command's input paths or the current folder, and a non-empty folder that is
+// not an earlier output of the same kind unless force is set. Two runs writing
+// one target at once are not supported: the later one removes the earlier one's
+// staging folder.
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>
@@ -46,7 +48,8 @@ struct OutputFolderOptions {
 Status CheckOutsideInputs(const std::string& path, const std::vector<std::string>& inputs);
 
 // The checks of Prepare without creating anything: the target path is not
-// empty, is not an input, does not lie inside or contain one, and is missing,
+// empty, is not an input, does not lie inside or contain one, does not contain
+// the current folder, and is missing,
 // an empty folder, an earlier output of options.kind, or options.force is set.
 Status CheckOutputTarget(const std::string& target, const OutputFolderOptions& options);
 

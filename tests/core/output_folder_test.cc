@@ -169,6 +169,10 @@ TEST(OutputFolderTest, RefusesANonEmptyFolderOfSomethingElseUnlessForced) {
   EXPECT_EQ(CheckOutputTarget("", Kind("track")).message(), "empty output folder path");
   EXPECT_EQ(CheckOutputTarget("/", Kind("track", true)).message(),
             "/: cannot write an output over the root folder");
+  // Never over the current folder or one above it, even with force.
+  EXPECT_EQ(CheckOutputTarget(".", Kind("track", true)).message(),
+            ".: the output folder contains the current folder; write the output elsewhere");
+  EXPECT_FALSE(CheckOutputTarget("..", Kind("track", true)).ok());
   // An empty folder is taken as it is.
   fs::create_directories(base + "/empty");
   EXPECT_TRUE(CheckOutputTarget(base + "/empty", Kind("track")).ok());
