@@ -22,7 +22,7 @@ constexpr const char* kReplacedInfix = ".replaced-";
 fs::path CanonicalPath(const std::string& path) {
   std::error_code ec;
   fs::path canonical = fs::weakly_canonical(fs::absolute(path, ec), ec);
-  if (ec) canonical = fs::absolute(path).lexically_normal();
+  if (ec) canonical = fs::path(path).lexically_normal();
   // "a/b/" and "a/b" name the same folder.
   if (!canonical.has_filename() && canonical.has_parent_path() &&
       canonical != canonical.root_path())
@@ -39,7 +39,7 @@ bool IsSameOrInside(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
-// The target's name and its parent folder ("." for a bare name).
+// The target's name and its parent folder, both resolved (CanonicalPath).
 std::pair<fs::path, std::string> ParentAndName(const std::string& target) {
   const fs::path canonical = CanonicalPath(target);
   return {canonical.parent_path(), canonical.filename().string()};
@@ -216,7 +216,8 @@ Status CheckCompleteOutput(const std::string& dir, const std::string& kind) {
   if (found != kind) {
     return Status::Error(dir + ": holds an sfsat " + found + " output, expected a " + kind);
   }
-  if (marker->value("complete", false) != true) {
+  const nlohmann::json& complete = (*marker)["complete"];
+  if (!complete.is_boolean() || !complete.get<bool>()) {
     return Status::Error(dir + ": incomplete " + kind + " folder (" + kOutputMarkerFile +
                          " does not say complete); write it again");
   }

@@ -108,6 +108,15 @@ TEST(OutputFolderTest, ReadersRefuseUnmarkedFolders) {
             dir +
                 ": incomplete model folder (sfsat_output.json does not say complete); write "
                 "it again");
+  WriteFile(fs::path(dir) / kOutputMarkerFile,
+            R"({"format": "sfsat-output", "kind": "model", "complete": "yes"})");
+  EXPECT_THAT(CheckCompleteOutput(dir, "model").message(), HasSubstr("does not say complete"));
+  WriteFile(fs::path(dir) / kOutputMarkerFile, R"({"format": "sfsat-output", "kind": )");
+  EXPECT_THAT(CheckCompleteOutput(dir, "model").message(),
+              HasSubstr(": incomplete model folder (no valid sfsat_output.json"));
+  WriteFile(fs::path(dir) / kOutputMarkerFile, R"({"format": "other", "kind": "model"})");
+  EXPECT_THAT(CheckCompleteOutput(dir, "model").message(),
+              HasSubstr(": incomplete model folder (no valid sfsat_output.json"));
   ASSERT_TRUE(WriteOutputMarker(dir, "track").ok());
   EXPECT_EQ(CheckCompleteOutput(dir, "model").message(),
             dir + ": holds an sfsat track output, expected a model");
