@@ -326,6 +326,10 @@ file(WRITE ${hostile_dir}/escape_suite.yaml
      "name: escape\nmotions:\n  - named____x.yaml\n  - named__abs.yaml\n")
 file(WRITE ${hostile_dir}/twin_suite.yaml
      "name: twins\nmotions:\n  - named_twin.yaml\n  - named_twin.yaml\n")
+add_test(NAME cli.render_refuses_output_holding_its_scenario
+         COMMAND sfsat render ${hostile_dir}/named_twin.yaml -o ${hostile_dir} --quiet)
+set_tests_properties(cli.render_refuses_output_holding_its_scenario PROPERTIES
+  PASS_REGULAR_EXPRESSION "sfsat render: error: .*/hostile: the output contains the input .*/hostile/named_twin.yaml; write the output elsewhere")
 add_test(NAME cli.render_suite_rejects_escaping_scenario_name
          COMMAND sfsat render --suite ${hostile_dir}/escape_suite.yaml -o ${hostile_dir}/suite_out
                  --quiet)

@@ -53,6 +53,14 @@ Status ApplyLighting(const std::map<std::string, double>& lighting, LightingOpti
   return options->Check().WithContext("lighting");
 }
 
+// The files a scenario reads, which its output may neither hold nor lie in.
+std::vector<std::string> ScenarioInputs(const ScenarioSpec& spec) {
+  std::vector<std::string> inputs = {spec.source_path, spec.motion.path, spec.motion.retarget_map,
+                                     spec.avatar.role_map};
+  if (spec.avatar.source.rfind("builtin:", 0) != 0) inputs.push_back(spec.avatar.source);
+  return inputs;
+}
+
 // Renders spec into out_dir (a fresh folder) and marks it a complete sequence
 // output; messages name shown_dir, where the folder ends up.
 StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::string& out_dir,
@@ -119,7 +127,8 @@ StatusOr<RenderedSequence> RenderScenarioByName(const std::string& name_or_path,
   SFSAT_RETURN_IF_ERROR(ApplyOverrides(overrides, &spec));
   SFSAT_ASSIGN_OR_RETURN(
       OutputFolder folder,
-      OutputFolder::Prepare(out_dir, {.kind = "sequence", .inputs = {path}, .force = o.force}));
+      OutputFolder::Prepare(
+          out_dir, {.kind = "sequence", .inputs = ScenarioInputs(spec), .force = o.force}));
   SFSAT_ASSIGN_OR_RETURN(RenderedSequence rendered, RenderSpec(spec, folder.path(), out_dir, o));
   SFSAT_RETURN_IF_ERROR(folder.Commit());
   return rendered;
@@ -136,6 +145,7 @@ StatusOr<std::vector<RenderedSequence>> RenderSuite(const std::string& name_or_p
   // name becomes a folder inside out_dir.
   std::vector<ScenarioSpec> specs;
   std::set<std::string> names;
+  std::vector<std::string> inputs = {path};
   for (const std::string& scenario_path : suite.scenario_paths) {
     SFSAT_ASSIGN_OR_RETURN(ScenarioSpec spec, ReadScenario(scenario_path));
     SFSAT_RETURN_IF_ERROR(ApplyOverrides(suite.overrides, &spec).WithContext(suite.source_path));
@@ -148,10 +158,9 @@ StatusOr<std::vector<RenderedSequence>> RenderSuite(const std::string& name_or_p
                            "' (the second in " + scenario_path +
                            "); each renders into OUTPUT/<name>, so names must be unique");
     }
+    for (const std::string& input : ScenarioInputs(spec)) inputs.push_back(input);
     specs.push_back(std::move(spec));
   }
-  std::vector<std::string> inputs = suite.scenario_paths;
-  inputs.push_back(path);
   SFSAT_ASSIGN_OR_RETURN(
       OutputFolder folder,
       OutputFolder::Prepare(out_dir, {.kind = "suite", .inputs = inputs, .force = o.force}));
