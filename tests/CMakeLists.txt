@@ -255,6 +255,45 @@ set_tests_properties(cli.model_joint_rejects_a_still_limb PROPERTIES
                      FIXTURES_REQUIRED cli_turntable_shape_small TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "right_elbow: the base turns by [0-9.]+ deg in frame [0-9]+ \\(a sway is at most 5 deg\\): the subject does not stand still")
 
+# The whole model from images, end to end on a small subject (the modeling suite: eight
+# exercises, the waist and the turntable, 8 cameras at 320x240): the build, its scoring
+# against gt/ (limb joints within 25 mm, at least 95 % of the points away from part
+# boundaries on their true part; measured 1.5-17 mm and 98 %), KICK tracked with it and
+# scored (MPJPE under 20 mm, no lost frame), and a subject folder without its sequences.
+add_test(NAME cli.render_modeling_small
+         COMMAND sfsat render --suite modeling -o ${cli_dir}/subject_small --size 320x240 --quiet)
+set_tests_properties(cli.render_modeling_small PROPERTIES FIXTURES_SETUP cli_subject_small
+                     TIMEOUT 600)
+add_test(NAME cli.model_build_small
+         COMMAND sfsat model build ${cli_dir}/subject_small -o ${cli_dir}/subject_small_model)
+set_tests_properties(cli.model_build_small PROPERTIES FIXTURES_REQUIRED cli_subject_small
+                     FIXTURES_SETUP cli_subject_small_model TIMEOUT 900
+                     PASS_REGULAR_EXPRESSION "model build: wrote .*25 DOF")
+add_test(NAME cli.eval_model_small
+         COMMAND sfsat eval model ${cli_dir}/subject_small_model ${cli_dir}/subject_small
+                 -o ${cli_dir}/subject_small_model_eval)
+set_tests_properties(cli.eval_model_small PROPERTIES FIXTURES_REQUIRED cli_subject_small_model
+                     TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "farther than 3 cm from a part boundary +9[5-9]\\.[0-9] %"
+                     FAIL_REGULAR_EXPRESSION "(shoulder|elbow|hip|knee) centre error +([3-9][0-9]|2[5-9]|[0-9][0-9][0-9])")
+add_test(NAME cli.track_kick_estimated_model_small
+         COMMAND sfsat track ${cli_dir}/subject_small_model ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/kick_small_estimated_track --quiet)
+set_tests_properties(cli.track_kick_estimated_model_small PROPERTIES
+                     FIXTURES_REQUIRED "cli_subject_small_model;cli_kick_track_small"
+                     FIXTURES_SETUP cli_kick_small_estimated_track TIMEOUT 600)
+add_test(NAME cli.eval_track_kick_estimated_model_small
+         COMMAND sfsat eval track ${cli_dir}/kick_small_estimated_track ${cli_dir}/kick_track_small)
+set_tests_properties(cli.eval_track_kick_estimated_model_small PROPERTIES
+                     FIXTURES_REQUIRED cli_kick_small_estimated_track TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "MPJPE mean / median / max +1?[0-9]\\.[0-9] /"
+                     FAIL_REGULAR_EXPRESSION "lost frames +[1-9]")
+file(MAKE_DIRECTORY ${cli_dir}/empty_subject)
+add_test(NAME cli.model_build_names_missing_sequences
+         COMMAND sfsat model build ${cli_dir}/empty_subject -o ${cli_dir}/none)
+set_tests_properties(cli.model_build_names_missing_sequences PROPERTIES
+                     PASS_REGULAR_EXPRESSION "empty_subject: missing sequence\\(s\\) turntable, calib_left_shoulder, .*calib_waist")
+
 # Hostile inputs through the CLI: each ends in a one-line error naming the path and
 # exit code 1 (or, for text that is not UTF-8, in a complete output), never in an
 # abort. The special files are made here, at configure time.

@@ -1,12 +1,14 @@
 // sfsat demo: the built-in default job.
 //
-// Renders the demo suite (scenarios/library/demo_suite.yaml: the turntable and
-// KICK, 8 cameras), builds and scores the visual hull and colored surface points
-// of one KICK frame against ground truth, builds the oracle model from the
-// turntable's first frame (with trunk segments at the spine and chest unless
-// --rigid-torso), tracks KICK with it and scores the tracking, and
-// writes a summary (summary.md, summary.json) of what was done, how long it took
-// and how accurate it was.
+// Renders the demo suite (scenarios/library/demo_suite.yaml: the modeling
+// protocol and KICK, 8 cameras), builds and scores the visual hull and colored
+// surface points of one KICK frame against ground truth, builds the oracle model
+// from the turntable's first frame (with trunk segments at the spine and chest
+// unless --rigid-torso), tracks KICK with it and scores the tracking, then builds
+// the model from images alone (the exercises and the turntable, `sfsat model
+// build`), scores it, tracks KICK with it too, and writes a summary (summary.md,
+// summary.json) of what was done, how long it took and how accurate it was, the
+// two models side by side.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -20,11 +22,15 @@
 #include "apps/pipeline/evaluate_hull.h"
 #include "apps/pipeline/evaluate_track.h"
 #include "apps/pipeline/render_scenario.h"
+#include "apps/pipeline/subject_model_run.h"
 #include "apps/pipeline/track_sequence.h"
+#include "core/ground_truth/ground_truth.h"
 #include "core/io/json_fields.h"
 #include "core/io/text_file.h"
 #include "core/model/articulated_model_io.h"
+#include "metrics/model/model_evaluation.h"
 #include "metrics/oracle/oracle_model.h"
+#include "metrics/shape/reference_mesh.h"
 
 namespace sfsat {
 namespace {
@@ -43,6 +49,7 @@ struct DemoOptions {
   // torso cannot follow. --rigid-torso clears them.
   std::vector<std::string> trunk_joints = {"spine", "chest"};
   bool rigid_torso = false;
+  bool no_estimated_model = false;
   RenderOverrides render;
 };
 
@@ -52,6 +59,75 @@ std::string Fixed(double v, int digits) {
   s.precision(digits);
   s << v;
   return s.str();
+}
+
+// A summary row of both tracking evaluations: estimated, oracle.
+void CompareRow(const std::string& label, const char* key, const nlohmann::json& estimated,
+                const nlohmann::json& oracle, int digits, std::ostringstream* md) {
+  const auto value = [&](const nlohmann::json& metrics) {
+    const nlohmann::json& s = metrics.value("summary", nlohmann::json::object());
+    return s.contains(key) && s[key].is_number() ? Fixed(s[key].get<double>(), digits)
+                                                 : std::string("-");
+  };
+  *md << "| " << label << " | " << value(estimated) << " | " << value(oracle) << " |\n";
+}
+
+// The model from images: built from the suite's exercises and turntable, scored
+// against the turntable's gt/, and the motion tracked and scored with it.
+Status RunEstimatedModel(const DemoOptions& o, const std::string& track_sequence_dir,
+                         const nlohmann::json& oracle_scores, nlohmann::json* summary,
+                         std::ostringstream* md) {
+  SubjectBuildRun build;
+  build.subject = o.output;
+  build.output = (fs::path(o.output) / "estimated_model").string();
+  build.generator = "sfsat demo";
+  build.force = true;
+  std::cerr << "sfsat demo: the model from images (exercises and turntable)\n";
+  SFSAT_ASSIGN_OR_RETURN(const SubjectModel subject, RunSubjectBuild(build));
+  SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel model, ReadArticulatedModel(build.output));
+  const std::string reference = (fs::path(o.output) / "turntable").string();
+  SFSAT_ASSIGN_OR_RETURN(const GroundTruth gt, ReadGroundTruthTables(reference + "/gt"));
+  SFSAT_ASSIGN_OR_RETURN(const ReferenceMesh mesh, LoadReferenceMeshForFrame(reference, 0));
+  SFSAT_ASSIGN_OR_RETURN(const ModelEvaluation model_scores,
+                         EvaluateModel(model, gt, 0, mesh.mesh));
+  TrackRunOptions track;
+  track.model = build.output;
+  track.sequence = track_sequence_dir;
+  track.output = (fs::path(o.output) / (o.track_sequence + "_track_estimated")).string();
+  std::cerr << "sfsat demo: tracking " << o.track_sequence << " with the model from images\n";
+  SFSAT_ASSIGN_OR_RETURN(const TrackResult tracked, RunTrack(track));
+  EvalTrackOptions eval;
+  eval.track_dir = track.output;
+  eval.sequence = track_sequence_dir;
+  eval.plots = true;
+  SFSAT_ASSIGN_OR_RETURN(const TrackEvaluationRun scores, RunTrackEvaluation(eval));
+  (*summary)["estimated_model"] = ModelEvaluationToJson(model_scores);
+  (*summary)["estimated_model"]["build_time_s"] = subject.total_time_s;
+  (*summary)["estimated_track_evaluation"] = scores.metrics;
+  *md << "\n## The model from images (" << model.NumDof() << " DOF, built in "
+      << Fixed(subject.total_time_s, 1) << " s)\n\n"
+      << "Outputs: " << build.output << " (modeling/: per joint, registration, pictures)\n\n"
+      << "```\n"
+      << ModelEvaluationTable(model_scores, nullptr,
+                              {{"shoulder_height_mm", subject.symmetry.shoulder_height_mm},
+                               {"hip_height_mm", subject.symmetry.hip_height_mm},
+                               {"upper_arm_length_mm", subject.symmetry.upper_arm_length_mm},
+                               {"thigh_length_mm", subject.symmetry.thigh_length_mm}},
+                              build.output + " against " + reference + " frame 0")
+      << "```\n"
+      << "\n## Tracking " << o.track_sequence << ": the model from images beside the oracle\n\n"
+      << "| | model from images | oracle model |\n|---|---|---|\n";
+  CompareRow("joint rotation RMS (deg)", "joint_geodesic_rms_deg", scores.metrics, oracle_scores, 2,
+             md);
+  CompareRow("joint rotation max (deg)", "joint_geodesic_max_deg", scores.metrics, oracle_scores, 2,
+             md);
+  CompareRow("torso rotation RMS (deg)", "torso_geodesic_rms_deg", scores.metrics, oracle_scores, 2,
+             md);
+  CompareRow("MPJPE mean (mm)", "mpjpe_mean_mm", scores.metrics, oracle_scores, 1, md);
+  CompareRow("PA-MPJPE mean (mm)", "pa_mpjpe_mean_mm", scores.metrics, oracle_scores, 1, md);
+  CompareRow("lost frames", "num_lost_frames", scores.metrics, oracle_scores, 0, md);
+  *md << "\nOutputs: " << track.output << "\n\n```\n" << scores.table << "```\n";
+  return Status::Ok();
 }
 
 Status RunDemo(const DemoOptions& o) {
@@ -132,6 +208,10 @@ Status RunDemo(const DemoOptions& o) {
        << "Outputs: " << track.output << " (state.csv, motion.bvh, overlays/, plots/)\n\n"
        << "```\n"
        << scores.table << "```\n";
+    if (!o.no_estimated_model) {
+      SFSAT_RETURN_IF_ERROR(
+          RunEstimatedModel(o, track_sequence->dir, scores.metrics, &summary, &md));
+    }
   }
 
   const fs::path out(o.output);
@@ -163,6 +243,8 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
                  "Torso joints at which the oracle model splits the torso, bottom up")
       ->delimiter(',')
       ->capture_default_str();
+  cmd.add_flag("--no-estimated-model", o->no_estimated_model,
+               "Skip the model from images (the exercises, `sfsat model build`) and its tracking");
   cmd.add_flag("--rigid-torso", o->rigid_torso,
                "The paper's model: one rigid torso (22 DOF), no trunk segments");
   AddRenderOverrideOptions(cmd, &o->render);
@@ -174,5 +256,6 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
 
 SFSAT_REGISTER_COMMAND(demo,
                        "The built-in default job: render the demo suite, score a visual hull, "
-                       "track KICK with the oracle model and score it against ground truth",
+                       "track KICK with the oracle model and with the model built from images, "
+                       "and score both against ground truth",
                        sfsat::SetUp);

@@ -8,9 +8,11 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/command_flags.h"
 #include "apps/eval_subcommands.h"
 #include "core/ground_truth/ground_truth.h"
 #include "core/io/json_fields.h"
+#include "core/io/output_folder.h"
 #include "core/io/text_file.h"
 #include "core/model/articulated_model_io.h"
 #include "core/skeleton/body_model.h"
@@ -29,6 +31,7 @@ struct EvalModelOptions {
   std::string output;
   double near_joint_mm = 30.0;
   bool no_oracle = false;
+  bool force = false;
 };
 
 // modeling/modeling.json's symmetry residuals, when the model has them.
@@ -79,9 +82,6 @@ Status RunEvalModel(const EvalModelOptions& o) {
       o.model_dir + " against " + sequence + " frame " + std::to_string(frame));
   std::cout << table;
   if (!o.output.empty()) {
-    std::error_code ec;
-    fs::create_directories(o.output, ec);
-    if (ec) return Status::Error(o.output + ": cannot create: " + ec.message());
     nlohmann::json metrics = {{"model", o.model_dir},
                               {"subject", o.subject},
                               {"reference_sequence", sequence},
@@ -90,9 +90,14 @@ Status RunEvalModel(const EvalModelOptions& o) {
                               {"estimate", ModelEvaluationToJson(estimate)},
                               {"symmetry_residuals", symmetry}};
     if (oracle) metrics["oracle"] = ModelEvaluationToJson(*oracle);
-    SFSAT_RETURN_IF_ERROR(
-        WriteTextFile((fs::path(o.output) / "metrics.json").string(), JsonText(metrics) + "\n"));
-    SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(o.output) / "table.txt").string(), table));
+    SFSAT_ASSIGN_OR_RETURN(OutputFolder folder,
+                           OutputFolder::Prepare(o.output, {.kind = "model evaluation",
+                                                            .inputs = {o.model_dir, o.subject},
+                                                            .force = o.force}));
+    SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(folder.path()) / "metrics.json").string(),
+                                        JsonText(metrics) + "\n"));
+    SFSAT_RETURN_IF_ERROR(WriteTextFile((fs::path(folder.path()) / "table.txt").string(), table));
+    SFSAT_RETURN_IF_ERROR(folder.Commit());
     std::cerr << "eval model: wrote " << o.output << "/metrics.json\n";
   }
   return Status::Ok();
@@ -108,6 +113,7 @@ void SetUpEvalModel(CLI::App& cmd, CommandAction* action) {
                  "Points this close to a true joint centre are counted apart")
       ->capture_default_str();
   cmd.add_flag("--no-oracle", o->no_oracle, "Do not score the oracle model beside it");
+  AddForceFlag(cmd, &o->force);
   *action = [o]() { return RunEvalModel(*o); };
 }
 

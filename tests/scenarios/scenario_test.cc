@@ -462,9 +462,9 @@ TEST(SuiteTest, LibrarySuites) {
   auto suite = ReadSuite(*path);
   ASSERT_TRUE(suite.ok()) << suite.message();
   EXPECT_EQ(suite->name, "default");
-  ASSERT_EQ(suite->modeling.size(), 9u);
+  ASSERT_EQ(suite->modeling.size(), 10u);  // 8 exercises, the waist, the turntable
   EXPECT_EQ(suite->motions.size(), 8u);
-  EXPECT_EQ(suite->scenario_paths.size(), 17u);
+  EXPECT_EQ(suite->scenario_paths.size(), 18u);
   EXPECT_THAT(suite->modeling.back(), HasSubstr("turntable.yaml"));
   EXPECT_TRUE(suite->ablations.count("no_backward"));
   for (const std::string& s : suite->scenario_paths) EXPECT_TRUE(ReadScenario(s).ok()) << s;

@@ -124,7 +124,6 @@ nlohmann::json ModelingJson(const SubjectModel& subject, const SubjectOutputInfo
 
 Status WriteSubjectModel(const std::string& dir, const SubjectModel& subject,
                          const SubjectModelOptions& options, const SubjectOutputInfo& info) {
-  SFSAT_RETURN_IF_ERROR(WriteArticulatedModel(dir, subject.model));
   const fs::path modeling = fs::path(dir) / "modeling";
   std::error_code ec;
   fs::create_directories(modeling / "joints", ec);
@@ -155,8 +154,10 @@ Status WriteSubjectModel(const std::string& dir, const SubjectModel& subject,
                                  {"provenance", info.provenance}};
   SFSAT_RETURN_IF_ERROR(
       WriteTextFile((modeling / "config.json").string(), JsonText(config) + "\n"));
-  return WriteTextFile((modeling / "modeling.json").string(),
-                       JsonText(ModelingJson(subject, info)) + "\n");
+  SFSAT_RETURN_IF_ERROR(WriteTextFile((modeling / "modeling.json").string(),
+                                      JsonText(ModelingJson(subject, info)) + "\n"));
+  // The model last: its completion marker then lists modeling/ too.
+  return WriteArticulatedModel(dir, subject.model);
 }
 
 }  // namespace sfsat

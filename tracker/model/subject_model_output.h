@@ -35,7 +35,8 @@ struct SubjectOutputInfo {
 
 nlohmann::json ModelingJson(const SubjectModel& subject, const SubjectOutputInfo& info);
 
-// Writes the model and modeling/ into dir (created when missing).
+// Writes modeling/ and then the model into dir (created when missing); the
+// model's completion marker (core/io/output_folder.h) comes last.
 Status WriteSubjectModel(const std::string& dir, const SubjectModel& subject,
                          const SubjectModelOptions& options, const SubjectOutputInfo& info);
 
