@@ -28,6 +28,7 @@
 #include "core/io/json_fields.h"
 #include "core/io/text_file.h"
 #include "core/model/articulated_model_io.h"
+#include "core/util/format_fixed.h"
 #include "metrics/model/model_evaluation.h"
 #include "metrics/oracle/oracle_model.h"
 #include "metrics/shape/reference_mesh.h"
@@ -53,20 +54,12 @@ struct DemoOptions {
   RenderOverrides render;
 };
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 // A summary row of both tracking evaluations: estimated, oracle.
 void CompareRow(const std::string& label, const char* key, const nlohmann::json& estimated,
                 const nlohmann::json& oracle, int digits, std::ostringstream* md) {
   const auto value = [&](const nlohmann::json& metrics) {
     const nlohmann::json& s = metrics.value("summary", nlohmann::json::object());
-    return s.contains(key) && s[key].is_number() ? Fixed(s[key].get<double>(), digits)
+    return s.contains(key) && s[key].is_number() ? FormatFixed(s[key].get<double>(), digits)
                                                  : std::string("-");
   };
   *md << "| " << label << " | " << value(estimated) << " | " << value(oracle) << " |\n";
@@ -105,7 +98,7 @@ Status RunEstimatedModel(const DemoOptions& o, const std::string& track_sequence
   (*summary)["estimated_model"]["build_time_s"] = subject.total_time_s;
   (*summary)["estimated_track_evaluation"] = scores.metrics;
   *md << "\n## The model from images (" << model.NumDof() << " DOF, built in "
-      << Fixed(subject.total_time_s, 1) << " s)\n\n"
+      << FormatFixed(subject.total_time_s, 1) << " s)\n\n"
       << "Outputs: " << build.output << " (modeling/: per joint, registration, pictures)\n\n"
       << "```\n"
       << ModelEvaluationTable(model_scores, nullptr,
@@ -153,8 +146,8 @@ Status RunDemo(const DemoOptions& o) {
          {"total_s", seq.summary.total_seconds},
          {"render_camera_frames_per_s", seq.summary.render_camera_frames_per_s}});
     md << "| " << seq.name << " | " << seq.summary.num_frames << " | " << seq.summary.num_cameras
-       << " | " << Fixed(seq.summary.total_seconds, 1) << " | "
-       << Fixed(seq.summary.render_camera_frames_per_s, 0) << " |\n";
+       << " | " << FormatFixed(seq.summary.total_seconds, 1) << " | "
+       << FormatFixed(seq.summary.render_camera_frames_per_s, 0) << " |\n";
     if (seq.name == o.hull_sequence) hull_sequence = &seq;
     if (seq.name == o.model_sequence) model_sequence = &seq;
     if (seq.name == o.track_sequence) track_sequence = &seq;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/skeleton/body_model.h"
+#include "core/util/format_fixed.h"
 #include "metrics/oracle/oracle_model.h"
 #include "metrics/shape/point_kd_tree.h"
 
@@ -62,14 +63,6 @@ StatusOr<std::vector<double>> BoundaryDistances(const TriangleMesh& mesh) {
     }
   }
   return distance;
-}
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
 }
 
 }  // namespace
@@ -231,8 +224,8 @@ std::string ModelEvaluationTable(const ModelEvaluation& estimate, const ModelEva
                         const std::string& unit, int digits) {
     std::string label = "  " + name;
     label.resize(std::max<size_t>(label.size() + 1, 36), ' ');
-    t << label << Fixed(value, digits) << " " << unit;
-    if (other) t << "   (oracle " << Fixed(*other, digits) << ")";
+    t << label << FormatFixed(value, digits) << " " << unit;
+    if (other) t << "   (oracle " << FormatFixed(*other, digits) << ")";
     t << "\n";
   };
   const auto find = [](const auto& list, const std::string& name, auto key) {
@@ -278,7 +271,7 @@ std::string ModelEvaluationTable(const ModelEvaluation& estimate, const ModelEva
     o_near = 100 * os->on_true_part_near;
   }
   line("points on true part", pct_all, os ? &o_all : nullptr, "%", 1);
-  const std::string near = Fixed(100 * s.near_joint_m, 0) + " cm";
+  const std::string near = FormatFixed(100 * s.near_joint_m, 0) + " cm";
   line("... farther than " + near + " from a part boundary", pct_far, os ? &o_far : nullptr, "%",
        1);
   line("... within " + near + " of a part boundary", pct_near, os ? &o_near : nullptr, "%", 1);

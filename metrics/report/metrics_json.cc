@@ -88,12 +88,6 @@ nlohmann::json HullEvaluationToJson(const HullEvaluation& evaluation) {
   return j;
 }
 
-std::string FormatFixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  return buffer;
-}
-
 std::string FormatMetricTable(const std::string& title, const std::vector<MetricRow>& rows) {
   size_t label_width = 6, value_width = 5;
   for (const MetricRow& row : rows) {

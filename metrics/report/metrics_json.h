@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/util/format_fixed.h"
 #include "metrics/shape/csp_metrics.h"
 #include "metrics/shape/distance_stats.h"
 #include "metrics/shape/hull_evaluation.h"
@@ -51,7 +52,5 @@ struct MetricRow {
 std::string FormatMetricTable(const std::string& title, const std::vector<MetricRow>& rows);
 // The short summary of a hull evaluation (IoU, Chamfer, inside fraction, CSPs).
 std::vector<MetricRow> HullEvaluationRows(const HullEvaluation& evaluation);
-// Value formatting used by the rows: fixed with `decimals` digits.
-std::string FormatFixed(double value, int decimals);
 
 }  // namespace sfsat

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "tracker/model/picture_panel.h"
+
 namespace sfsat {
 
 cv::Vec3b FrameColorRgb(int index, int num_frames) {
@@ -49,28 +51,21 @@ struct PointSet {
 // Draws the points projected on two world axes (right, up) into a panel.
 void DrawPanel(const PointSet& set, int right_axis, int up_axis, const Eigen::AlignedBox3d& box,
                const std::string& caption, cv::Mat panel, int num_frames) {
-  panel.setTo(cv::Scalar(40, 40, 40));
+  ClearPanel(panel);
   const int size = panel.cols;
-  const int margin = 24;
-  const double extent = std::max(box.sizes()[right_axis], box.sizes()[up_axis]) + 1e-9;
-  const double scale = (size - 2 * margin) / extent;
-  const Eigen::Vector3d centre = box.center();
+  const PanelView view(box, right_axis, 1.0, up_axis, size);
   // In a fixed shuffled order, so no frame hides the others.
   std::vector<size_t> order(set.points.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::shuffle(order.begin(), order.end(), std::mt19937(1));
   for (size_t i : order) {
-    const Eigen::Vector3d& p = set.points[i];
-    const int col =
-        static_cast<int>(std::lround(size / 2 + (p[right_axis] - centre[right_axis]) * scale));
-    const int row =
-        static_cast<int>(std::lround(size / 2 - (p[up_axis] - centre[up_axis]) * scale));
+    const cv::Point pixel = view.Pixel(set.points[i]);
+    const int col = pixel.x, row = pixel.y;
     if (col < 0 || row < 0 || col >= size || row >= size) continue;
     const cv::Vec3b rgb = FrameColorRgb(set.frame[i], num_frames);
     panel.at<cv::Vec3b>(row, col) = cv::Vec3b(rgb[2], rgb[1], rgb[0]);
   }
-  cv::putText(panel, caption, cv::Point(8, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+  DrawCaption(panel, caption);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "tracker/model/alignment_picture.h"
+#include "tracker/model/picture_panel.h"
 
 namespace sfsat {
 namespace {
@@ -18,16 +19,9 @@ struct Dot {
 void DrawPanel(const std::vector<Dot>& dots, const JointEstimate& joint, int right_axis,
                double right_sign, const Eigen::AlignedBox3d& box, const std::string& caption,
                cv::Mat panel) {
-  panel.setTo(cv::Scalar(40, 40, 40));
-  const int size = panel.cols, margin = 24;
-  const double extent = std::max(box.sizes()[right_axis], box.sizes()[2]) + 1e-9;
-  const double scale = (size - 2 * margin) / extent;
-  const Eigen::Vector3d centre = box.center();
-  const auto pixel = [&](const Eigen::Vector3d& p) {
-    return cv::Point(static_cast<int>(std::lround(
-                         size / 2 + right_sign * scale * (p[right_axis] - centre[right_axis]))),
-                     static_cast<int>(std::lround(size / 2 - scale * (p[2] - centre[2]))));
-  };
+  ClearPanel(panel);
+  const PanelView view(box, right_axis, right_sign, 2, panel.cols);
+  const auto pixel = [&](const Eigen::Vector3d& p) { return view.Pixel(p); };
   for (const Dot& d : dots) cv::circle(panel, pixel(d.position), 1, d.bgr, cv::FILLED);
   const cv::Scalar green(60, 220, 60);
   if (joint.kind == JointKind::kHinge) {
@@ -35,8 +29,7 @@ void DrawPanel(const std::vector<Dot>& dots, const JointEstimate& joint, int rig
              pixel(joint.centre_m + 0.15 * joint.axis), green, 1, cv::LINE_AA);
   }
   cv::circle(panel, pixel(joint.centre_m), 5, green, cv::FILLED, cv::LINE_AA);
-  cv::putText(panel, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+  DrawCaption(panel, caption);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tracker/model/alignment_picture.h"
+#include "tracker/model/picture_panel.h"
 
 namespace sfsat {
 namespace {
@@ -18,16 +19,9 @@ struct Bone {
 void DrawPanel(const ArticulatedModel& model, const std::vector<Bone>& bones, int right_axis,
                double right_sign, const Eigen::AlignedBox3d& box, const std::string& caption,
                cv::Mat panel) {
-  panel.setTo(cv::Scalar(40, 40, 40));
-  const int size = panel.cols, margin = 24;
-  const double extent = std::max(box.sizes()[right_axis], box.sizes()[2]) + 1e-9;
-  const double scale = (size - 2 * margin) / extent;
-  const Eigen::Vector3d centre = box.center();
-  const auto pixel = [&](const Eigen::Vector3d& p) {
-    return cv::Point(static_cast<int>(std::lround(
-                         size / 2 + right_sign * scale * (p[right_axis] - centre[right_axis]))),
-                     static_cast<int>(std::lround(size / 2 - scale * (p[2] - centre[2]))));
-  };
+  ClearPanel(panel);
+  const PanelView view(box, right_axis, right_sign, 2, panel.cols);
+  const auto pixel = [&](const Eigen::Vector3d& p) { return view.Pixel(p); };
   const int num_parts = static_cast<int>(model.parts.size());
   for (size_t i = 0; i < model.points.size(); i += 2) {
     const ModelPoint& p = model.points[i];
@@ -46,8 +40,7 @@ void DrawPanel(const ArticulatedModel& model, const std::vector<Bone>& bones, in
     cv::circle(panel, pixel(s.position_in_reference_m), 3, cv::Scalar(60, 200, 230), cv::FILLED,
                cv::LINE_AA);
   }
-  cv::putText(panel, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+  DrawCaption(panel, caption);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "core/skeleton/body_model.h"
@@ -62,8 +63,14 @@ StatusOr<std::vector<uint8_t>> ConnectedSide(
     }
   }
   if (!seed) {
-    return Status::Error("part cutting: the " + limb +
-                         "'s joint lies outside the hull, on the wrong side of its plane");
+    std::ostringstream where;
+    where.precision(3);
+    where << "(" << seed_point.x() << ", " << seed_point.y() << ", " << seed_point.z() << ")";
+    return Status::Error("part cutting: no hull voxel within 3 cm of the " + limb + "'s joint " +
+                         where.str() + " m lies on the limb's side of its plane (" +
+                         std::to_string(hull.voxel_size_m * 1e3).substr(0, 4) +
+                         " mm voxels): the joint is outside the body, or the plane cuts the "
+                         "limb off above it");
   }
   std::vector<uint8_t> mask(hull.occupancy.size(), 0);
   std::deque<Eigen::Vector3i> queue = {*seed};
@@ -85,15 +92,19 @@ StatusOr<std::vector<uint8_t>> ConnectedSide(
   return mask;
 }
 
-ArmCut SweepArmPlane(const VoxelGrid& hull, const Eigen::Vector3d& shoulder,
-                     const Eigen::Vector3d& out, const Eigen::Vector3d& up,
-                     const PartCuttingOptions& options) {
+StatusOr<ArmCut> SweepArmPlane(const VoxelGrid& hull, const Eigen::Vector3d& shoulder,
+                               const Eigen::Vector3d& elbow, const Eigen::Vector3d& out,
+                               const Eigen::Vector3d& up, const PartCuttingOptions& options,
+                               const std::string& arm) {
   ArmCut best;
   best.voxels_cut = -1;
   best.sweep.clear();
+  const double upper_arm = (elbow - shoulder).norm();
   for (double a = options.arm_sweep_min_deg; a <= options.arm_sweep_max_deg + 1e-9;
        a += options.arm_sweep_step_deg) {
     const Eigen::Vector3d n = std::cos(a * kDegToRad) * out + std::sin(a * kDegToRad) * up;
+    // The plane keeps the elbow, and so the upper arm, on the arm's side.
+    if ((elbow - shoulder).dot(n) < options.arm_min_elbow_clearance * upper_arm) continue;
     const int64_t cut = VoxelsCut(hull, shoulder, n, options.arm_cut_radius_m);
     best.sweep.push_back({a, cut});
     // Ties keep the plane nearest to the vertical.
@@ -103,6 +114,11 @@ ArmCut SweepArmPlane(const VoxelGrid& hull, const Eigen::Vector3d& shoulder,
       best.normal = n;
       best.voxels_cut = cut;
     }
+  }
+  if (best.voxels_cut < 0) {
+    return Status::Error("part cutting: no plane of the " + arm +
+                         "'s sweep keeps its elbow on the "
+                         "arm's side (is the elbow above the shoulder?)");
   }
   return best;
 }
@@ -117,6 +133,9 @@ Status PartCuttingOptions::Check() const {
   if (!(arm_sweep_step_deg > 0)) return Status::Error("arm_sweep_step_deg: expected > 0");
   if (!(arm_cut_radius_m > 0 && arm_cut_radius_m <= 1)) {
     return Status::Error("arm_cut_radius_m: expected a distance in (0, 1] m");
+  }
+  if (!(arm_min_elbow_clearance >= 0 && arm_min_elbow_clearance < 1)) {
+    return Status::Error("arm_min_elbow_clearance: expected a fraction in [0, 1)");
   }
   if (!(arm_min_lateral_fraction >= 0 && arm_min_lateral_fraction <= 1)) {
     return Status::Error("arm_min_lateral_fraction: expected a fraction in [0, 1]");
@@ -148,8 +167,10 @@ StatusOr<PartCutting> CutIntoParts(const VoxelGrid& hull,
     double min_lateral = 0;
   };
   PartCutting cut;
-  cut.left_arm = SweepArmPlane(hull, at("left_shoulder"), axes.left, axes.up, options);
-  cut.right_arm = SweepArmPlane(hull, at("right_shoulder"), -axes.left, axes.up, options);
+  SFSAT_ASSIGN_OR_RETURN(cut.left_arm, SweepArmPlane(hull, at("left_shoulder"), at("left_elbow"),
+                                                     axes.left, axes.up, options, "left arm"));
+  SFSAT_ASSIGN_OR_RETURN(cut.right_arm, SweepArmPlane(hull, at("right_shoulder"), at("right_elbow"),
+                                                      -axes.left, axes.up, options, "right arm"));
   const double tilt = options.leg_plane_deg * kDegToRad;
   cut.left_leg_normal = -std::cos(tilt) * axes.up + std::sin(tilt) * axes.left;
   cut.right_leg_normal = -std::cos(tilt) * axes.up - std::sin(tilt) * axes.left;

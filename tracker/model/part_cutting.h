@@ -6,11 +6,11 @@
 //    the body's up and outward (left for the left arm) axes, normal
 //    n = cos(a) out + sin(a) up for a in [arm_sweep_min_deg, arm_sweep_max_deg];
 //    the plane that cuts the fewest occupied hull voxels within arm_cut_radius_m
-//    of the shoulder (the armpit) is kept. Arm points lie on its outer side and
-//    farther out than arm_min_lateral_fraction of the shoulder's distance from
-//    the body's midline (the head and neck never count), and are connected to
-//    the elbow through such voxels of the hull (a thigh beside a hanging hand
-//    is not).
+//    of the shoulder (the armpit) is kept, among those that leave the elbow at
+//    least arm_min_elbow_clearance of the upper arm's length beyond them. Arm points lie on its
+//    outer side and farther out than arm_min_lateral_fraction of the shoulder's distance from the
+//    body's midline (the head and neck never count), and are connected to the elbow through such
+//    voxels of the hull (a thigh beside a hanging hand is not).
 //  - legs, among the points that are not an arm's: two planes through the hips
 //    tilted leg_plane_deg from the horizontal, normal
 //    n = -cos(leg_plane_deg) up + sin(leg_plane_deg) out (the leg's side of the
@@ -42,6 +42,7 @@ struct PartCuttingOptions {
   // Voxels farther than this from the shoulder do not count against a plane:
   // the sweep looks for the gap at the armpit, not for cuts through the legs.
   double arm_cut_radius_m = 0.15;
+  double arm_min_elbow_clearance = 0.1;
   double arm_min_lateral_fraction = 0.5;
   double leg_plane_deg = 45.0;
 
@@ -57,6 +58,8 @@ struct PartCuttingOptions {
     v.Field("arm_sweep_step_deg", &O::arm_sweep_step_deg, "deg", "... in steps of");
     v.Field("arm_cut_radius_m", &O::arm_cut_radius_m, "m",
             "hull voxels within this of the shoulder count against an arm plane");
+    v.Field("arm_min_elbow_clearance", &O::arm_min_elbow_clearance, "",
+            "an arm plane leaves the elbow at least this fraction of the upper arm beyond it");
     v.Field("arm_min_lateral_fraction", &O::arm_min_lateral_fraction, "",
             "arm points lie at least this fraction of the shoulder's distance out from the "
             "midline");

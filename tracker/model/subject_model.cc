@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/skeleton/body_model.h"
+#include "core/util/format_fixed.h"
 
 namespace sfsat {
 namespace {
@@ -25,14 +26,6 @@ std::string ProximalRole(const std::string& role) {
   if (ends_with("elbow")) return replace("elbow", "shoulder");
   if (ends_with("knee")) return replace("knee", "hip");
   return "";
-}
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
 }
 
 // The model's joints, torso pivot and end sites from the merged skeleton.
@@ -133,12 +126,13 @@ StatusOr<SubjectModel> BuildSubjectModel(const SubjectModelInputs& inputs,
     joint.centre_m = registration->centre_m;
     joint.axis = registration->axis;
     out.registered[role] = joint;
-    std::string line = role + ": centre (" + Fixed(joint.centre_m.x(), 4) + ", " +
-                       Fixed(joint.centre_m.y(), 4) + ", " + Fixed(joint.centre_m.z(), 4) +
+    std::string line = role + ": centre (" + FormatFixed(joint.centre_m.x(), 4) + ", " +
+                       FormatFixed(joint.centre_m.y(), 4) + ", " +
+                       FormatFixed(joint.centre_m.z(), 4) +
                        ") m in the reference frame; body registration " +
-                       Fixed(registration->body_alignment.cost_per_term, 4) + " per term";
+                       FormatFixed(registration->body_alignment.cost_per_term, 4) + " per term";
     if (registration->limb_rotated) {
-      line += ", straight limb turned " + Fixed(registration->limb_rotation_deg, 2) +
+      line += ", straight limb turned " + FormatFixed(registration->limb_rotation_deg, 2) +
               " deg about " + proximal_role;
     }
     log(line);
@@ -151,10 +145,11 @@ StatusOr<SubjectModel> BuildSubjectModel(const SubjectModelInputs& inputs,
   out.merged = out.registered;
   if (options.symmetry) {
     SFSAT_ASSIGN_OR_RETURN(out.symmetry, ApplySymmetryRules(out.axes, &out.merged));
-    log("symmetry: shoulder heights differed by " + Fixed(out.symmetry.shoulder_height_mm, 1) +
-        " mm, hips " + Fixed(out.symmetry.hip_height_mm, 1) + " mm, upper arms " +
-        Fixed(out.symmetry.upper_arm_length_mm, 1) + " mm, thighs " +
-        Fixed(out.symmetry.thigh_length_mm, 1) + " mm");
+    log("symmetry: shoulder heights differed by " +
+        FormatFixed(out.symmetry.shoulder_height_mm, 1) + " mm, hips " +
+        FormatFixed(out.symmetry.hip_height_mm, 1) + " mm, upper arms " +
+        FormatFixed(out.symmetry.upper_arm_length_mm, 1) + " mm, thighs " +
+        FormatFixed(out.symmetry.thigh_length_mm, 1) + " mm");
   }
   OrientHingeAxes(out.axes, &out.merged);
 
@@ -167,8 +162,8 @@ StatusOr<SubjectModel> BuildSubjectModel(const SubjectModelInputs& inputs,
   SFSAT_ASSIGN_OR_RETURN(out.cutting, CutIntoParts(out.shape.hull.grid, positions, out.merged,
                                                    out.axes, options.cutting));
   log("cut " + std::to_string(positions.size()) + " surface points into parts (arm planes at " +
-      Fixed(out.cutting.left_arm.angle_deg, 0) + " and " +
-      Fixed(out.cutting.right_arm.angle_deg, 0) + " deg)");
+      FormatFixed(out.cutting.left_arm.angle_deg, 0) + " and " +
+      FormatFixed(out.cutting.right_arm.angle_deg, 0) + " deg)");
 
   if (options.waist)
     SplitTrunkAtSpine(positions, out.merged.at("spine").centre_m, out.axes, &out.cutting);

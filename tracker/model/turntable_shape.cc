@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/util/format_fixed.h"
 #include "core/util/parallel_for.h"
 #include "tracker/model/hull_refinement.h"
 #include "tracker/sfs/silhouette_cone_box.h"
@@ -15,14 +16,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::string Fixed(double value, int decimals) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(decimals);
-  out << value;
-  return out.str();
 }
 
 // Median over the CSPs of the RMS color difference (RGB [0, 1]) to the other
@@ -56,23 +49,23 @@ std::vector<std::string> ShapeWarnings(const TurntableShape& shape,
   if (shape.reference_local_contrast < options.warn_min_local_contrast) {
     warnings.push_back(
         "nearly untextured subject: neighbouring CSPs of the reference frame differ in color by " +
-        Fixed(shape.reference_local_contrast, 3) + " RMS (median, RGB [0, 1]), less than " +
-        Fixed(options.warn_min_local_contrast, 3) +
+        FormatFixed(shape.reference_local_contrast, 3) + " RMS (median, RGB [0, 1]), less than " +
+        FormatFixed(options.warn_min_local_contrast, 3) +
         ": the color term constrains the motions only at color borders and shading, and a "
         "motion that keeps the points inside the silhouettes (mostly a turn about the "
         "vertical axis) is fixed by the silhouettes alone (the paper's ambiguous case)");
   }
   if (shape.median_csps_per_frame < options.warn_min_csps_per_frame) {
-    warnings.push_back("few colored surface points: " + Fixed(shape.median_csps_per_frame, 0) +
-                       " per frame (median), fewer than " +
-                       std::to_string(options.warn_min_csps_per_frame) +
-                       ": the alignment rests on few points");
+    warnings.push_back(
+        "few colored surface points: " + FormatFixed(shape.median_csps_per_frame, 0) +
+        " per frame (median), fewer than " + std::to_string(options.warn_min_csps_per_frame) +
+        ": the alignment rests on few points");
   }
   if (a.coarse_search && a.coarse_search->ambiguity_ratio < options.warn_max_ambiguity_ratio) {
     const CoarseYawSearchResult& c = *a.coarse_search;
     warnings.push_back("ambiguous first step: the coarse yaw search's best candidate (" +
-                       Fixed(c.candidates[c.best].final_yaw_deg, 1) + " deg) costs only " +
-                       Fixed(c.ambiguity_ratio, 2) +
+                       FormatFixed(c.candidates[c.best].final_yaw_deg, 1) + " deg) costs only " +
+                       FormatFixed(c.ambiguity_ratio, 2) +
                        "x less than a different yaw: the turntable's speed is not determined");
   }
   const LoopClosureReport& loop = a.loop_closure;
@@ -81,17 +74,18 @@ std::vector<std::string> ShapeWarnings(const TurntableShape& shape,
     warnings.push_back("the alignments disagree: after loop closure the edge from frame " +
                        std::to_string(loop.worst_edge_from_frame) + " to frame " +
                        std::to_string(loop.worst_edge_to_frame) + " is still off by " +
-                       Fixed(loop.max_edge_rotation_deg_after, 2) + " deg / " +
-                       Fixed(loop.max_edge_translation_mm_after, 1) + " mm (more than " +
-                       Fixed(options.warn_max_edge_rotation_deg, 2) + " deg / " +
-                       Fixed(options.warn_max_edge_translation_mm, 1) +
+                       FormatFixed(loop.max_edge_rotation_deg_after, 2) + " deg / " +
+                       FormatFixed(loop.max_edge_translation_mm_after, 1) + " mm (more than " +
+                       FormatFixed(options.warn_max_edge_rotation_deg, 2) + " deg / " +
+                       FormatFixed(options.warn_max_edge_translation_mm, 1) +
                        " mm): some motions are wrong");
   }
   const SilhouetteCoverage& coverage = shape.coverage;
   if (coverage.mean_fraction < options.warn_min_coverage) {
-    warnings.push_back("the refined hull fills only " + Fixed(100.0 * coverage.mean_fraction, 1) +
+    warnings.push_back("the refined hull fills only " +
+                       FormatFixed(100.0 * coverage.mean_fraction, 1) +
                        " % of the silhouettes on average (less than " +
-                       Fixed(100.0 * options.warn_min_coverage, 0) +
+                       FormatFixed(100.0 * options.warn_min_coverage, 0) +
                        " %): silhouette holes and noise or a calibration error carve it; a "
                        "tolerance of missed views (max_missed_views) keeps more");
   }
