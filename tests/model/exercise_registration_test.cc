@@ -5,9 +5,10 @@
 // the whole object moved by a known rigid motion G. The body registration must
 // find G, the straight-limb rotation about the pivot must find -8 degrees, and
 // the distal joint must land where it lies on the straight limb. The images are
-// ray cast with the texture moving with each part; the points are exact surface
-// samples with their texture (the CSPs a perfect extraction gives), so that the
-// test is of the registration, not of the CSPs.
+// ray cast with the texture moving with each part. The limb's points are exact
+// surface samples (the thin limb keeps few CSPs), aligned by silhouettes alone
+// (the samples' texture colors are not the prepared images' colors); the body's
+// are the frame's CSPs, aligned by silhouettes and colors.
 #include "tracker/model/exercise_registration.h"
 
 #include <gtest/gtest.h>

@@ -6,6 +6,7 @@
 
 #include "core/skeleton/body_model.h"
 #include "core/util/format_fixed.h"
+#include "tracker/model/outer_surface.h"
 
 namespace sfsat {
 namespace {
@@ -153,12 +154,24 @@ StatusOr<SubjectModel> BuildSubjectModel(const SubjectModelInputs& inputs,
   }
   OrientHingeAxes(out.axes, &out.merged);
 
-  // The model's points: every surface voxel of the refined hull, so that the
-  // surface stays closed (the tracker's collision solids flood its outside).
-  // The few no view colored (armpits, soles) keep their grey; no view sees them
-  // at run time either.
+  // The model's points: every voxel of the refined hull's outer surface
+  // (outer_surface.h: not the walls of cavities that silhouette holes carve), so
+  // that the surface stays closed (the tracker's collision solids flood its
+  // outside). The few no view colored (armpits, soles) keep their grey; no view
+  // sees them at run time either.
   const ShapeSurface& surface = out.shape.surface;
-  const std::vector<Eigen::Vector3d>& positions = surface.positions_m;
+  const std::vector<uint8_t> outer = OuterSurfaceVoxels(out.shape.hull);
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<size_t> kept;
+  for (size_t i = 0; i < surface.positions_m.size(); ++i) {
+    if (i < outer.size() && !outer[i]) continue;
+    positions.push_back(surface.positions_m[i]);
+    kept.push_back(i);
+  }
+  if (positions.size() < surface.positions_m.size()) {
+    log("left out " + std::to_string(surface.positions_m.size() - positions.size()) +
+        " surface voxels on the walls of cavities inside the hull");
+  }
   SFSAT_ASSIGN_OR_RETURN(out.cutting, CutIntoParts(out.shape.hull.grid, positions, out.merged,
                                                    out.axes, options.cutting));
   log("cut " + std::to_string(positions.size()) + " surface points into parts (arm planes at " +
@@ -182,7 +195,7 @@ StatusOr<SubjectModel> BuildSubjectModel(const SubjectModelInputs& inputs,
   for (size_t k = 0; k < positions.size(); ++k) {
     ModelPoint point;
     point.position_in_reference_m = positions[k];
-    point.color_rgb = surface.colors_rgb[k].cast<double>().cwiseMax(0.0).cwiseMin(1.0);
+    point.color_rgb = surface.colors_rgb[kept[k]].cast<double>().cwiseMax(0.0).cwiseMin(1.0);
     point.part_id = out.cutting.part_ids[k];
     model.points.push_back(point);
   }

@@ -33,7 +33,14 @@
 namespace sfsat {
 
 struct SubjectModelOptions {
-  TurntableShapeOptions shape;
+  // The turntable stage, its refined hull keeping voxels that at most 2 of the
+  // views miss: one hole in one silhouette (real masks have them) would
+  // otherwise carve a tunnel through the body, and the model's surface with it.
+  TurntableShapeOptions shape = [] {
+    TurntableShapeOptions s;
+    s.refinement.max_missed_views = 2;
+    return s;
+  }();
   OneJointOptions joint;
   ExerciseRegistrationOptions registration;
   PartCuttingOptions cutting;
