@@ -49,50 +49,16 @@ Rigid3d LimbTurn(double yaw_deg) {
   return Rigid3d(q, kPivot - q * kPivot);
 }
 
-// Each part's scene moved by its motion (world = motion * scene point), ray cast
-// per pixel; the nearer part's texture, taken in its own scene coordinates, so
-// that the texture moves with the part.
+// The parts rendered (tests/testing/sfs_test_scene.h RenderParts) and prepared.
 RigidFrame Prepare(const std::vector<std::pair<testing::Scene, Rigid3d>>& parts,
                    const CameraRig& rig) {
-  std::vector<cv::Mat> images, masks;
-  for (const Camera& cam : rig.cameras) {
-    const int w = cam.intrinsics.width, h = cam.intrinsics.height;
-    cv::Mat mask(h, w, CV_8UC1, cv::Scalar(0)), image(h, w, CV_8UC3, cv::Scalar(0, 0, 0));
-    const Eigen::Vector3d o = cam.CenterInWorld();
-    const Eigen::Matrix3d world_from_cam = cam.cam_from_world.RotationMatrix().transpose();
-    const auto& k = cam.intrinsics;
-    for (int r = 0; r < h; ++r) {
-      for (int c = 0; c < w; ++c) {
-        const Eigen::Vector3d d =
-            (world_from_cam * Eigen::Vector3d((c - k.cx) / k.fx, (r - k.cy) / k.fy, 1))
-                .normalized();
-        double best = std::numeric_limits<double>::infinity();
-        Eigen::Vector3d hit;
-        for (const auto& [scene, motion] : parts) {
-          const Rigid3d inverse = motion.Inverse();
-          const Eigen::Vector3d os = inverse * o, ds = inverse.rotation * d;
-          const double t = scene.Hit(os, ds);
-          if (t < best) {
-            best = t;
-            hit = os + t * ds;
-          }
-        }
-        if (!std::isfinite(best)) continue;
-        mask.at<uint8_t>(r, c) = 255;
-        const Eigen::Vector3f rgb = testing::Scene::Texture(hit);
-        image.at<cv::Vec3b>(r, c) = cv::Vec3b(cv::saturate_cast<uint8_t>(rgb.z() * 255),
-                                              cv::saturate_cast<uint8_t>(rgb.y() * 255),
-                                              cv::saturate_cast<uint8_t>(rgb.x() * 255));
-      }
-    }
-    images.push_back(image);
-    masks.push_back(mask);
-  }
+  const testing::RenderedFrame rendered = testing::RenderParts(parts, rig);
   RigidFrameOptions options;
   options.sfs.hull.voxel_size_m = 0.005;
   options.sfs.edges.boundary_step_px = 1;
   options.max_points = 0;
-  StatusOr<RigidFrame> prepared = PrepareRigidFrame(0, rig, images, masks, options);
+  StatusOr<RigidFrame> prepared =
+      PrepareRigidFrame(0, rig, rendered.images, rendered.masks, options);
   EXPECT_TRUE(prepared.ok()) << prepared.message();
   return std::move(*prepared);
 }

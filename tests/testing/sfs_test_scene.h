@@ -10,9 +10,11 @@
 #include <functional>
 #include <limits>
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
 
 #include "core/camera/rig.h"
+#include "core/geometry/rigid3.h"
 #include "tracker/sfs/silhouette_view.h"
 
 namespace sfsat::testing {
@@ -132,7 +134,13 @@ inline CameraRig TestRing(int width = 160, int height = 120, double fov_deg = 22
   return MakeRingRig(o);
 }
 
-inline RenderedFrame Render(const Scene& scene, const CameraRig& rig) {
+// Casts each pixel-centre ray of every camera: hit(o, d) gives the point whose
+// texture colors the pixel (the ray's origin o, unit direction d), or false for
+// the background.
+inline RenderedFrame RenderRays(
+    const CameraRig& rig,
+    const std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&, Eigen::Vector3d*)>&
+        hit) {
   RenderedFrame f;
   f.rig = rig;
   for (const Camera& cam : rig.cameras) {
@@ -146,10 +154,10 @@ inline RenderedFrame Render(const Scene& scene, const CameraRig& rig) {
         const Eigen::Vector3d d =
             (world_from_cam * Eigen::Vector3d((c - k.cx) / k.fx, (r - k.cy) / k.fy, 1))
                 .normalized();
-        const double t = scene.Hit(o, d);
-        if (!std::isfinite(t)) continue;
+        Eigen::Vector3d textured;
+        if (!hit(o, d, &textured)) continue;
         mask.at<uint8_t>(r, c) = 255;
-        const Eigen::Vector3f rgb = Scene::Texture(o + t * d);
+        const Eigen::Vector3f rgb = Scene::Texture(textured);
         image.at<cv::Vec3b>(r, c) = cv::Vec3b(cv::saturate_cast<uint8_t>(rgb.z() * 255),
                                               cv::saturate_cast<uint8_t>(rgb.y() * 255),
                                               cv::saturate_cast<uint8_t>(rgb.x() * 255));
@@ -159,6 +167,37 @@ inline RenderedFrame Render(const Scene& scene, const CameraRig& rig) {
     f.images.push_back(image);
   }
   return f;
+}
+
+inline RenderedFrame Render(const Scene& scene, const CameraRig& rig) {
+  return RenderRays(
+      rig, [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector3d* textured) {
+        const double t = scene.Hit(o, d);
+        if (!std::isfinite(t)) return false;
+        *textured = o + t * d;
+        return true;
+      });
+}
+
+// Several parts, each a scene moved by its motion (world = motion * scene
+// point); the nearer part colors a pixel with its texture taken in its own scene
+// coordinates, so that the texture moves with the part.
+inline RenderedFrame RenderParts(const std::vector<std::pair<Scene, Rigid3d>>& parts,
+                                 const CameraRig& rig) {
+  return RenderRays(
+      rig, [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector3d* textured) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& [scene, motion] : parts) {
+          const Rigid3d inverse = motion.Inverse();
+          const Eigen::Vector3d os = inverse * o, ds = inverse.rotation * d;
+          const double t = scene.Hit(os, ds);
+          if (t < best) {
+            best = t;
+            *textured = os + t * ds;
+          }
+        }
+        return std::isfinite(best);
+      });
 }
 
 inline Scene OneSphere() { return Scene{{{Eigen::Vector3d(0.02, -0.03, 1.0), 0.3}}, {}}; }
