@@ -142,6 +142,21 @@ add_test(NAME cli.track_kick_small
 set_tests_properties(cli.track_kick_small PROPERTIES
                      FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
                      FIXTURES_SETUP cli_kick_small_track TIMEOUT 600)
+# Results do not depend on the thread count: KICK tracked on 1 and on 3 threads gives the
+# same state.csv, byte for byte.
+foreach(threads 1 3)
+  add_test(NAME cli.track_kick_small_threads_${threads}
+           COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small
+                   -o ${cli_dir}/kick_small_threads_${threads} --threads ${threads} --quiet)
+  set_tests_properties(cli.track_kick_small_threads_${threads} PROPERTIES
+                       FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
+                       FIXTURES_SETUP cli_kick_small_threads TIMEOUT 600)
+endforeach()
+add_test(NAME cli.track_state_independent_of_threads
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${cli_dir}/kick_small_threads_1/state.csv
+                 ${cli_dir}/kick_small_threads_3/state.csv)
+set_tests_properties(cli.track_state_independent_of_threads PROPERTIES
+                     FIXTURES_REQUIRED cli_kick_small_threads)
 # Trunk segments (beyond the paper): the oracle model split at the spine and chest,
 # tracked and scored like the paper's.
 add_test(NAME cli.model_oracle_trunk_small

@@ -127,7 +127,8 @@ struct ArticulatedAlignmentOptions {
             "LM stops when an iteration lowers the cost by less than this fraction (Ceres' "
             "function_tolerance): larger saves iterations for a less converged pose");
     v.Group("visibility", &O::visibility);
-    v.Field("num_threads", &O::num_threads, "", "threads of each LM run's evaluations");
+    v.Field("num_threads", &O::num_threads, "",
+            "threads of each LM run's evaluations; results do not depend on it");
     v.Field("solver", &O::solver, "",
             "the LM solver: Ceres' LM iteration on a dense system that each part adds its "
             "J^T J to (`dense_lm`), or ceres::Solve with sparse or dense normal Cholesky");

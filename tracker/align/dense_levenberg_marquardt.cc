@@ -108,60 +108,68 @@ bool TermCost(const Term& term, Scratch* scratch, double* cost) {
   return std::isfinite(*cost);
 }
 
+// The terms are summed in kNumChunks contiguous, fixed ranges whatever the
+// number of threads, and the ranges' sums are added in range order: the result
+// is then the same, bit for bit, for any thread count.
+constexpr int kNumChunks = 16;
+
 class Evaluator {
  public:
   Evaluator(std::vector<Term> terms, int num_free, int num_threads)
       : terms_(std::move(terms)), num_free_(num_free) {
-    num_workers_ = NumWorkers(num_threads, static_cast<int64_t>(terms_.size()));
-    scratch_.resize(num_workers_);
-    // Contiguous, fixed ranges of terms per worker: the sums are then added in
-    // the same order whatever the scheduling.
     const size_t n = terms_.size();
-    for (int w = 0; w <= num_workers_; ++w) range_.push_back(n * w / num_workers_);
+    const int num_chunks = static_cast<int>(std::max<size_t>(1, std::min<size_t>(n, kNumChunks)));
+    for (int c = 0; c <= num_chunks; ++c) range_.push_back(n * c / num_chunks);
+    num_workers_ = NumWorkers(num_threads, num_chunks);
+    scratch_.resize(num_workers_);
+    partial_.resize(num_chunks);
   }
 
   bool Linearize(Linearization* out) {
-    std::vector<Linearization> partial(num_workers_);
-    std::vector<char> ok(num_workers_, 1);
-    ParallelFor(num_workers_, num_workers_, [&](int64_t w, int /*worker*/) {
-      Linearization& mine = partial[w];
-      mine.jtj = Eigen::MatrixXd::Zero(num_free_, num_free_);
-      mine.jtr = Eigen::VectorXd::Zero(num_free_);
-      for (size_t t = range_[w]; t < range_[w + 1]; ++t) {
-        if (!AddTerm(terms_[t], &scratch_[w], &mine)) {
-          ok[w] = 0;
+    const int num_chunks = static_cast<int>(range_.size()) - 1;
+    std::vector<Linearization>& partial = partial_;
+    std::vector<char> ok(num_chunks, 1);
+    ParallelFor(num_chunks, num_workers_, [&](int64_t c, int worker) {
+      Linearization& mine = partial[c];
+      mine.jtj.setZero(num_free_, num_free_);
+      mine.jtr.setZero(num_free_);
+      mine.cost = 0;
+      for (size_t t = range_[c]; t < range_[c + 1]; ++t) {
+        if (!AddTerm(terms_[t], &scratch_[worker], &mine)) {
+          ok[c] = 0;
           return;
         }
       }
     });
-    *out = std::move(partial[0]);
+    *out = partial[0];
     if (!ok[0]) return false;
-    for (int w = 1; w < num_workers_; ++w) {
-      if (!ok[w]) return false;
-      out->jtj += partial[w].jtj;
-      out->jtr += partial[w].jtr;
-      out->cost += partial[w].cost;
+    for (int c = 1; c < num_chunks; ++c) {
+      if (!ok[c]) return false;
+      out->jtj += partial[c].jtj;
+      out->jtr += partial[c].jtr;
+      out->cost += partial[c].cost;
     }
     return true;
   }
 
   bool Cost(double* cost) {
-    std::vector<double> partial(num_workers_, 0.0);
-    std::vector<char> ok(num_workers_, 1);
-    ParallelFor(num_workers_, num_workers_, [&](int64_t w, int /*worker*/) {
-      for (size_t t = range_[w]; t < range_[w + 1]; ++t) {
-        double c = 0;
-        if (!TermCost(terms_[t], &scratch_[w], &c)) {
-          ok[w] = 0;
+    const int num_chunks = static_cast<int>(range_.size()) - 1;
+    std::vector<double> partial(num_chunks, 0.0);
+    std::vector<char> ok(num_chunks, 1);
+    ParallelFor(num_chunks, num_workers_, [&](int64_t c, int worker) {
+      for (size_t t = range_[c]; t < range_[c + 1]; ++t) {
+        double term_cost = 0;
+        if (!TermCost(terms_[t], &scratch_[worker], &term_cost)) {
+          ok[c] = 0;
           return;
         }
-        partial[w] += c;
+        partial[c] += term_cost;
       }
     });
     *cost = 0;
-    for (int w = 0; w < num_workers_; ++w) {
-      if (!ok[w]) return false;
-      *cost += partial[w];
+    for (int c = 0; c < num_chunks; ++c) {
+      if (!ok[c]) return false;
+      *cost += partial[c];
     }
     return true;
   }
@@ -178,6 +186,7 @@ class Evaluator {
   int num_workers_ = 1;
   std::vector<Scratch> scratch_;
   std::vector<size_t> range_;
+  std::vector<Linearization> partial_;  // per range, reused by every Linearize
 };
 
 }  // namespace
