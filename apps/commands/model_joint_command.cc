@@ -16,6 +16,7 @@
 #include "core/sequence/sequence.h"
 #include "tracker/model/joint_output.h"
 #include "tracker/model/one_joint_sfs.h"
+#include "tracker/model/subject_model.h"
 
 #ifndef SFSAT_GIT_COMMIT
 #define SFSAT_GIT_COMMIT "unknown"
@@ -39,12 +40,6 @@ const std::vector<std::string>& ExerciseJoints() {
                                                   "right_elbow",   "left_hip",       "right_hip",
                                                   "left_knee",     "right_knee",     "spine"};
   return joints;
-}
-
-JointKind KindOfJoint(const std::string& joint) {
-  const bool hinge =
-      joint.find("elbow") != std::string::npos || joint.find("knee") != std::string::npos;
-  return hinge ? JointKind::kHinge : JointKind::kBall;
 }
 
 std::string OptionsTable() { return OptionsTableMarkdown(OptionRows(OneJointOptions())); }
@@ -71,7 +66,7 @@ Status RunModelJoint(const ModelJointOptions& o) {
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader reader, SequenceReader::Open(o.sequence));
   log("reading " + o.sequence);
   SFSAT_ASSIGN_OR_RETURN(const TurntableInput input, ReadTurntableInput(reader, {}, o.threads));
-  const JointKind kind = KindOfJoint(o.joint);
+  const JointKind kind = KindOfJointRole(o.joint);
   log(o.joint + " (" + JointKindName(kind) + " joint) from " + std::to_string(input.frames.size()) +
       " frames x " + std::to_string(input.rig().size()) + " cameras");
   StatusOr<OneJointResult> result = EstimateOneJoint(input, kind, options, log);
