@@ -83,8 +83,9 @@ void SetUp(CLI::App& cmd, CommandAction* action) {
   AddOptionSourceFlags(cmd, &o->run.options, "alignment.tau=0.1");
   AddOptionsTableFlag(cmd, TrackOptionsTable);
   cmd.add_option("--init", o->run.init_file,
-                 "Initial state: a state.csv (first row) or one CSV row of DOF values (= "
-                 "initialisation.state)");
+                 "Initial state: a state.csv (first row), one CSV row of DOF values (= "
+                 "initialisation.state), or 'oracle': the sequence's true state (an ablation, "
+                 "labelled initialisation.state_source = oracle in the outputs)");
   cmd.add_option("--overlay-frames", o->overlay_frames,
                  "Frames to draw overlays for, N,N,... (default: first, middle, last)");
   cmd.add_option("--overlay-camera", o->run.overlay_camera, "Camera name or index for overlays");

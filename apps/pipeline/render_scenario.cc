@@ -66,7 +66,11 @@ std::vector<std::string> ScenarioInputs(const ScenarioSpec& spec) {
 StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::string& out_dir,
                                       const std::string& shown_dir, const RenderOverrides& o) {
   SFSAT_ASSIGN_OR_RETURN(Avatar avatar, BuildAvatar(spec.avatar));
-  SFSAT_ASSIGN_OR_RETURN(std::vector<SkeletonPose> poses, GenerateMotion(spec, avatar.skeleton));
+  nlohmann::json import_report;
+  std::string import_text;
+  SFSAT_ASSIGN_OR_RETURN(std::vector<SkeletonPose> poses,
+                         GenerateMotion(spec, avatar.skeleton, &import_report, &import_text));
+  if (!o.quiet && !import_text.empty()) std::cerr << spec.name << ": " << import_text;
   const CameraRig rig = MakeRingRig(spec.rig);
 
   SequenceRenderOptions options;
@@ -94,6 +98,7 @@ StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::strin
                      {"avatar_vertices", avatar.mesh.num_vertices()},
                      {"avatar_triangles", avatar.mesh.num_triangles()},
                      {"config", config}};
+  if (!import_report.is_null()) info.provenance["motion_import"] = import_report;
 
   SFSAT_ASSIGN_OR_RETURN(
       SequenceRenderSummary summary,

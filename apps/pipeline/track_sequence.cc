@@ -10,6 +10,7 @@
 #include "core/io/output_folder.h"
 #include "core/model/articulated_model_io.h"
 #include "core/sequence/sequence.h"
+#include "metrics/track/true_state.h"
 #include "tracker/track/sequence_tracker.h"
 
 namespace sfsat {
@@ -39,8 +40,9 @@ json TrackShorthandKeys(const TrackShorthandFlags& f) {
 StatusOr<TrackerOptions> TrackerOptionsOfRun(const TrackRunOptions& o) {
   TrackerOptions options;
   SFSAT_RETURN_IF_ERROR(ApplyOptionSources(o.options, &options).WithContext("tracker options"));
-  if (!o.init_file.empty()) {
+  if (!o.init_file.empty() && o.init_file != kOracleInit) {
     SFSAT_ASSIGN_OR_RETURN(options.initialisation.state, ReadInitialState(o.init_file));
+    options.initialisation.state_source = "file";
   }
   return options;
 }
@@ -48,9 +50,21 @@ StatusOr<TrackerOptions> TrackerOptionsOfRun(const TrackRunOptions& o) {
 std::string TrackOptionsTable() { return OptionsTableMarkdown(OptionRows(TrackerOptions())); }
 
 StatusOr<TrackResult> RunTrack(const TrackRunOptions& o) {
-  SFSAT_ASSIGN_OR_RETURN(const TrackerOptions options, TrackerOptionsOfRun(o));
+  SFSAT_ASSIGN_OR_RETURN(TrackerOptions options, TrackerOptionsOfRun(o));
   SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel model, ReadArticulatedModel(o.model));
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader sequence, SequenceReader::Open(o.sequence));
+  if (o.init_file == kOracleInit) {
+    // The harness computes the true first state from gt/; the tracker only sees a state.
+    StatusOr<std::vector<std::vector<double>>> truth =
+        TrueModelStates(model, o.sequence, {o.first_frame}, "");
+    if (!truth.ok()) return truth.status().WithContext("--init oracle");
+    options.initialisation.state = truth->front();
+    options.initialisation.state_source = "oracle";
+    if (!o.quiet) {
+      std::cerr << "track: starting from the true state of frame " << o.first_frame
+                << " (--init oracle, an ablation)\n";
+    }
+  }
   const int last = o.last_frame < 0 ? sequence.info().num_frames - 1 : o.last_frame;
   SFSAT_ASSIGN_OR_RETURN(const int overlay_camera,
                          FindOverlayCamera(sequence.calibration(), o.overlay_camera));
@@ -64,10 +78,11 @@ StatusOr<TrackResult> RunTrack(const TrackRunOptions& o) {
   // only when complete (core/io/output_folder.h).
   SFSAT_ASSIGN_OR_RETURN(
       OutputFolder folder,
-      OutputFolder::Prepare(o.output,
-                            {.kind = "track",
-                             .inputs = {o.model, o.sequence, o.init_file, o.options.config_file},
-                             .force = o.force}));
+      OutputFolder::Prepare(
+          o.output, {.kind = "track",
+                     .inputs = {o.model, o.sequence, o.init_file == kOracleInit ? "" : o.init_file,
+                                o.options.config_file},
+                     .force = o.force}));
   if (!o.quiet) {
     std::cerr << "track: " << tracker.model().points.size() << " model points after thinning to "
               << options.model.point_spacing_m * 1e3 << " mm\n";

@@ -15,14 +15,18 @@
 
 namespace sfsat {
 
+// `--init oracle`: start from the true state of the first frame (metrics/track/true_state.h).
+inline constexpr const char* kOracleInit = "oracle";
+
 struct TrackRunOptions {
   std::string model;     // model directory (docs/model_format.md)
   std::string sequence;  // sequence directory
   std::string output;    // output directory
   int first_frame = 0;
-  int last_frame = -1;              // -1: the sequence's last frame
-  OptionSources options;            // TrackerOptions keys (docs/tracking.md)
-  std::string init_file;            // initial state: a state.csv (its first row) or one CSV row
+  int last_frame = -1;    // -1: the sequence's last frame
+  OptionSources options;  // TrackerOptions keys (docs/tracking.md)
+  // Initial state: a state.csv (its first row), one CSV row, or kOracleInit.
+  std::string init_file;
   std::vector<int> overlay_frames;  // empty: first, middle, last
   std::string overlay_camera;       // name or index; empty: the first camera
   bool quiet = false;               // no progress on stderr

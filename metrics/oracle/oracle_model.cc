@@ -9,6 +9,7 @@
 #include "core/io/ply.h"
 #include "core/sequence/sequence.h"
 #include "core/skeleton/body_model.h"
+#include "core/skeleton/hinge_axis.h"
 
 namespace sfsat {
 namespace {
@@ -245,7 +246,7 @@ Eigen::Vector3d TrueHingeAxis(const Skeleton& skeleton, const GroundTruthFrame& 
   const Rigid3d rest = skeleton.WorldFromJointRest()[parent];
   const Eigen::Quaterniond motion =
       truth.world_from_joint[parent].rotation * rest.rotation.conjugate();
-  return (motion * Eigen::Vector3d::UnitX()).normalized();
+  return (motion * RestHingeAxis(skeleton, j)).normalized();
 }
 
 Status OracleModelOptions::Check() const {

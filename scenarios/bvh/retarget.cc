@@ -7,7 +7,9 @@
 
 #include "core/geometry/rotation.h"
 #include "core/skeleton/body_model.h"
+#include "core/skeleton/hinge_axis.h"
 #include "core/skeleton/pose_builder.h"
+#include "scenarios/bvh/hinge_projection.h"
 
 namespace sfsat {
 namespace {
@@ -122,7 +124,7 @@ RestPoses ComputeRestPoses(const BvhMotion& bvh, const Skeleton& target, const R
   const Eigen::Matrix3d axes_from_bvh = options.bvh_y_up
                                             ? Eigen::Matrix3d(BvhYUpFromSfsatZUp().transpose())
                                             : Eigen::Matrix3d::Identity();
-  rest.bvh_rest = BvhWorldFromJoint(bvh, -1);
+  rest.bvh_rest = BvhWorldFromJoint(bvh, options.rest_frame);
   const std::vector<Rigid3d> target_rest = target.WorldFromJointRest();
   const int num_bvh = static_cast<int>(bvh.joints.size());
   const int num_target = target.num_joints();
@@ -252,43 +254,100 @@ Status ComputeScales(const RoleMapping& mapping, const RestPoses& rest,
   return Status::Ok();
 }
 
+// An elbow or knee of the target put onto its hinge axis (hinge_projection.h).
+struct HingeLimb {
+  std::string role;  // "left_elbow"
+  int upper = -1;    // target joint of the proximal role ("left_shoulder")
+  int hinge = -1;    // target joint of the hinge role
+  int upper_k = -1;  // indices into RoleMapping::mapped
+  int hinge_k = -1;
+  Eigen::Vector3d u0, f0, axis;  // rest world: upper bone, lower bone, hinge axis
+};
+
+// The hinges whose proximal, hinge and distal roles are all mapped and have bones.
+std::vector<HingeLimb> FindHingeLimbs(const Skeleton& target, const RoleMapping& mapping,
+                                      const RestPoses& rest) {
+  std::vector<HingeLimb> limbs;
+  for (const MappedRole& r : mapping.mapped) {
+    if (!IsHingeRole(r.role)) continue;
+    const MappedRole* upper = mapping.Find(HingeProximalRole(r.role));
+    const int distal = target.FindRole(HingeDistalRole(r.role));
+    if (!upper || distal < 0) continue;
+    HingeLimb limb;
+    limb.role = r.role;
+    limb.upper = upper->target;
+    limb.hinge = r.target;
+    limb.upper_k = mapping.role_index.at(upper->role);
+    limb.hinge_k = mapping.role_index.at(r.role);
+    limb.u0 = rest.target_rest_pos[r.target] - rest.target_rest_pos[upper->target];
+    limb.f0 = rest.target_rest_pos[distal] - rest.target_rest_pos[r.target];
+    if (limb.u0.norm() < kMinBoneLength || limb.f0.norm() < kMinBoneLength) continue;
+    limb.u0.normalize();
+    limb.f0.normalize();
+    limb.axis = RestHingeAxis(target, r.target);
+    if (std::abs(limb.axis.dot(limb.u0)) > 1.0 - 1e-9) continue;
+    limbs.push_back(limb);
+  }
+  return limbs;
+}
+
+// What one hinge lost in one source frame (degrees).
+struct HingeLoss {
+  double residual_deg = 0.0;
+  double upper_twist_deg = 0.0;
+  double direction_error_deg = 0.0;
+};
+
 // One source frame -> target pose, with the root translation before
-// placement (steps 2 and 3 of the header comment).
+// placement (steps 2 and 3 of the header comment), and the hinge projection.
 class FrameRetargeter {
  public:
   FrameRetargeter(const BvhMotion& bvh, const Skeleton& target, const RoleMapping& mapping,
                   const RestPoses& rest, const std::vector<Eigen::Quaterniond>& correction,
-                  double root_scale)
+                  const std::vector<HingeLimb>& hinges, double root_scale)
       : bvh_(bvh),
         target_(target),
         mapping_(mapping),
         rest_(rest),
         correction_(correction),
+        hinges_(hinges),
         root_scale_(root_scale),
         pelvis_(mapping.Find("pelvis")) {}
 
-  SkeletonPose operator()(int f) const {
+  // The pose of source frame f; `loss`, when given, gets one entry per hinge.
+  SkeletonPose operator()(int f, std::vector<HingeLoss>* loss = nullptr) const {
     const Eigen::Matrix3d& m = rest_.m;
     const int num_target = target_.num_joints();
     const std::vector<Rigid3d> world = BvhWorldFromJoint(bvh_, f);
-    // World rotation change of every target joint since its rest pose.
-    std::vector<Eigen::Quaterniond> change(num_target);
+    // World rotation change since rest of every mapped target joint.
+    std::vector<Eigen::Quaterniond> change(num_target, Eigen::Quaterniond::Identity());
+    for (int i = 0; i < num_target; ++i) {
+      const int k = mapping_.mapped_at_target[i];
+      if (k < 0) continue;
+      const int b = mapping_.mapped[k].bvh;
+      const Eigen::Matrix3d d_bvh = m * world[b].RotationMatrix() *
+                                    rest_.bvh_rest[b].RotationMatrix().transpose() * m.transpose();
+      change[i] = (Eigen::Quaterniond(d_bvh) * correction_[k]).normalized();
+    }
+    if (loss) loss->clear();
+    for (const HingeLimb& h : hinges_) {
+      const HingeProjection p =
+          ProjectOntoHinge(change[h.upper], change[h.hinge], h.u0, h.f0, h.axis);
+      change[h.upper] = p.upper;
+      change[h.hinge] = p.lower;
+      if (loss) {
+        loss->push_back({RadToDeg(p.residual_rad), RadToDeg(std::abs(p.upper_twist_rad)),
+                         RadToDeg(p.direction_error_rad)});
+      }
+    }
+    // Unmapped joints move with their parent; local rotations from the changes.
     std::map<int, Eigen::Quaterniond> deltas;
     for (int i = 0; i < num_target; ++i) {
       const int p = target_.joint(i).parent;
-      const int k = mapping_.mapped_at_target[i];
-      if (k >= 0) {
-        const int b = mapping_.mapped[k].bvh;
-        const Eigen::Matrix3d d_bvh = m * world[b].RotationMatrix() *
-                                      rest_.bvh_rest[b].RotationMatrix().transpose() *
-                                      m.transpose();
-        change[i] = (Eigen::Quaterniond(d_bvh) * correction_[k]).normalized();
-      } else {
+      if (mapping_.mapped_at_target[i] < 0) {
         change[i] = p >= 0 ? change[p] : Eigen::Quaterniond::Identity();
       }
-      const Eigen::Quaterniond delta =
-          p >= 0 ? (change[p].conjugate() * change[i]).normalized() : change[i];
-      deltas[i] = delta;
+      deltas[i] = p >= 0 ? (change[p].conjugate() * change[i]).normalized() : change[i];
     }
     SkeletonPose pose = PoseFromRoleRotations(target_, deltas, Eigen::Vector3d::Zero());
     const Eigen::Vector3d pelvis_now = target_.WorldFromJoint(pose)[pelvis_->target].translation;
@@ -303,6 +362,7 @@ class FrameRetargeter {
   const RoleMapping& mapping_;
   const RestPoses& rest_;
   const std::vector<Eigen::Quaterniond>& correction_;
+  const std::vector<HingeLimb>& hinges_;
   double root_scale_;
   const MappedRole* pelvis_;
 };
@@ -310,10 +370,18 @@ class FrameRetargeter {
 // The output frames (options.first_frame, num_frames, target_fps): source
 // frames as they are, or slerped between the two nearest when resampling.
 // Sets summary->fps.
+// `losses` gets the hinge losses of every source frame that is retargeted.
 StatusOr<std::vector<SkeletonPose>> OutputFrames(const BvhMotion& bvh,
-                                                 const FrameRetargeter& retarget_frame,
+                                                 const FrameRetargeter& frame_retargeter,
                                                  int num_target, const RetargetOptions& options,
-                                                 RetargetSummary* summary) {
+                                                 RetargetSummary* summary,
+                                                 std::vector<std::vector<HingeLoss>>* losses) {
+  auto retarget_frame = [&](int f) {
+    std::vector<HingeLoss> loss;
+    SkeletonPose pose = frame_retargeter(f, &loss);
+    losses->push_back(std::move(loss));
+    return pose;
+  };
   const double src_fps = 1.0 / bvh.frame_time_s;
   const int src_count = bvh.num_frames() - options.first_frame;
   const bool resample =
@@ -449,6 +517,43 @@ void PlaceClip(const Skeleton& target, int pelvis, const RestPoses& rest,
   }
 }
 
+// Per hinge: statistics of its losses over the retargeted source frames.
+std::vector<RetargetHingeResidual> SummarizeHingeLosses(
+    const std::vector<HingeLimb>& hinges, const std::vector<std::vector<HingeLoss>>& losses) {
+  std::vector<RetargetHingeResidual> out;
+  for (size_t h = 0; h < hinges.size(); ++h) {
+    RetargetHingeResidual r;
+    r.role = hinges[h].role;
+    double sum_sq = 0.0, twist_sq = 0.0;
+    int n = 0;
+    for (const std::vector<HingeLoss>& frame : losses) {
+      if (h >= frame.size()) continue;
+      const HingeLoss& l = frame[h];
+      sum_sq += l.residual_deg * l.residual_deg;
+      twist_sq += l.upper_twist_deg * l.upper_twist_deg;
+      r.residual_max_deg = std::max(r.residual_max_deg, l.residual_deg);
+      r.upper_twist_max_deg = std::max(r.upper_twist_max_deg, l.upper_twist_deg);
+      r.direction_error_max_deg = std::max(r.direction_error_max_deg, l.direction_error_deg);
+      ++n;
+    }
+    if (n > 0) {
+      r.residual_rms_deg = std::sqrt(sum_sq / n);
+      r.upper_twist_rms_deg = std::sqrt(twist_sq / n);
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+// Canonical roles the target has that the map leaves out.
+std::vector<std::string> UnmappedRoles(const Skeleton& target, const RoleMapping& mapping) {
+  std::vector<std::string> out;
+  for (const Joint& j : target.joints()) {
+    if (!j.role.empty() && !mapping.Find(j.role)) out.push_back(j.role);
+  }
+  return out;
+}
+
 }  // namespace
 
 Status RetargetOptions::Check() const {
@@ -481,6 +586,12 @@ Status RetargetOptions::Check() const {
     return Status::Error("RetargetOptions.first_frame: expected >= 0, got " +
                          std::to_string(first_frame));
   }
+  if (rest_frame < -1) {
+    return Status::Error(
+        "RetargetOptions.rest_frame: expected -1 (the zero pose) or a frame >= 0, "
+        "got " +
+        std::to_string(rest_frame));
+  }
   if (num_frames != -1 && num_frames < 1) {
     return Status::Error("RetargetOptions.num_frames: expected -1 (all) or >= 1, got " +
                          std::to_string(num_frames));
@@ -500,6 +611,10 @@ StatusOr<std::vector<SkeletonPose>> RetargetBvh(const BvhMotion& bvh, const Skel
   if (bvh.joints.empty() || bvh.num_frames() == 0) {
     return Status::Error("RetargetBvh: the BVH has no joints or no frames");
   }
+  if (options.rest_frame >= bvh.num_frames()) {
+    return Status::Error("RetargetBvh: rest_frame " + std::to_string(options.rest_frame) +
+                         " is past the clip's " + std::to_string(bvh.num_frames()) + " frames");
+  }
   if (options.first_frame >= bvh.num_frames()) {
     return Status::Error("RetargetBvh: first_frame " + std::to_string(options.first_frame) +
                          " is past the clip's " + std::to_string(bvh.num_frames()) + " frames");
@@ -511,9 +626,17 @@ StatusOr<std::vector<SkeletonPose>> RetargetBvh(const BvhMotion& bvh, const Skel
   const std::vector<Eigen::Quaterniond> correction =
       RestCorrections(target, mapping, rest, options);
   SFSAT_RETURN_IF_ERROR(ComputeScales(mapping, rest, options, &summary));
-  const FrameRetargeter retarget_frame(bvh, target, mapping, rest, correction, summary.root_scale);
-  SFSAT_ASSIGN_OR_RETURN(std::vector<SkeletonPose> poses,
-                         OutputFrames(bvh, retarget_frame, target.num_joints(), options, &summary));
+  const std::vector<HingeLimb> hinges =
+      options.project_hinges ? FindHingeLimbs(target, mapping, rest) : std::vector<HingeLimb>{};
+  const FrameRetargeter retarget_frame(bvh, target, mapping, rest, correction, hinges,
+                                       summary.root_scale);
+  std::vector<std::vector<HingeLoss>> losses;
+  SFSAT_ASSIGN_OR_RETURN(
+      std::vector<SkeletonPose> poses,
+      OutputFrames(bvh, retarget_frame, target.num_joints(), options, &summary, &losses));
+  summary.hinges = SummarizeHingeLosses(hinges, losses);
+  summary.unmapped_roles = UnmappedRoles(target, mapping);
+  summary.rest_frame = options.rest_frame;
   PlaceClip(target, mapping.Find("pelvis")->target, rest, options, &summary, &poses);
   summary.num_frames = static_cast<int>(poses.size());
   if (summary_out) *summary_out = summary;

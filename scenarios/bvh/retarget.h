@@ -2,9 +2,9 @@
 // with rest-pose correction.
 //
 // Method (world-space bone following):
-//  1. BVH world transforms are computed per frame and at the BVH's own rest pose
-//     (all channels zero), converted to sfsat axes (Y-up BVH: (x, y, z)_bvh ->
-//     (x, -z, y); Z-up BVH: unchanged) and turned about the vertical so that the
+//  1. BVH world transforms are computed per frame and at the BVH's rest pose
+//     (all channels zero, or a frame of the clip: rest_frame), converted to sfsat axes (Y-up BVH:
+//     (x, y, z)_bvh -> (x, -z, y); Z-up BVH: unchanged) and turned about the vertical so that the
 //     BVH subject at rest faces where the target does at rest (+Y): the facing is
 //     (left_hip - right_hip) x up (shoulders when the hips are not mapped).
 //  2. For every mapped role r: the world rotation change of the BVH joint since
@@ -18,7 +18,11 @@
 //     A(r) its rest world rotation: its bone points exactly along the BVH bone and
 //     its twist follows the BVH's. A BVH T-pose therefore maps onto a T-pose of an
 //     A-pose avatar. Unmapped target joints keep their rest rotation relative to
-//     their parent. Local rotations come from core/skeleton/pose_builder.h.
+//     their parent. Elbows and knees are then put onto the target's hinge axes
+//     (project_hinges): the flexion goes to the hinge, the twist that places the
+//     hinge axis goes to the upper arm or thigh, and the forearm's or shin's own
+//     twist is dropped and measured. Local rotations come from
+//     core/skeleton/pose_builder.h.
 //  3. Root: the target pelvis follows the BVH pelvis position scaled by the ratio
 //     of leg lengths (target / source, hip + shin), so strides fit the target's
 //     legs; the horizontal trajectory is then placed (see HorizontalPlacement).
@@ -38,6 +42,7 @@
 #pragma once
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -87,7 +92,17 @@ struct RetargetOptions {
   // With ground_window_s = 0: percentile (0..50) of the per-frame clearance put
   // at rest height; 0 = the lowest frame, a few percent ignores single dips.
   double ground_percentile = 5.0;
-  // First BVH frame used (source frame index).
+  // The source rest pose that bone directions are measured from: -1 = the zero
+  // pose (all channels 0), else a source frame index (clips that start with a
+  // T-pose, or rigs whose zero pose is not a pose at all, e.g. every bone up).
+  int rest_frame = -1;
+  // Put elbows and knees onto the target's hinge axes (core/skeleton/hinge_axis.h,
+  // scenarios/bvh/hinge_projection.h): both bone directions are kept, the upper
+  // arm or thigh takes the twist that makes the hinge reachable, and the
+  // forearm's or shin's own twist, which a hinge cannot give, is dropped (and
+  // measured: RetargetSummary::hinges). Off: the joints follow the source freely.
+  bool project_hinges = true;
+  // First BVH frame used (source frame index, counted from the clip's first frame).
   int first_frame = 0;
   // Output frames; -1 = as many as the clip holds from first_frame.
   int num_frames = -1;
@@ -97,26 +112,46 @@ struct RetargetOptions {
   Status Check() const;
 };
 
+// What the hinge projection of one elbow or knee dropped over the clip (degrees).
+struct RetargetHingeResidual {
+  std::string role;
+  double residual_rms_deg = 0.0;  // geodesic, lower segment: its twist about the bone
+  double residual_max_deg = 0.0;
+  double upper_twist_rms_deg = 0.0;  // twist moved into the upper arm / thigh
+  double upper_twist_max_deg = 0.0;
+  double direction_error_max_deg = 0.0;  // lower bone off its reachable cone (0 normally)
+};
+
 struct RetargetSummary {
   int num_frames = 0;
-  double fps = 0.0;                        // of the output poses
-  double root_scale = 0.0;                 // metres of target per BVH unit of root motion
-  double units_to_m = 0.0;                 // explicit or inferred
-  double leg_ratio = 0.0;                  // target leg (m) / BVH leg (units); 0 if unknown
-  double facing_correction_deg = 0.0;      // turn about +Z applied to the BVH
-  double ground_offset_m = 0.0;            // vertical correction (middle of its range)
-  double ground_offset_range_m = 0.0;      // max - min of the correction over the clip
-  std::vector<std::string> ignored_roles;  // mapped but absent from the target
+  double fps = 0.0;                         // of the output poses
+  double root_scale = 0.0;                  // metres of target per BVH unit of root motion
+  double units_to_m = 0.0;                  // explicit or inferred
+  double leg_ratio = 0.0;                   // target leg (m) / BVH leg (units); 0 if unknown
+  double facing_correction_deg = 0.0;       // turn about +Z applied to the BVH
+  double ground_offset_m = 0.0;             // vertical correction (middle of its range)
+  double ground_offset_range_m = 0.0;       // max - min of the correction over the clip
+  std::vector<std::string> ignored_roles;   // mapped but absent from the target
+  std::vector<std::string> unmapped_roles;  // roles of the target the map leaves out
+  int rest_frame = -1;                      // as RetargetOptions::rest_frame
+  std::vector<RetargetHingeResidual> hinges;
 };
 
 // Reads a joint map: YAML with
 //   units_to_m: 0.05644      # optional, 0 or absent = infer
 //   up_axis: y               # optional, y (default) or z
+//   rest_pose: zero          # optional: zero (default) or a source frame number
+//   hinges: project          # optional: project (default) or free
 //   joints: {pelvis: Hips, left_knee: LeftKnee, ...}   # canonical role -> BVH name
 // and an optional free-text `description`. Other options keep their defaults.
 StatusOr<RetargetOptions> ReadRetargetMap(const std::string& yaml_path);
 
 // The BVH clip as poses of `target` (one per output frame, see RetargetOptions).
+// The summary as JSON (the sequence's provenance.motion_import), and as the lines
+// printed on stderr by `sfsat render`.
+nlohmann::json RetargetSummaryToJson(const RetargetSummary& summary);
+std::string DescribeRetargetSummary(const RetargetSummary& summary);
+
 StatusOr<std::vector<SkeletonPose>> RetargetBvh(const BvhMotion& bvh, const Skeleton& target,
                                                 const RetargetOptions& options,
                                                 RetargetSummary* summary = nullptr);

@@ -47,12 +47,14 @@ StatusOr<RetargetOptions> ReadRetargetMap(const std::string& yaml_path) {
   }
   RetargetOptions options;
   try {
-    static const std::set<std::string> kKnown = {"units_to_m", "up_axis", "joints", "description"};
+    static const std::set<std::string> kKnown = {"units_to_m", "up_axis", "rest_pose",
+                                                 "hinges",     "joints",  "description"};
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
       if (!kKnown.count(key)) {
         return YamlError(yaml_path, key, kv.first,
-                         "unknown field (expected units_to_m, up_axis, joints, description)");
+                         "unknown field (expected units_to_m, up_axis, rest_pose, hinges, "
+                         "joints, description)");
       }
     }
     if (const YAML::Node units = root["units_to_m"]; units.IsDefined()) {
@@ -74,6 +76,26 @@ StatusOr<RetargetOptions> ReadRetargetMap(const std::string& yaml_path) {
       } else {
         return YamlError(yaml_path, "up_axis", up, "expected y or z, got " + Describe(up));
       }
+    }
+    if (const YAML::Node rest = root["rest_pose"]; rest.IsDefined()) {
+      int frame = -1;
+      if (rest.IsScalar() && rest.Scalar() == "zero") {
+        options.rest_frame = -1;
+      } else if (rest.IsScalar() && YAML::convert<int>::decode(rest, frame) && frame >= 0) {
+        options.rest_frame = frame;
+      } else {
+        return YamlError(
+            yaml_path, "rest_pose", rest,
+            "expected zero (the zero pose) or a source frame number >= 0, got " + Describe(rest));
+      }
+    }
+    if (const YAML::Node hinges = root["hinges"]; hinges.IsDefined()) {
+      const std::string mode = hinges.IsScalar() ? hinges.Scalar() : "";
+      if (mode != "project" && mode != "free") {
+        return YamlError(yaml_path, "hinges", hinges,
+                         "expected project or free, got " + Describe(hinges));
+      }
+      options.project_hinges = mode == "project";
     }
     if (const YAML::Node d = root["description"]; d.IsDefined() && !d.IsScalar()) {
       return YamlError(yaml_path, "description", d, "expected text, got " + Describe(d));

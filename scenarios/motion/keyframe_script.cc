@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "core/geometry/rotation.h"
 #include "core/skeleton/body_model.h"
+#include "core/skeleton/hinge_axis.h"
 #include "core/skeleton/pose_builder.h"
 #include "scenarios/util/yaml_fields.h"
 
@@ -470,6 +472,13 @@ StatusOr<std::vector<WorldAxesPose>> SampleKeyframeScriptInWorldAxes(const Keyfr
   const size_t num_rot = channels.joints.size() + 1;
   const KeyVelocities velocities = ComputeKeyVelocities(keys, num_rot);
 
+  // Elbows and knees turn in axes aligned with their hinge (core/skeleton/hinge_axis.h).
+  std::vector<std::optional<Eigen::Quaterniond>> hinge_frame(channels.joints.size());
+  for (size_t c = 0; c < channels.joints.size(); ++c) {
+    if (IsHingeRole(skeleton.joint(channels.joints[c]).role)) {
+      hinge_frame[c] = RestHingeFrame(skeleton, channels.joints[c]);
+    }
+  }
   std::vector<WorldAxesPose> frames(num_frames);
   size_t segment = 0;  // keys[segment] <= t < keys[segment + 1]
   for (int f = 0; f < num_frames; ++f) {
@@ -479,7 +488,9 @@ StatusOr<std::vector<WorldAxesPose>> SampleKeyframeScriptInWorldAxes(const Keyfr
     InterpolateKeys(keys, velocities, t, &segment, &rot, &translation);
     WorldAxesPose& pose = frames[f];
     for (size_t c = 0; c < channels.joints.size(); ++c) {
-      pose.joint_delta_in_world_axes[channels.joints[c]] = rot[c].normalized();
+      const Eigen::Quaterniond q = rot[c].normalized();
+      pose.joint_delta_in_world_axes[channels.joints[c]] =
+          hinge_frame[c] ? (*hinge_frame[c] * q * hinge_frame[c]->conjugate()).normalized() : q;
     }
     // Root rotation about the root joint composes after the root's own role rotation.
     pose.joint_delta_in_world_axes[0] =

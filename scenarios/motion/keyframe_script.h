@@ -14,6 +14,11 @@
 //    R = Rx(x) * Ry(y) * Rz(z): about x first, then about the rotated y, then about
 //    the twice-rotated z. For a limb hanging along -z at rest this reads
 //    "flex (x), then swing sideways (y), then roll about the limb's own axis (z)".
+//  - Elbows and knees (left_elbow, right_elbow, left_knee, right_knee) take their
+//    rotation in axes aligned with their hinge: x is the joint's hinge axis at rest
+//    (core/skeleton/hinge_axis.h: world x on avatars whose limbs hang down, the
+//    anatomical axis on an avatar in a T-pose), so x alone is a pure flexion on any
+//    avatar.
 //    `{axis: [ax, ay, az], angle_deg: a}` is a right-hand rotation about an axis.
 //  - Examples (limbs hanging at rest): +x at a shoulder or hip swings the limb
 //    forward; +x flexes an elbow, -x flexes a knee; +y abducts the left arm / leg and

@@ -461,7 +461,9 @@ nlohmann::json ScenarioToJson(const ScenarioSpec& spec) {
 }
 
 StatusOr<std::vector<SkeletonPose>> GenerateMotion(const ScenarioSpec& spec,
-                                                   const Skeleton& avatar_skeleton) {
+                                                   const Skeleton& avatar_skeleton,
+                                                   nlohmann::json* import_report,
+                                                   std::string* import_text) {
   const std::string prefix = spec.source_path + ": motion";
   std::vector<SkeletonPose> poses;
   if (spec.motion.type == "keyframes") {
@@ -486,9 +488,12 @@ StatusOr<std::vector<SkeletonPose>> GenerateMotion(const ScenarioSpec& spec,
     options.first_frame = spec.motion.bvh_first_frame;
     options.num_frames = spec.num_frames;
     options.target_fps = spec.fps;
-    auto retargeted = RetargetBvh(bvh, avatar_skeleton, options);
+    RetargetSummary summary;
+    auto retargeted = RetargetBvh(bvh, avatar_skeleton, options, &summary);
     if (!retargeted.ok()) return retargeted.status().WithContext(prefix);
     poses = std::move(retargeted).value();
+    if (import_report) *import_report = RetargetSummaryToJson(summary);
+    if (import_text) *import_text = DescribeRetargetSummary(summary);
   } else {
     return Status::Error(prefix + ".type: unknown motion type '" + spec.motion.type + "'");
   }

@@ -100,9 +100,14 @@ Status ApplyOverrides(const ScenarioOverrides& overrides, ScenarioSpec* spec);
 nlohmann::json ScenarioToJson(const ScenarioSpec& spec);
 
 // Per-frame poses of the scenario's motion on the avatar's skeleton (which must
-// carry canonical roles): spec.num_frames poses at spec.fps.
+// carry canonical roles): spec.num_frames poses at spec.fps. For a BVH motion,
+// `import_report` (when given) receives what the import did
+// (RetargetSummaryToJson, scenarios/bvh/retarget.h) and `import_text` its
+// description for people; both stay empty for other motions.
 StatusOr<std::vector<SkeletonPose>> GenerateMotion(const ScenarioSpec& spec,
-                                                   const Skeleton& avatar_skeleton);
+                                                   const Skeleton& avatar_skeleton,
+                                                   nlohmann::json* import_report = nullptr,
+                                                   std::string* import_text = nullptr);
 
 // Suites: a subject's modeling protocol and motions, and what to run on them.
 struct SuiteSpec {

@@ -16,6 +16,7 @@
 #include "core/ground_truth/ground_truth.h"
 #include "core/sequence/sequence.h"
 #include "core/skeleton/body_model.h"
+#include "core/skeleton/hinge_axis.h"
 #include "core/skeleton/pose_builder.h"
 #include "metrics/oracle/oracle_model.h"
 #include "renderer/avatar/procedural_avatar.h"
@@ -44,6 +45,18 @@ std::map<std::string, Eigen::Quaterniond> ReferenceRotations() {
           {"right_knee", Rotation(-15, Eigen::Vector3d::UnitX())}};
 }
 
+// Elbow and knee rotations about x are given in their hinge frames (x = the
+// avatar's hinge axis, core/skeleton/hinge_axis.h), as keyframe scripts give them.
+std::map<std::string, Eigen::Quaterniond> InHingeFrames(
+    const Skeleton& skeleton, std::map<std::string, Eigen::Quaterniond> rotations) {
+  for (auto& [role, q] : rotations) {
+    if (!IsHingeRole(role)) continue;
+    const Eigen::Quaterniond frame = RestHingeFrame(skeleton, skeleton.FindRole(role));
+    q = frame * q * frame.conjugate();
+  }
+  return rotations;
+}
+
 // Renders the reference pose (frame 0) and the perturbed one (frame 1), 8 cameras.
 // At 320x240 the errors are 1.3-1.8 degrees (measured): one pixel is 8 mm at the
 // subject, too coarse for the 1 degree the issue asks for; hence 640x480.
@@ -51,9 +64,10 @@ void RenderReferenceAndPerturbed(const std::map<std::string, Eigen::Quaterniond>
                                  const Eigen::Vector3d& translation, const std::string& dir) {
   auto avatar = MakeProceduralAvatar(ProceduralAvatarParams());
   ASSERT_TRUE(avatar.ok()) << avatar.message();
-  auto pose0 =
-      PoseFromRoleNameRotations(avatar->skeleton, ReferenceRotations(), Eigen::Vector3d::Zero());
-  auto pose1 = PoseFromRoleNameRotations(avatar->skeleton, perturbed, translation);
+  const Skeleton& skeleton = avatar->skeleton;
+  auto pose0 = PoseFromRoleNameRotations(skeleton, InHingeFrames(skeleton, ReferenceRotations()),
+                                         Eigen::Vector3d::Zero());
+  auto pose1 = PoseFromRoleNameRotations(skeleton, InHingeFrames(skeleton, perturbed), translation);
   ASSERT_TRUE(pose0.ok() && pose1.ok());
   const Status rendered = testing_fixtures::RenderRingSequence(
       *avatar, {*pose0, *pose1}, 640, 480, fs::path(dir).filename().string(), dir);

@@ -14,6 +14,7 @@
 #include "core/model/articulated_model_io.h"
 #include "core/sequence/sequence.h"
 #include "core/skeleton/body_model.h"
+#include "core/skeleton/hinge_axis.h"
 
 namespace sfsat {
 namespace {
@@ -165,10 +166,12 @@ TEST_F(OracleModelTest, RestFrameSamplesTheMeshWithPartsAndColors) {
     EXPECT_LE(std::abs(p.position_in_reference_m.z() - c.z()), 0.05 + 1e-6);
   }
   for (int part = 1; part <= 9; ++part) EXPECT_GT(per_part[part], 70) << part;
-  // Rest pose: hinge axes are world X, joints at their rest positions.
+  // Rest pose: hinge axes are the avatar's (world x for limbs hanging down, as
+  // here), joints at their rest positions.
   const int elbow = model->FindJoint("left_elbow");
-  EXPECT_NEAR((model->joints[elbow].hinge_axis_in_reference - Eigen::Vector3d::UnitX()).norm(), 0,
-              1e-12);
+  const Eigen::Vector3d rest_axis = RestHingeAxis(skeleton_, skeleton_.FindRole("left_elbow"));
+  EXPECT_NEAR((rest_axis - Eigen::Vector3d::UnitX()).norm(), 0, 1e-12);
+  EXPECT_NEAR((model->joints[elbow].hinge_axis_in_reference - rest_axis).norm(), 0, 1e-12);
   EXPECT_NEAR(
       (model->joints[elbow].position_in_reference_m - skeleton_.WorldFromJointRest()[2].translation)
           .norm(),
@@ -194,9 +197,9 @@ TEST_F(OracleModelTest, MovedFrameCarriesPointsJointsAndAxes) {
   }
   // The elbow's hinge axis turns with the shoulder: torso yaw, then the 40 deg swing.
   const int elbow = model->FindJoint("left_elbow");
-  const Eigen::Vector3d expected = moved_.world_from_joint[1].rotation * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d expected = moved_.world_from_joint[1].rotation *
+                                   RestHingeAxis(skeleton_, skeleton_.FindRole("left_elbow"));
   EXPECT_NEAR((model->joints[elbow].hinge_axis_in_reference - expected).norm(), 0, 1e-9);
-  EXPECT_NEAR(std::acos(expected.x()), 0.3 + DegToRad(40), 1e-9);
   EXPECT_NEAR(
       (model->joints[elbow].position_in_reference_m - moved_.world_from_joint[2].translation)
           .norm(),

@@ -13,6 +13,7 @@
 
 #include "core/geometry/rotation.h"
 #include "core/skeleton/body_model.h"
+#include "core/skeleton/hinge_axis.h"
 #include "scenarios/bvh/retarget.h"
 
 namespace sfsat {
@@ -209,10 +210,12 @@ TEST(RetargetBvhTest, SkeletonMotionRoundTripsThroughBvh) {
   RetargetOptions options = IdentityMap(skeleton);
   options.horizontal_placement = HorizontalPlacement::kKeepBvh;
   options.place_on_ground = false;
+  options.project_hinges = false;  // the random elbows and knees are no hinges
   RetargetSummary summary;
   StatusOr<std::vector<SkeletonPose>> out = RetargetBvh(*read, skeleton, options, &summary);
   ASSERT_TRUE(out.ok()) << out.message();
   ASSERT_EQ(out->size(), poses.size());
+  EXPECT_TRUE(summary.hinges.empty());
   EXPECT_NEAR(summary.fps, 25.0, 1e-9);
   EXPECT_NEAR(summary.leg_ratio, 1.0, 1e-9);
   EXPECT_NEAR(summary.facing_correction_deg, 0.0, 1e-9);
@@ -375,6 +378,7 @@ TEST_F(CmuWalkTest, BonesFollowTheBvhBones) {
       {"right_elbow", "right_wrist"},    {"left_shoulder", "left_elbow"},
       {"left_clavicle", "left_shoulder"}};
   double max_angle = 0.0;
+  std::map<std::string, double> max_hinge_angle;
   for (int f = 0; f < bvh_->num_frames(); f += 7) {
     const std::vector<Rigid3d> bw = BvhWorldFromJoint(*bvh_, f);
     for (const auto& [a, b] : bones) {
@@ -382,11 +386,20 @@ TEST_F(CmuWalkTest, BonesFollowTheBvhBones) {
           m * (bw[bvh_->FindJoint(options_->role_to_bvh_joint.at(b))].translation -
                bw[bvh_->FindJoint(options_->role_to_bvh_joint.at(a))].translation);
       const Eigen::Vector3d got = Pos(f, b) - Pos(f, a);
-      max_angle = std::max(
-          max_angle, std::acos(std::clamp(want.normalized().dot(got.normalized()), -1.0, 1.0)));
+      const double angle =
+          std::acos(std::clamp(want.normalized().dot(got.normalized()), -1.0, 1.0));
+      if (IsHingeRole(a)) {
+        // The lower bone of a hinge: as close as the hinge reaches, as the summary says.
+        max_hinge_angle[a] = std::max(max_hinge_angle[a], angle);
+      } else {
+        max_angle = std::max(max_angle, angle);
+      }
     }
   }
   EXPECT_LT(RadToDeg(max_angle), 1e-4);
+  for (const RetargetHingeResidual& h : summary_->hinges) {
+    EXPECT_LE(RadToDeg(max_hinge_angle[h.role]), h.direction_error_max_deg + 1e-6) << h.role;
+  }
 }
 
 // Walks forward (the way the pelvis faces), mostly horizontally, more than 1 m.
@@ -490,6 +503,15 @@ TEST_F(CmuWalkTest, KneesBendForward) {
 // than the BVH joint it follows (world rotations). Every joint but the wrists
 // turns less than 30 deg per frame; the clip's right wrist itself jumps 65 deg
 // in one frame (frames 235-238, a marker glitch in the data), which is passed on.
+// The hinge projection twists shoulders and hips and drops forearm and shin twist,
+// so only the other joints turn exactly as much as their BVH joints.
+bool MovedByHingeProjection(const std::string& role) {
+  for (const char* part : {"shoulder", "elbow", "hip", "knee"}) {
+    if (role.find(part) != std::string::npos) return true;
+  }
+  return false;
+}
+
 TEST_F(CmuWalkTest, NoFlipsBetweenFrames) {
   double max_change = 0.0, max_excess = 0.0;
   std::vector<Rigid3d> bvh_prev = BvhWorldFromJoint(*bvh_, 0);
@@ -500,7 +522,9 @@ TEST_F(CmuWalkTest, NoFlipsBetweenFrames) {
       const double target_change =
           GeodesicAngleRad((*world_)[f - 1][j].rotation, (*world_)[f][j].rotation);
       const double bvh_change = GeodesicAngleRad(bvh_prev[b].rotation, bvh_now[b].rotation);
-      max_excess = std::max(max_excess, target_change - bvh_change);
+      if (!MovedByHingeProjection(role)) {
+        max_excess = std::max(max_excess, target_change - bvh_change);
+      }
       if (role.find("wrist") == std::string::npos) {
         max_change = std::max(max_change, target_change);
         max_change = std::max(max_change, GeodesicAngleRad((*poses_)[f - 1].local_rotations[j],

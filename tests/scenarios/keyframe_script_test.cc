@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/geometry/rotation.h"
+#include "core/skeleton/hinge_axis.h"
 #include "core/skeleton/pose_builder.h"
 #include "scenarios/util/yaml_fields.h"
 #include "tests/testing/test_humanoid.h"
@@ -54,6 +55,13 @@ TEST(KeyframeScriptTest, EulerIsIntrinsicXyz) {
             1e-9);
 }
 
+// A script's rotation at an elbow or knee, given in its hinge frame, in world axes.
+Eigen::Quaterniond HingeScriptRotation(const Skeleton& skeleton, int joint,
+                                       const Eigen::Vector3d& xyz_deg) {
+  const Eigen::Quaterniond frame = RestHingeFrame(skeleton, joint);
+  return frame * RotationFromEulerXyzDeg(xyz_deg) * frame.conjugate();
+}
+
 TEST(KeyframeScriptTest, KeyframesAreHitExactlyAndEndsHold) {
   const KeyframeScript script = ParseOrDie(R"(
 name: test
@@ -76,10 +84,10 @@ keyframes:
   const int shoulder = skeleton.FindRole("right_shoulder");
   const auto at = [&](int f, int j) { return (*frames)[f].joint_delta_in_world_axes.at(j); };
   EXPECT_LT(AngleDeg(at(0, elbow), Eigen::Quaterniond::Identity()), 1e-9);
-  EXPECT_LT(AngleDeg(at(10, elbow), RotationFromEulerXyzDeg({90, 0, 0})), 1e-9);
+  EXPECT_LT(AngleDeg(at(10, elbow), HingeScriptRotation(skeleton, elbow, {90, 0, 0})), 1e-9);
   EXPECT_LT(AngleDeg(at(10, shoulder), RotationFromEulerXyzDeg({0, 0, 40})), 1e-9);
   EXPECT_TRUE((*frames)[10].root_translation_m.isApprox(Eigen::Vector3d(0.1, 0.2, -0.05), 1e-12));
-  EXPECT_LT(AngleDeg(at(25, elbow), RotationFromEulerXyzDeg({20, 0, 0})), 1e-9);
+  EXPECT_LT(AngleDeg(at(25, elbow), HingeScriptRotation(skeleton, elbow, {20, 0, 0})), 1e-9);
   // The shoulder was not mentioned at frame 25: it carries over.
   EXPECT_LT(AngleDeg(at(25, shoulder), RotationFromEulerXyzDeg({0, 0, 40})), 1e-9);
   EXPECT_LT(AngleDeg(at(25, 0), RotationFromEulerXyzDeg({0, 0, 45})), 1e-9);
@@ -109,7 +117,7 @@ keyframes:
     auto frames = SampleKeyframeScriptInWorldAxes(script, skeleton, 12, fps);
     ASSERT_TRUE(frames.ok());
     EXPECT_LT(AngleDeg((*frames)[8].joint_delta_in_world_axes.at(knee),
-                       RotationFromEulerXyzDeg({-60, 0, 0})),
+                       HingeScriptRotation(skeleton, knee, {-60, 0, 0})),
               1e-9);
   }
   const KeyframeScript seconds = ParseOrDie(R"(
@@ -123,10 +131,10 @@ keyframes:
   ASSERT_TRUE(frames.ok());
   // Before the first key the first pose holds; keys at t = 0.5 s (frame 10) and 1 s (20).
   EXPECT_LT(AngleDeg((*frames)[0].joint_delta_in_world_axes.at(knee),
-                     RotationFromEulerXyzDeg({-30, 0, 0})),
+                     HingeScriptRotation(skeleton, knee, {-30, 0, 0})),
             1e-9);
   EXPECT_LT(AngleDeg((*frames)[20].joint_delta_in_world_axes.at(knee),
-                     RotationFromEulerXyzDeg({-60, 0, 0})),
+                     HingeScriptRotation(skeleton, knee, {-60, 0, 0})),
             1e-9);
 }
 
@@ -313,8 +321,10 @@ keyframes:
   EXPECT_LT(max_diff, 1e-9);
   // And the world-axes rotations round-trip through the core inverse.
   const auto back = RoleRotationsFromPose(rotated, (*b)[12]);
-  EXPECT_LT(AngleDeg(back.at(rotated.FindRole("left_elbow")), RotationFromEulerXyzDeg({90, 0, 0})),
-            1e-9);
+  const int rotated_elbow = rotated.FindRole("left_elbow");
+  EXPECT_LT(
+      AngleDeg(back.at(rotated_elbow), HingeScriptRotation(rotated, rotated_elbow, {90, 0, 0})),
+      1e-9);
 }
 
 TEST(KeyframeScriptTest, NamedJoints) {
@@ -326,8 +336,9 @@ keyframes:
   const Skeleton skeleton = MakeTestHumanoid();
   auto frames = SampleKeyframeScriptInWorldAxes(script, skeleton, 2, 30);
   ASSERT_TRUE(frames.ok());
-  EXPECT_LT(AngleDeg((*frames)[1].joint_delta_in_world_axes.at(skeleton.FindJoint("jt_left_elbow")),
-                     RotationFromEulerXyzDeg({45, 0, 0})),
+  const int elbow = skeleton.FindJoint("jt_left_elbow");
+  EXPECT_LT(AngleDeg((*frames)[1].joint_delta_in_world_axes.at(elbow),
+                     HingeScriptRotation(skeleton, elbow, {45, 0, 0})),
             1e-9);
   const KeyframeScript missing = ParseOrDie(R"(
 keyframes:

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry/rotation.h"
+#include "core/skeleton/hinge_axis.h"
 #include "tests/testing/test_humanoid.h"
 
 namespace sfsat {
@@ -86,8 +87,11 @@ TEST_P(ExerciseTest, HingesBendOneWayAndFeetStayAboveTheFloor) {
       EXPECT_GT(p[j].z(), rest[j].z() - 0.015) << spec.exercise << " frame " << f << " " << foot;
     }
     for (const char* hinge : {"left_elbow", "right_elbow", "left_knee", "right_knee"}) {
-      const Eigen::Vector3d aa = AngleAxisFromQuaternion(Delta(world[f], skeleton.FindRole(hinge)));
-      // Only about x; elbows flex with +x, knees with -x.
+      const int j = skeleton.FindRole(hinge);
+      const Eigen::Quaterniond frame = RestHingeFrame(skeleton, j);
+      const Eigen::Vector3d aa =
+          AngleAxisFromQuaternion(frame.conjugate() * Delta(world[f], j) * frame);
+      // Only about the hinge axis (x of the hinge frame); elbows flex with +x, knees with -x.
       EXPECT_LT(std::hypot(aa.y(), aa.z()), 1e-9) << hinge;
       const double sign = std::string(hinge).find("elbow") != std::string::npos ? 1.0 : -1.0;
       EXPECT_GE(sign * aa.x(), -1e-9) << spec.exercise << " " << hinge << " frame " << f;

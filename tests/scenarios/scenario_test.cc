@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/geometry/rotation.h"
+#include "core/skeleton/hinge_axis.h"
 #include "core/skeleton/pose_builder.h"
 #include "tests/testing/test_humanoid.h"
 
@@ -103,9 +104,12 @@ TEST_P(LibraryScenarioTest, MotionIsHumanlyPlausible) {
   for (size_t f = 0; f < poses->size(); ++f) {
     const SkeletonPose& pose = (*poses)[f];
     const auto deltas = RoleRotationsFromPose(skeleton, pose);
-    // Hinges: only about x, elbows flex with +x (0..150), knees with -x (0..150).
+    // Hinges: only about their hinge axis (x of the hinge frame), elbows flex with +x
+    // (0..150), knees with -x (0..150).
     for (const char* hinge : {"left_elbow", "right_elbow", "left_knee", "right_knee"}) {
-      const Eigen::Vector3d aa = AngleAxisFromQuaternion(deltas.at(skeleton.FindRole(hinge)));
+      const int j = skeleton.FindRole(hinge);
+      const Eigen::Quaterniond frame = RestHingeFrame(skeleton, j);
+      const Eigen::Vector3d aa = AngleAxisFromQuaternion(frame.conjugate() * deltas.at(j) * frame);
       const double sign = std::string(hinge).find("elbow") != std::string::npos ? 1.0 : -1.0;
       EXPECT_LT(RadToDeg(std::hypot(aa.y(), aa.z())), 0.5)
           << entry.name << " " << hinge << " " << f;

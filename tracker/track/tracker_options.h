@@ -63,6 +63,11 @@ struct InitialisationOptions {
   int torso_search_yaw_steps = 12;
   // A state vector to start from instead of the search (sfsat track --init).
   std::optional<std::vector<double>> state;
+  // Where `state` comes from, recorded with the results: "" (no state), "file"
+  // (--init FILE) or "oracle" (--init oracle: the sequence's ground truth,
+  // computed by the harness outside the tracker; an ablation, not a result of
+  // the method).
+  std::string state_source;
 
   Status Check() const;
 
@@ -75,6 +80,9 @@ struct InitialisationOptions {
             "candidate yaws over 360 degrees");
     v.Field("state", &InitialisationOptions::state, "rad, m",
             "a state vector to start from instead of the search (`--init FILE`)");
+    v.Field("state_source", &InitialisationOptions::state_source, "",
+            "where `state` comes from: file (`--init FILE`) or oracle (`--init oracle`: the "
+            "ground truth, an ablation); empty without a state");
   }
 };
 

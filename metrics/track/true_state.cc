@@ -1,0 +1,118 @@
+#include "metrics/track/true_state.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/geometry/rotation.h"
+#include "core/geometry/swing_twist.h"
+#include "core/skeleton/body_model.h"
+#include "metrics/track/track_evaluation.h"
+
+namespace sfsat {
+
+namespace fs = std::filesystem;
+
+StatusOr<std::vector<Rigid3d>> TruePartMotions(
+    const ArticulatedModel& model, const GroundTruth& gt, int frame,
+    const std::vector<std::pair<int, Rigid3d>>& reference_motions) {
+  if (frame < 0 || frame >= static_cast<int>(gt.frames.size())) {
+    return Status::Error("frame " + std::to_string(frame) +
+                         " is not a frame of the ground truth (" +
+                         std::to_string(gt.frames.size()) + " frames)");
+  }
+  std::vector<Rigid3d> motions;
+  for (const ModelPart& part : model.parts) {
+    Rigid3d now;
+    const std::string segment_role = TrunkSegmentRole(part.name);
+    if (!segment_role.empty()) {
+      StatusOr<std::vector<Rigid3d>> segment = JointRoleMotions(gt, segment_role);
+      if (!segment.ok()) return segment.status().WithContext("model part '" + part.name + "'");
+      now = (*segment)[frame];
+    } else if (part.id >= 1 && part.id <= kNumBodyParts &&
+               part.name == PartTable()[part.id - 1].name) {
+      now = gt.frames[frame].part_motion[part.id - 1];
+    } else {
+      return Status::Error("model part '" + part.name + "' (id " + std::to_string(part.id) +
+                           ") is not a body part of the ground truth nor a trunk segment");
+    }
+    const auto it = std::find_if(reference_motions.begin(), reference_motions.end(),
+                                 [&](const auto& m) { return m.first == part.id; });
+    if (it == reference_motions.end()) {
+      return Status::Error("reference_part_motions: no entry for part " + std::to_string(part.id) +
+                           " (" + part.name + ")");
+    }
+    motions.push_back(now * it->second.Inverse());
+  }
+  return motions;
+}
+
+std::vector<double> StateFromPartMotions(const ArticulatedModel& model,
+                                         const std::vector<Rigid3d>& motions) {
+  std::vector<double> state(model.NumDof(), 0.0);
+  const std::vector<DofBlock> layout = model.DofLayout();
+  const Eigen::Vector3d pivot = model.torso_pivot_in_reference_m;
+  const Eigen::Vector3d torso_aa = AngleAxisFromQuaternion(motions[0].rotation);
+  const Eigen::Vector3d torso_t = motions[0] * pivot - pivot;
+  for (int k = 0; k < 3; ++k) {
+    state[k] = torso_aa[k];
+    state[3 + k] = torso_t[k];
+  }
+  for (size_t j = 0; j < model.joints.size(); ++j) {
+    const ModelJoint& joint = model.joints[j];
+    const int child = model.FindPart(joint.child_part_id);
+    const int parent = model.FindPart(model.parts[child].parent_id);
+    const Eigen::Quaterniond q =
+        (motions[parent].rotation.conjugate() * motions[child].rotation).normalized();
+    const int offset = layout[j + 1].offset;
+    if (joint.type == JointType::kBall) {
+      const Eigen::Vector3d aa = AngleAxisFromQuaternion(q);
+      for (int k = 0; k < 3; ++k) state[offset + k] = aa[k];
+    } else {
+      state[offset] = TwistAngleRad(q, joint.hinge_axis_in_reference.normalized());
+    }
+  }
+  return state;
+}
+
+StatusOr<std::vector<std::vector<double>>> TrueModelStates(const ArticulatedModel& model,
+                                                           const std::string& sequence_dir,
+                                                           const std::vector<int>& frames,
+                                                           const std::string& reference_sequence) {
+  const fs::path gt_dir = fs::path(sequence_dir) / "gt";
+  if (!fs::is_directory(gt_dir)) {
+    return Status::Error(gt_dir.string() +
+                         ": missing: the sequence has no ground truth, so there is no true state "
+                         "(sequences written by sfsat render have gt/)");
+  }
+  SFSAT_ASSIGN_OR_RETURN(const GroundTruth gt, ReadGroundTruthTables(gt_dir.string()));
+  nlohmann::json provenance = model.provenance;
+  if (!provenance.is_object() || !provenance.contains("reference_part_motions")) {
+    std::string reference = reference_sequence;
+    if (reference.empty() && provenance.is_object() && provenance.contains("sequence") &&
+        provenance["sequence"].is_string()) {
+      reference = provenance["sequence"].get<std::string>();
+    }
+    if (reference.empty()) {
+      return Status::Error(
+          "the model records neither reference_part_motions nor its reference sequence "
+          "(provenance.sequence): its reference pose is unknown relative to the ground truth");
+    }
+    const int frame = provenance.is_object() && provenance.contains("frame") &&
+                              provenance["frame"].is_number_integer()
+                          ? provenance["frame"].get<int>()
+                          : 0;
+    StatusOr<nlohmann::json> motions = ReferencePartMotionsOfFrame(reference, frame, model.parts);
+    if (!motions.ok()) return motions.status().WithContext("the model's reference frame");
+    provenance["reference_part_motions"] = std::move(*motions);
+  }
+  SFSAT_ASSIGN_OR_RETURN(const auto reference_motions, ReferencePartMotions(provenance));
+  std::vector<std::vector<double>> states;
+  for (int frame : frames) {
+    StatusOr<std::vector<Rigid3d>> motions = TruePartMotions(model, gt, frame, reference_motions);
+    if (!motions.ok()) return motions.status().WithContext(sequence_dir);
+    states.push_back(StateFromPartMotions(model, *motions));
+  }
+  return states;
+}
+
+}  // namespace sfsat

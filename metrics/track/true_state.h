@@ -1,0 +1,50 @@
+// The state of an articulated model that reproduces a sequence's ground truth, for
+// the harness: `sfsat track --init oracle` (an ablation that starts tracking from
+// the truth) and the collision test at the true poses (`sfsat eval collisions`).
+// The tracker itself never reads gt/; these values are computed outside it and
+// passed in.
+//
+// The true part motions in the model's terms are M_p(t) = D_p(t) * D_p(ref)^-1
+// (metrics/track/track_evaluation.h): D_p the ground truth's motion of part p
+// from the avatar's rest pose, ref the model's reference frame. The state (the
+// DOF layout of core/model/articulated_model.h) takes, per block:
+//  - torso: the angle-axis of R(M_torso) and the pivot's translation M(c) - c;
+//  - ball joint: the angle-axis of Q = R(M_parent)^-1 * R(M_child);
+//  - hinge: the twist of Q about the joint's hinge axis (core/geometry/swing_twist.h),
+//    the part of Q a hinge can represent.
+// A model whose joints are exact for the motion (the oracle model of the same
+// avatar) then poses every part exactly.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/geometry/rigid3.h"
+#include "core/ground_truth/ground_truth.h"
+#include "core/model/articulated_model.h"
+#include "core/util/status.h"
+
+namespace sfsat {
+
+// M_p per model part (model order) at a ground-truth frame; reference_motions are
+// D_p(ref) by part id (ReferencePartMotions of track_evaluation.h). Fails naming a
+// part that is neither a body part nor a trunk segment, or has no reference motion.
+StatusOr<std::vector<Rigid3d>> TruePartMotions(
+    const ArticulatedModel& model, const GroundTruth& gt, int frame,
+    const std::vector<std::pair<int, Rigid3d>>& reference_motions);
+
+// The state of the given part motions (see the top); motions in model part order.
+std::vector<double> StateFromPartMotions(const ArticulatedModel& model,
+                                         const std::vector<Rigid3d>& motions);
+
+// The true state at each of `frames` of sequence_dir (its gt/). D_p(ref) come from
+// the model's provenance.reference_part_motions (oracle models), else from the gt/
+// of its provenance.sequence at provenance.frame (models built from images), or of
+// reference_sequence when given. Errors name the sequence, the frame or the field.
+StatusOr<std::vector<std::vector<double>>> TrueModelStates(const ArticulatedModel& model,
+                                                           const std::string& sequence_dir,
+                                                           const std::vector<int>& frames,
+                                                           const std::string& reference_sequence);
+
+}  // namespace sfsat
