@@ -3,7 +3,7 @@ sfsat_add_library(core
   DIRS core/camera core/geometry core/image core/io core/model core/sequence core/skeleton
        core/track core/util
   DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
-       yaml-cpp::yaml-cpp PkgConfig::LIBDEFLATE Threads::Threads)
+       yaml-cpp::yaml-cpp PkgConfig::LIBDEFLATE Threads::Threads glog::glog)
 # calib3d is optional and used only by tests (camera_test compares the projection with
 # cv::projectPoints); lean OpenCV installs lack it and those tests skip.
 if(TARGET opencv_calib3d)

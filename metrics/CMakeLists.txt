@@ -1,1 +1,1 @@
-sfsat_add_library(metrics DIRS metrics DEPS sfsat_core sfsat_ground_truth)
+sfsat_add_library(metrics DIRS metrics DEPS sfsat_core sfsat_ground_truth Ceres::ceres)

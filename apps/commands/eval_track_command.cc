@@ -1,7 +1,9 @@
 // sfsat eval track DIR SEQUENCE [-o OUT] [--plots]: scores a tracking output
 // (docs/track_format.md, written by `sfsat track`) against SEQUENCE/gt/
-// (metrics/track/track_evaluation.h): per-joint geodesic and per-DOF errors, torso
-// pivot error, MPJPE / PA-MPJPE, lost intervals per limb, timing. Prints a table on
+// (metrics/track/track_evaluation.h): per-joint geodesic errors and their split
+// (hinge flexion / off-axis, ball swing / twist), per-DOF errors, torso pivot
+// error, MPJPE / PA-MPJPE, lost intervals per limb, the representation floor
+// (the model's DOF fitted to the truth, --no-floor skips it), timing. Prints a table on
 // stdout, writes the metrics JSON (default DIR/eval.json) and with --plots SVG plots
 // of estimated vs true angles per DOF (reports/plots/track_plots.h) into DIR/plots/.
 #include <filesystem>
@@ -23,6 +25,8 @@ Status RunEvalTrack(const EvalTrackOptions& o) {
 
 void SetUpEvalTrack(CLI::App& cmd, CommandAction* action) {
   auto o = std::make_shared<EvalTrackOptions>();
+  auto lost_rule =
+      std::make_shared<std::string>(LostRotationRuleName(o->evaluation.lost_rotation_rule));
   cmd.add_option("dir", o->track_dir, "Tracking output directory (sfsat track -o DIR)")->required();
   cmd.add_option("sequence", o->sequence, "The tracked sequence (with gt/)")->required();
   cmd.add_option("-o,--output", o->output, "Metrics JSON (default DIR/eval.json)");
@@ -35,12 +39,24 @@ void SetUpEvalTrack(CLI::App& cmd, CommandAction* action) {
                  "A limb is over threshold when a joint is farther than this from the truth")
       ->capture_default_str();
   cmd.add_option("--lost-rotation-deg", o->evaluation.lost_rotation_error_deg,
-                 "... or a joint's geodesic rotation error exceeds this")
+                 "... or a joint's rotation error (of --lost-rule) exceeds this")
       ->capture_default_str();
+  cmd.add_option("--lost-rule", *lost_rule,
+                 "Rotation error of the lost-limb test: representable (hinge flexion, ball "
+                 "swing) or geodesic (the whole rotation, twist included)")
+      ->check(CLI::IsMember({"representable", "geodesic"}))
+      ->capture_default_str();
+  auto no_floor = std::make_shared<bool>(false);
+  cmd.add_flag("--no-floor", *no_floor,
+               "Skip the representation floor (the model's DOF fitted to gt/ per frame)");
   cmd.add_option("--lost-min-frames", o->evaluation.lost_min_frames,
                  "Consecutive over-threshold frames that make a limb lost")
       ->capture_default_str();
-  *action = [o]() -> Status { return RunEvalTrack(*o); };
+  *action = [o, lost_rule, no_floor]() -> Status {
+    o->evaluation.representation_floor = !*no_floor;
+    SFSAT_ASSIGN_OR_RETURN(o->evaluation.lost_rotation_rule, ParseLostRotationRule(*lost_rule));
+    return RunEvalTrack(*o);
+  };
 }
 
 }  // namespace

@@ -32,6 +32,16 @@ inline double TwistAngleRad(const Eigen::Quaterniond& q, const Eigen::Vector3d& 
   return WrapAngleRad(2.0 * std::atan2(projection, q.w()));
 }
 
+// The angle of the swing of q about unit_axis (q = swing * twist), in [0, pi]: how far
+// q turns unit_axis away from itself, the part of q a hinge about unit_axis cannot
+// express. With q = (w, v) and p = v . a the swing is (sqrt(w^2 + p^2), v - p a)
+// up to the twist's sign, so its angle is 2 atan2(|v - p a|, sqrt(w^2 + p^2)).
+inline double SwingAngleRad(const Eigen::Quaterniond& q, const Eigen::Vector3d& unit_axis) {
+  const double projection = q.vec().dot(unit_axis);
+  const double off_axis = (q.vec() - projection * unit_axis).norm();
+  return 2.0 * std::atan2(off_axis, std::sqrt(q.w() * q.w() + projection * projection));
+}
+
 // The twist of q about unit_axis as a quaternion (identity when undefined).
 inline Eigen::Quaterniond TwistAbout(const Eigen::Quaterniond& q,
                                      const Eigen::Vector3d& unit_axis) {

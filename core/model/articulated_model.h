@@ -21,7 +21,7 @@
 // state of all zeros is that reference pose. In memory, reference images are
 // CV_8UC3 BGR and masks CV_8UC1 0/255; point colors are RGB in [0, 1].
 //
-// DOF layout (the state vector of tracker/align/kinematic_chain.h): the root part
+// DOF layout (the state vector of core/model/kinematic_chain.h): the root part
 // (torso) first, 6 values: angle-axis (3, radians, reference world axes, about the
 // torso pivot) then translation of the pivot (3, metres); then one block per joint
 // in the order of `joints`: 3 values (angle-axis, reference world axes) for a ball

@@ -1,5 +1,6 @@
 #include "metrics/report/track_metrics_json.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sfsat {
@@ -27,18 +28,39 @@ std::string Fixed(double v, int decimals) {
   return std::isfinite(v) ? FormatFixed(v, decimals) : std::string("n/a");
 }
 
-}  // namespace
+// A joint's rotation: geodesic error, and its split by what the joint can represent.
+json RotationJson(const JointRotationError& r) {
+  json item = {{"type", r.type}};
+  AddStats(r.geodesic_stats, "geodesic_", "deg", &item);
+  item["geodesic_deg"] = Series(r.geodesic_error_deg);
+  AddStats(r.representable_stats, "representable_", "deg", &item);
+  if (r.type == "hinge") {
+    AddStats(r.flexion_stats, "flexion_error_", "deg", &item);
+    item["flexion_error_deg"] = Series(r.flexion_error_deg);
+    AddStats(r.off_axis_truth_stats, "off_axis_truth_", "deg", &item);
+    item["off_axis_truth_deg"] = Series(r.off_axis_truth_deg);
+    AddStats(r.off_axis_error_stats, "off_axis_error_", "deg", &item);
+  } else if (r.type == "ball") {
+    AddStats(r.swing_stats, "swing_error_", "deg", &item);
+    item["swing_error_deg"] = Series(r.swing_error_deg);
+    AddStats(r.twist_stats, "twist_error_", "deg", &item);
+    item["twist_error_deg"] = Series(r.twist_error_deg);
+  }
+  return item;
+}
 
-json TrackEvaluationToJson(const TrackEvaluation& e) {
-  json j;
-  j["frames"] = e.frames;
+// The sections every scored motion has (the tracker's and the floor's): summary,
+// rotation, dof, torso_pivot, position, unmatched_roles, mpjpe, pa_mpjpe, lost.
+void AddMotionErrors(const MotionErrors& e, int num_frames, json* out) {
+  json& j = *out;
   int num_intervals = 0, num_lost = 0;
   for (const LimbLostResult& limb : e.limbs) {
     num_intervals += static_cast<int>(limb.intervals.size());
     num_lost += limb.num_lost_frames;
   }
-  json summary = {{"num_frames", e.frames.size()}};
+  json summary = {{"num_frames", num_frames}};
   AddStats(e.joint_geodesic_stats, "joint_geodesic_", "deg", &summary);
+  AddStats(e.joint_representable_stats, "joint_representable_", "deg", &summary);
   if (!e.rotations.empty()) {
     summary["torso_geodesic_rms_deg"] = e.rotations[0].geodesic_stats.rms;
     summary["torso_geodesic_max_deg"] = e.rotations[0].geodesic_stats.max;
@@ -56,12 +78,7 @@ json TrackEvaluationToJson(const TrackEvaluation& e) {
   j["summary"] = summary;
 
   json rotation = json::object();
-  for (const JointRotationError& r : e.rotations) {
-    json item = {{"type", r.type}};
-    AddStats(r.geodesic_stats, "geodesic_", "deg", &item);
-    item["geodesic_deg"] = Series(r.geodesic_error_deg);
-    rotation[r.role] = item;
-  }
+  for (const JointRotationError& r : e.rotations) rotation[r.role] = RotationJson(r);
   j["rotation"] = rotation;
   json dof = json::object();
   for (const DofSeries& d : e.dofs) {
@@ -109,6 +126,34 @@ json TrackEvaluationToJson(const TrackEvaluation& e) {
         {"roles", limb.roles}, {"num_lost_frames", limb.num_lost_frames}, {"intervals", intervals}};
   }
   j["lost"] = lost;
+}
+
+}  // namespace
+
+json TrackEvaluationToJson(const TrackEvaluation& e) {
+  json j;
+  j["frames"] = e.frames;
+  const int num_frames = static_cast<int>(e.frames.size());
+  AddMotionErrors(e, num_frames, &j);
+  if (e.floor) {
+    const RepresentationFloorResult& f = *e.floor;
+    json floor;
+    AddMotionErrors(f.errors, num_frames, &floor);
+    int max_iterations = 0;
+    for (int n : f.iterations) max_iterations = std::max(max_iterations, n);
+    std::vector<double> iterations(f.iterations.begin(), f.iterations.end());
+    floor["fit"] = {{"median_ms", f.median_fit_ms},
+                    {"max_ms", f.max_fit_ms},
+                    {"total_s", f.total_fit_s},
+                    {"median_iterations", ComputeErrorStats(iterations).median_abs},
+                    {"max_iterations", max_iterations},
+                    {"num_not_converged", f.num_not_converged},
+                    {"rms_residual_max_mm", ComputeErrorStats(f.fit_rms_mm).max},
+                    {"rms_residual_mm", Series(f.fit_rms_mm)}};
+    j["floor"] = floor;
+  } else {
+    j["floor"] = nullptr;
+  }
   const TrackTiming& t = e.timing;
   j["timing"] = {{"num_frames", t.num_frames},
                  {"num_ok", t.num_ok},
@@ -123,45 +168,117 @@ json TrackEvaluationToJson(const TrackEvaluation& e) {
                  {"median_final_cost", t.median_final_cost}};
   j["options"] = {{"lost_position_error_mm", e.options.lost_position_error_mm},
                   {"lost_rotation_error_deg", e.options.lost_rotation_error_deg},
-                  {"lost_min_frames", e.options.lost_min_frames}};
+                  {"lost_rotation_rule", LostRotationRuleName(e.options.lost_rotation_rule)},
+                  {"lost_min_frames", e.options.lost_min_frames},
+                  {"representation_floor", e.options.representation_floor},
+                  {"floor_max_iterations", e.options.floor.max_iterations}};
   return j;
 }
+
+namespace {
+
+std::string RmsMax(const ErrorStats& s) { return Fixed(s.rms, 2) + " / " + Fixed(s.max, 2); }
+
+// " (floor RMS / max)" of the floor's matching series, or "" without a floor.
+std::string FloorRmsMax(const TrackEvaluation& e, size_t rotation,
+                        ErrorStats JointRotationError::*stats) {
+  if (!e.floor) return "";
+  return " (floor " + RmsMax(e.floor->errors.rotations[rotation].*stats) + ")";
+}
+
+void AddRotationRows(const TrackEvaluation& e, std::vector<MetricRow>* rows) {
+  const MotionErrors* floor = e.floor ? &e.floor->errors : nullptr;
+  rows->push_back({"joint rotation RMS", Fixed(e.joint_geodesic_stats.rms, 2),
+                   "deg (geodesic" +
+                       (floor ? "; floor " + Fixed(floor->joint_geodesic_stats.rms, 2) : "") +
+                       ")"});
+  rows->push_back(
+      {"joint rotation max", Fixed(e.joint_geodesic_stats.max, 2),
+       floor ? "deg (floor " + Fixed(floor->joint_geodesic_stats.max, 2) + ")" : "deg"});
+  rows->push_back({"representable rotation RMS / max", RmsMax(e.joint_representable_stats),
+                   "deg (hinge flexion, ball swing" +
+                       (floor ? "; floor " + RmsMax(floor->joint_representable_stats) : "") + ")"});
+  for (size_t i = 0; i < e.rotations.size(); ++i) {
+    const JointRotationError& r = e.rotations[i];
+    rows->push_back({"  " + r.role + " RMS / max", RmsMax(r.geodesic_stats),
+                     "deg" + FloorRmsMax(e, i, &JointRotationError::geodesic_stats)});
+    if (r.type == "hinge") {
+      rows->push_back({"    flexion", RmsMax(r.flexion_stats),
+                       "deg" + FloorRmsMax(e, i, &JointRotationError::flexion_stats)});
+      rows->push_back({"    off-axis of the truth", RmsMax(r.off_axis_truth_stats),
+                       "deg: what a hinge cannot reach"});
+    } else if (r.type == "ball") {
+      rows->push_back({"    swing", RmsMax(r.swing_stats),
+                       "deg" + FloorRmsMax(e, i, &JointRotationError::swing_stats)});
+      rows->push_back({"    twist", RmsMax(r.twist_stats),
+                       "deg" + FloorRmsMax(e, i, &JointRotationError::twist_stats)});
+    }
+  }
+}
+
+std::string LostIntervalsText(const LimbLostResult& limb) {
+  std::string text;
+  for (const LostInterval& interval : limb.intervals) {
+    if (!text.empty()) text += ", ";
+    text += '[';
+    text += std::to_string(interval.first_frame);
+    text += '-';
+    text += std::to_string(interval.last_frame);
+    text += "] -> ";
+    text += interval.recovery_frame ? std::to_string(*interval.recovery_frame) : "never";
+  }
+  return text.empty() ? "" : "intervals " + text;
+}
+
+void AddLostRows(const TrackEvaluation& e, std::vector<MetricRow>* rows) {
+  const TrackEvaluationOptions& o = e.options;
+  const char* rotation = o.lost_rotation_rule == LostRotationRule::kGeodesic
+                             ? " or geodesic rotation > "
+                             : " or hinge flexion / ball swing error > ";
+  rows->push_back({"lost-limb rule", LostRotationRuleName(o.lost_rotation_rule),
+                   "position > " + Fixed(o.lost_position_error_mm, 0) + " mm" + rotation +
+                       Fixed(o.lost_rotation_error_deg, 0) + " deg, " +
+                       std::to_string(o.lost_min_frames) + "+ frames"});
+  for (size_t i = 0; i < e.limbs.size(); ++i) {
+    const LimbLostResult& limb = e.limbs[i];
+    std::string note = LostIntervalsText(limb);
+    if (e.floor && i < e.floor->errors.limbs.size() &&
+        e.floor->errors.limbs[i].num_lost_frames > 0) {
+      note += (note.empty() ? "" : "; ") + std::string("the floor itself is lost ") +
+              std::to_string(e.floor->errors.limbs[i].num_lost_frames) + " frames";
+    }
+    rows->push_back({limb.limb + " lost frames", std::to_string(limb.num_lost_frames), note});
+  }
+}
+
+}  // namespace
 
 std::vector<MetricRow> TrackEvaluationRows(const TrackEvaluation& e) {
   std::vector<MetricRow> rows;
   rows.push_back({"frames", std::to_string(e.frames.size()), ""});
-  rows.push_back({"joint rotation RMS", Fixed(e.joint_geodesic_stats.rms, 2), "deg (geodesic)"});
-  rows.push_back({"joint rotation max", Fixed(e.joint_geodesic_stats.max, 2), "deg"});
-  for (const JointRotationError& r : e.rotations) {
-    std::string label = "  ";
-    label += r.role;
-    label += " RMS / max";
-    rows.push_back(
-        {label, Fixed(r.geodesic_stats.rms, 2) + " / " + Fixed(r.geodesic_stats.max, 2), "deg"});
-  }
+  AddRotationRows(e, &rows);
+  const MotionErrors* floor = e.floor ? &e.floor->errors : nullptr;
   rows.push_back({"torso pivot error mean", Fixed(e.torso_pivot_stats.mean_abs, 1), "mm"});
   rows.push_back({"MPJPE mean / median / max",
                   Fixed(e.mpjpe_stats.mean_abs, 1) + " / " + Fixed(e.mpjpe_stats.median_abs, 1) +
                       " / " + Fixed(e.mpjpe_stats.max, 1),
-                  "mm (" + std::to_string(e.positions.size()) + " roles)"});
+                  "mm (" + std::to_string(e.positions.size()) + " roles" +
+                      (floor ? "; floor " + Fixed(floor->mpjpe_stats.mean_abs, 1) + " / " +
+                                   Fixed(floor->mpjpe_stats.median_abs, 1) + " / " +
+                                   Fixed(floor->mpjpe_stats.max, 1)
+                             : "") +
+                      ")"});
   rows.push_back({"PA-MPJPE mean / median / max",
                   Fixed(e.pa_mpjpe_stats.mean_abs, 1) + " / " +
                       Fixed(e.pa_mpjpe_stats.median_abs, 1) + " / " +
                       Fixed(e.pa_mpjpe_stats.max, 1),
                   "mm"});
-  for (const LimbLostResult& limb : e.limbs) {
-    std::string text;
-    for (const LostInterval& interval : limb.intervals) {
-      if (!text.empty()) text += ", ";
-      text += '[';
-      text += std::to_string(interval.first_frame);
-      text += '-';
-      text += std::to_string(interval.last_frame);
-      text += "] -> ";
-      text += interval.recovery_frame ? std::to_string(*interval.recovery_frame) : "never";
-    }
-    rows.push_back({limb.limb + " lost frames", std::to_string(limb.num_lost_frames),
-                    text.empty() ? "" : "intervals " + text});
+  AddLostRows(e, &rows);
+  if (e.floor) {
+    const RepresentationFloorResult& f = *e.floor;
+    rows.push_back({"floor fit per frame median / max",
+                    Fixed(f.median_fit_ms, 2) + " / " + Fixed(f.max_fit_ms, 2),
+                    "ms (" + std::to_string(f.num_not_converged) + " frames not converged)"});
   }
   const TrackTiming& t = e.timing;
   rows.push_back({"reinitialised / failed frames",

@@ -1,6 +1,7 @@
 #include "metrics/track/track_evaluation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -9,6 +10,8 @@
 #include "core/geometry/swing_twist.h"
 #include "core/io/output_folder.h"
 #include "core/io/text_file.h"
+#include "core/model/kinematic_chain.h"
+#include "metrics/track/representation_floor.h"
 #include "metrics/track/similarity_alignment.h"
 
 namespace sfsat {
@@ -55,6 +58,18 @@ void AddSample(DofSeries* dof, double estimated, double truth, bool is_angle) {
 
 }  // namespace
 
+const char* LostRotationRuleName(LostRotationRule rule) {
+  return rule == LostRotationRule::kGeodesic ? "geodesic" : "representable";
+}
+
+StatusOr<LostRotationRule> ParseLostRotationRule(const std::string& name) {
+  for (LostRotationRule rule : {LostRotationRule::kRepresentable, LostRotationRule::kGeodesic}) {
+    if (name == LostRotationRuleName(rule)) return rule;
+  }
+  return Status::Error("lost rotation rule '" + name +
+                       "': expected 'representable' (hinge flexion, ball swing) or 'geodesic'");
+}
+
 Status TrackEvaluationOptions::Check() const {
   if (!(lost_position_error_mm > 0) || !std::isfinite(lost_position_error_mm)) {
     return Status::Error("lost_position_error_mm: expected a positive number");
@@ -63,7 +78,7 @@ Status TrackEvaluationOptions::Check() const {
     return Status::Error("lost_rotation_error_deg: expected a positive number");
   }
   if (lost_min_frames < 1) return Status::Error("lost_min_frames: expected at least 1");
-  return Status::Ok();
+  return floor.Check();
 }
 
 ErrorStats ComputeErrorStats(const std::vector<double>& values) {
@@ -205,8 +220,7 @@ struct PartPair {
 
 // The rotation blocks (torso, then one per joint) and their DOF series, in
 // state order; returns each joint's child and parent part.
-StatusOr<std::vector<PartPair>> SetUpRotationSeries(const TrackResult& track,
-                                                    TrackEvaluation* eval) {
+StatusOr<std::vector<PartPair>> SetUpRotationSeries(const TrackResult& track, MotionErrors* eval) {
   const std::string torso_name = track.dof_layout[0].name;
   {
     JointRotationError torso;
@@ -251,7 +265,7 @@ StatusOr<std::vector<PartPair>> SetUpRotationSeries(const TrackResult& track,
 // PositionRoles(), skeleton joint), each with its PositionError series; the
 // others go to eval->unmatched_roles.
 std::vector<std::pair<int, int>> MatchPositionRoles(const TrackResult& track, const GroundTruth& gt,
-                                                    TrackEvaluation* eval) {
+                                                    MotionErrors* eval) {
   const std::vector<std::string> roles = track.PositionRoles();
   std::vector<std::pair<int, int>> matched;
   for (size_t k = 0; k < roles.size(); ++k) {
@@ -270,12 +284,13 @@ std::vector<std::pair<int, int>> MatchPositionRoles(const TrackResult& track, co
 
 // Torso: geodesic error, angle-axis and pivot-translation DOFs, pivot error.
 void ScoreTorso(const TrackResult& track, const TrackFrameRecord& record,
-                const std::vector<Rigid3d>& truth, TrackEvaluation* eval) {
+                const std::vector<Rigid3d>& truth, MotionErrors* eval) {
   const Eigen::Vector3d pivot = track.torso_pivot_in_reference_m;
   const std::vector<Rigid3d>& estimate = record.part_motions;
   JointRotationError& torso = eval->rotations[0];
   torso.geodesic_error_deg.push_back(
       RadToDeg(GeodesicAngleRad(estimate[0].rotation, truth[0].rotation)));
+  torso.representable_error_deg.push_back(torso.geodesic_error_deg.back());
   const Eigen::Vector3d true_aa = AngleAxisDeg(truth[0].rotation);
   const Eigen::Vector3d true_t_mm = 1000.0 * (truth[0] * pivot - pivot);
   const Eigen::Vector3d est_aa = CanonicalAngleAxisDeg(record.state.data());
@@ -288,11 +303,72 @@ void ScoreTorso(const TrackResult& track, const TrackFrameRecord& record,
   eval->torso_pivot_error_mm.push_back(1000.0 * (estimate[0] * pivot - truth[0] * pivot).norm());
 }
 
-// Joints: geodesic error of the relative rotation, and its DOFs (angle-axis
-// of a ball joint, the twist angle of a hinge).
+// The bone axis of each ball joint (reference frame, unit): from the joint to the
+// mean of its child part's joints, else of the child part's end sites; NaN when the
+// child part carries neither. NaN for hinges, which split about their hinge axis.
+std::vector<Eigen::Vector3d> BallBoneAxes(const TrackResult& track) {
+  const Eigen::Vector3d undefined = Eigen::Vector3d::Constant(kNaN);
+  std::vector<Eigen::Vector3d> axes;
+  for (const ModelJoint& joint : track.joints) {
+    if (joint.type != JointType::kBall) {
+      axes.push_back(undefined);
+      continue;
+    }
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (const ModelJoint& other : track.joints) {
+      const int part = track.FindPart(other.child_part_id);
+      if (part >= 0 && track.parts[part].parent_id == joint.child_part_id) {
+        sum += other.position_in_reference_m;
+        ++count;
+      }
+    }
+    const bool has_child_joints = count > 0;
+    for (const ModelEndSite& site : track.end_sites) {
+      if (has_child_joints || site.part_id != joint.child_part_id) continue;
+      sum += site.position_in_reference_m;
+      ++count;
+    }
+    const Eigen::Vector3d bone =
+        count > 0 ? Eigen::Vector3d(sum / count - joint.position_in_reference_m) : undefined;
+    axes.push_back(count > 0 && bone.norm() > 1e-9 ? Eigen::Vector3d(bone.normalized())
+                                                   : undefined);
+  }
+  return axes;
+}
+
+// The split of a joint's rotation error (file comment of track_evaluation.h).
+void ScoreJointSplit(const ModelJoint& joint, const Eigen::Vector3d& bone_axis,
+                     const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q_true,
+                     JointRotationError* r) {
+  const Eigen::Quaterniond error = (q_true.conjugate() * q_est).normalized();
+  if (joint.type == JointType::kHinge) {
+    const Eigen::Vector3d axis = joint.hinge_axis_in_reference.normalized();
+    const double flexion =
+        RadToDeg(WrapAngleRad(TwistAngleRad(q_est, axis) - TwistAngleRad(q_true, axis)));
+    r->flexion_error_deg.push_back(flexion);
+    r->off_axis_truth_deg.push_back(RadToDeg(SwingAngleRad(q_true, axis)));
+    r->off_axis_error_deg.push_back(RadToDeg(SwingAngleRad(error, axis)));
+    r->representable_error_deg.push_back(std::abs(flexion));
+    return;
+  }
+  if (!bone_axis.allFinite()) {
+    r->swing_error_deg.push_back(kNaN);
+    r->twist_error_deg.push_back(kNaN);
+    r->representable_error_deg.push_back(r->geodesic_error_deg.back());
+    return;
+  }
+  const double swing = RadToDeg(SwingAngleRad(error, bone_axis));
+  r->swing_error_deg.push_back(swing);
+  r->twist_error_deg.push_back(RadToDeg(TwistAngleRad(error, bone_axis)));
+  r->representable_error_deg.push_back(swing);
+}
+
+// Joints: geodesic error of the relative rotation, its split by what the joint
+// represents, and its DOFs (angle-axis of a ball joint, the twist angle of a hinge).
 void ScoreJoints(const TrackResult& track, const TrackFrameRecord& record,
                  const std::vector<Rigid3d>& truth, const std::vector<PartPair>& joint_parts,
-                 TrackEvaluation* eval) {
+                 const std::vector<Eigen::Vector3d>& bone_axes, MotionErrors* eval) {
   const std::vector<Rigid3d>& estimate = record.part_motions;
   for (size_t j = 0; j < track.joints.size(); ++j) {
     const ModelJoint& joint = track.joints[j];
@@ -303,6 +379,7 @@ void ScoreJoints(const TrackResult& track, const TrackFrameRecord& record,
     const Eigen::Quaterniond q_true =
         (truth[parent].rotation.conjugate() * truth[child].rotation).normalized();
     r.geodesic_error_deg.push_back(RadToDeg(GeodesicAngleRad(q_est, q_true)));
+    ScoreJointSplit(joint, bone_axes[j], q_est, q_true, &r);
     const int offset = track.dof_layout[j + 1].offset;
     if (joint.type == JointType::kBall) {
       const Eigen::Vector3d true_aa = AngleAxisDeg(q_true);
@@ -321,7 +398,7 @@ void ScoreJoints(const TrackResult& track, const TrackFrameRecord& record,
 
 // Positions: per-joint errors, MPJPE and PA-MPJPE (after the best similarity).
 void ScorePositions(const TrackFrameRecord& record, const GroundTruthFrame& g,
-                    const std::vector<std::pair<int, int>>& matched, TrackEvaluation* eval) {
+                    const std::vector<std::pair<int, int>>& matched, MotionErrors* eval) {
   std::vector<Eigen::Vector3d> est_points, true_points;
   double sum_mm = 0;
   for (size_t m = 0; m < matched.size(); ++m) {
@@ -347,17 +424,26 @@ void ScorePositions(const TrackFrameRecord& record, const GroundTruthFrame& g,
 }
 
 // The statistics of every series.
-void SummariseErrors(TrackEvaluation* eval) {
-  std::vector<double> all_joint_errors;
+void SummariseErrors(MotionErrors* eval) {
+  std::vector<double> all_joint_errors, all_representable;
   for (size_t r = 0; r < eval->rotations.size(); ++r) {
     JointRotationError& rotation = eval->rotations[r];
     rotation.geodesic_stats = ComputeErrorStats(rotation.geodesic_error_deg);
+    rotation.flexion_stats = ComputeErrorStats(rotation.flexion_error_deg);
+    rotation.off_axis_truth_stats = ComputeErrorStats(rotation.off_axis_truth_deg);
+    rotation.off_axis_error_stats = ComputeErrorStats(rotation.off_axis_error_deg);
+    rotation.swing_stats = ComputeErrorStats(rotation.swing_error_deg);
+    rotation.twist_stats = ComputeErrorStats(rotation.twist_error_deg);
+    rotation.representable_stats = ComputeErrorStats(rotation.representable_error_deg);
     if (r > 0) {
       all_joint_errors.insert(all_joint_errors.end(), rotation.geodesic_error_deg.begin(),
                               rotation.geodesic_error_deg.end());
+      all_representable.insert(all_representable.end(), rotation.representable_error_deg.begin(),
+                               rotation.representable_error_deg.end());
     }
   }
   eval->joint_geodesic_stats = ComputeErrorStats(all_joint_errors);
+  eval->joint_representable_stats = ComputeErrorStats(all_representable);
   for (DofSeries& dof : eval->dofs) dof.error_stats = ComputeErrorStats(dof.error);
   eval->torso_pivot_stats = ComputeErrorStats(eval->torso_pivot_error_mm);
   for (PositionError& position : eval->positions) {
@@ -368,9 +454,11 @@ void SummariseErrors(TrackEvaluation* eval) {
 }
 
 // Lost intervals per limb: frames where a scored joint of the limb is over
-// the position or rotation threshold, in runs of at least lost_min_frames.
-void FindLostLimbs(const TrackEvaluationOptions& options, TrackEvaluation* eval) {
-  const int num_frames = static_cast<int>(eval->frames.size());
+// the position or rotation threshold (the rotation error of the options' rule), in
+// runs of at least lost_min_frames.
+void FindLostLimbs(const TrackEvaluationOptions& options, const std::vector<int>& frames,
+                   MotionErrors* eval) {
+  const int num_frames = static_cast<int>(frames.size());
   for (const LimbDefinition& definition : CanonicalLimbs()) {
     LimbLostResult limb;
     limb.limb = definition.name;
@@ -387,8 +475,12 @@ void FindLostLimbs(const TrackEvaluationOptions& options, TrackEvaluation* eval)
       for (size_t r = 1; r < eval->rotations.size(); ++r) {
         if (eval->rotations[r].role != role) continue;
         scored = true;
+        const std::vector<double>& rotation_error =
+            options.lost_rotation_rule == LostRotationRule::kGeodesic
+                ? eval->rotations[r].geodesic_error_deg
+                : eval->rotations[r].representable_error_deg;
         for (int i = 0; i < num_frames; ++i) {
-          if (eval->rotations[r].geodesic_error_deg[i] > options.lost_rotation_error_deg) {
+          if (rotation_error[i] > options.lost_rotation_error_deg) {
             limb.over[i] = true;
           }
         }
@@ -396,7 +488,7 @@ void FindLostLimbs(const TrackEvaluationOptions& options, TrackEvaluation* eval)
       if (scored) limb.roles.push_back(role);
     }
     if (limb.roles.empty()) continue;
-    limb.intervals = FindLostIntervals(eval->frames, limb.over, options.lost_min_frames);
+    limb.intervals = FindLostIntervals(frames, limb.over, options.lost_min_frames);
     for (const LostInterval& interval : limb.intervals) limb.num_lost_frames += interval.num_frames;
     eval->limbs.push_back(limb);
   }
@@ -428,6 +520,73 @@ TrackTiming SummariseTiming(const TrackResult& track) {
   return timing;
 }
 
+// What the floor fit of a track needs in every frame: the model's structure and
+// kinematic chain, where its position roles sit, and one target per matched role.
+struct FloorSetup {
+  ArticulatedModel structure;
+  KinematicChain chain;
+  std::vector<PositionRolePoint> role_points;  // every position role
+  std::vector<PositionTarget> targets;         // the matched roles
+};
+
+StatusOr<FloorSetup> SetUpFloor(const TrackResult& track,
+                                const std::vector<std::pair<int, int>>& matched) {
+  FloorSetup setup;
+  setup.structure.parts = track.parts;
+  setup.structure.joints = track.joints;
+  setup.structure.end_sites = track.end_sites;
+  setup.structure.torso_pivot_in_reference_m = track.torso_pivot_in_reference_m;
+  StatusOr<KinematicChain> chain = KinematicChain::FromModel(setup.structure);
+  if (!chain.ok()) return chain.status().WithContext("representation floor: the track's model");
+  setup.chain = std::move(*chain);
+  setup.role_points = PositionRolePoints(setup.structure);
+  for (const auto& [role, joint] : matched) {
+    (void)joint;
+    PositionTarget target;
+    target.part = setup.role_points[role].part;
+    target.point_in_reference_m = setup.role_points[role].point_in_reference_m;
+    setup.targets.push_back(target);
+  }
+  return setup;
+}
+
+// The floor's state for one frame as a track record (state, part motions,
+// positions of every role), its cost appended to `floor`.
+TrackFrameRecord FitFloorFrame(const std::vector<Rigid3d>& truth, const GroundTruthFrame& g,
+                               const std::vector<std::pair<int, int>>& matched,
+                               const RepresentationFloorOptions& options, FloorSetup* setup,
+                               RepresentationFloorResult* floor) {
+  const auto start = std::chrono::steady_clock::now();
+  for (size_t m = 0; m < matched.size(); ++m) {
+    setup->targets[m].target_in_world_m = g.world_from_joint[matched[m].second].translation;
+  }
+  const FloorFit fit = FitStateToPositions(
+      setup->chain, setup->targets, ProjectMotionsOntoState(setup->structure, truth), options);
+  TrackFrameRecord record;
+  record.state = fit.state;
+  record.part_motions = PartTransformsRigid3d(setup->chain, fit.state);
+  for (const PositionRolePoint& point : setup->role_points) {
+    record.joint_positions.push_back(record.part_motions[point.part] * point.point_in_reference_m);
+  }
+  const std::chrono::duration<double, std::milli> elapsed =
+      std::chrono::steady_clock::now() - start;
+  floor->iterations.push_back(fit.iterations);
+  floor->fit_ms.push_back(elapsed.count());
+  floor->fit_rms_mm.push_back(1000.0 * fit.rms_residual_m);
+  floor->num_not_converged += fit.converged ? 0 : 1;
+  return record;
+}
+
+void SummariseFloorCost(RepresentationFloorResult* floor) {
+  floor->median_fit_ms = Median(floor->fit_ms);
+  floor->max_fit_ms = 0;
+  floor->total_fit_s = 0;
+  for (double ms : floor->fit_ms) {
+    floor->max_fit_ms = std::max(floor->max_fit_ms, ms);
+    floor->total_fit_s += ms / 1000.0;
+  }
+}
+
 }  // namespace
 
 StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTruth& gt,
@@ -446,6 +605,14 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
   SFSAT_ASSIGN_OR_RETURN(const std::vector<PartPair> joint_parts,
                          SetUpRotationSeries(track, &eval));
   const std::vector<std::pair<int, int>> matched = MatchPositionRoles(track, gt, &eval);
+  const std::vector<Eigen::Vector3d> bone_axes = BallBoneAxes(track);
+  std::optional<FloorSetup> floor_setup;
+  if (options.representation_floor) {
+    SFSAT_ASSIGN_OR_RETURN(floor_setup, SetUpFloor(track, matched));
+    eval.floor.emplace();
+    SFSAT_RETURN_IF_ERROR(SetUpRotationSeries(track, &eval.floor->errors).status());
+    MatchPositionRoles(track, gt, &eval.floor->errors);
+  }
 
   std::vector<Rigid3d> truth(num_parts);
   for (const TrackFrameRecord& record : track.frames) {
@@ -458,11 +625,24 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
       truth[p] = motion * truth_parts.reference_inverse[p];
     }
     ScoreTorso(track, record, truth, &eval);
-    ScoreJoints(track, record, truth, joint_parts, &eval);
+    ScoreJoints(track, record, truth, joint_parts, bone_axes, &eval);
     ScorePositions(record, g, matched, &eval);
+    if (floor_setup) {
+      const TrackFrameRecord fit =
+          FitFloorFrame(truth, g, matched, options.floor, &*floor_setup, &*eval.floor);
+      MotionErrors* errors = &eval.floor->errors;
+      ScoreTorso(track, fit, truth, errors);
+      ScoreJoints(track, fit, truth, joint_parts, bone_axes, errors);
+      ScorePositions(fit, g, matched, errors);
+    }
   }
   SummariseErrors(&eval);
-  FindLostLimbs(options, &eval);
+  FindLostLimbs(options, eval.frames, &eval);
+  if (eval.floor) {
+    SummariseErrors(&eval.floor->errors);
+    FindLostLimbs(options, eval.frames, &eval.floor->errors);
+    SummariseFloorCost(&*eval.floor);
+  }
   eval.timing = SummariseTiming(track);
   return eval;
 }

@@ -17,6 +17,17 @@
 //  - joint rotation: Q_b = R(M_a)^-1 R(M_b) for each joint (parent a, child b),
 //    estimated (from part_motions) vs true: geodesic angle |log(Q_est^-1 Q_true)|;
 //    for the torso the geodesic angle between R(M_torso) estimated and true;
+//  - the rotation error split by what the joint can represent (swing_twist.h),
+//    with E = Q_true^-1 Q_est (the estimate relative to the truth):
+//    hinge about the model's axis h: flexion error = twist(Q_est, h) - twist(Q_true,
+//    h) (signed, wrapped), the truth's off-axis residual = swing angle of Q_true
+//    about h (what no hinge angle can reach), and the error's off-axis part = swing
+//    angle of E about h (equal to the truth's for an estimate that is a pure hinge);
+//    ball joint with bone axis u (reference frame, from the joint to the mean of the
+//    child part's joints, else of its end sites): swing error = angle between Q_est u
+//    and Q_true u (the bone direction), twist error = twist(E, u) (signed). The
+//    representable error is |flexion error| for a hinge, the swing error for a ball,
+//    the geodesic error for the torso;
 //  - per DOF (for plots and per-axis errors), estimated from the state vector:
 //    ball joints the 3 angle-axis components of Q_b (reference world axes),
 //    hinges the signed angle about the hinge axis (the true value is the twist of
@@ -30,10 +41,14 @@
 //    sites moved by their part) vs gt/poses.csv rows of that role: MPJPE per frame
 //    (mean over roles) and PA-MPJPE (the same after the similarity Procrustes
 //    alignment of the frame's estimated positions onto the true ones);
+//  - the representation floor (metrics/track/representation_floor.h): per frame the
+//    model's own DOF fitted to the true positions of its position roles, scored as
+//    above; the errors the model class forces on any tracker;
 //  - lost intervals per limb (metrics/track/lost_intervals.h): a limb is over
 //    threshold in a frame when any of its roles' position error exceeds
-//    lost_position_error_mm or any of its joints' geodesic error exceeds
-//    lost_rotation_error_deg;
+//    lost_position_error_mm or any of its joints' rotation error exceeds
+//    lost_rotation_error_deg, the rotation error being the representable one
+//    (LostRotationRule::kRepresentable, default) or the geodesic one (kGeodesic);
 //  - timing and status counts from frames.csv.
 // Units: degrees and millimetres in the results (the `_deg` / `_mm` fields).
 #pragma once
@@ -46,15 +61,36 @@
 #include "core/track/track_result.h"
 #include "core/util/status.h"
 #include "metrics/track/lost_intervals.h"
+#include "metrics/track/representation_floor.h"
 
 namespace sfsat {
+
+// Which rotation error counts toward a lost limb.
+enum class LostRotationRule {
+  // Hinges their flexion error, ball joints their swing error: what the model can
+  // represent. A twist the model cannot follow (a forearm twisted about its bone,
+  // a hinge axis off the truth's) does not make a limb lost.
+  kRepresentable,
+  // The full geodesic error of every joint, twist included.
+  kGeodesic,
+};
+const char* LostRotationRuleName(LostRotationRule rule);  // "representable" / "geodesic"
+// Parses a rule name; the error lists the names.
+StatusOr<LostRotationRule> ParseLostRotationRule(const std::string& name);
 
 struct TrackEvaluationOptions {
   // A limb is over threshold in a frame when one of its roles is farther than this
   // from the truth. Larger forgives more.
   double lost_position_error_mm = 50.0;
-  // ... or one of its joints' geodesic rotation error exceeds this (30 deg).
+  // ... or one of its joints' rotation error (of lost_rotation_rule) exceeds this
+  // (30 deg).
   double lost_rotation_error_deg = 30.0;
+  // Which rotation error lost_rotation_error_deg bounds (representable: hinge
+  // flexion, ball swing; geodesic: the whole rotation, twist included).
+  LostRotationRule lost_rotation_rule = LostRotationRule::kRepresentable;
+  // Fit the representation floor (true): a few ms per frame. False skips it.
+  bool representation_floor = true;
+  RepresentationFloorOptions floor;
   // A run of over-threshold frames counts as lost from this length on (3): shorter
   // runs are glitches.
   int lost_min_frames = 3;
@@ -91,12 +127,28 @@ struct DofSeries {
 };
 
 // The rotation of one DOF block (the torso or a joint).
+// The split series are per tracked frame for the joint kind they belong to and
+// empty for the others (see the file comment for their definitions).
 struct JointRotationError {
   std::string role;                        // "torso" (the root block) or the joint's role
   std::string type;                        // "torso", "ball" or "hinge"
   std::vector<double> geodesic_error_deg;  // per tracked frame
   ErrorStats geodesic_stats;
-  std::vector<int> dofs;  // indices into TrackEvaluation::dofs
+  // Hinge: signed flexion error about the model's hinge axis, the truth's off-axis
+  // residual and the error's off-axis part (both unsigned).
+  std::vector<double> flexion_error_deg;
+  std::vector<double> off_axis_truth_deg;
+  std::vector<double> off_axis_error_deg;
+  ErrorStats flexion_stats, off_axis_truth_stats, off_axis_error_stats;
+  // Ball: swing error (the bone direction's angle) and signed twist error about the
+  // bone axis (NaN when the child part has no joint or end site to define the bone).
+  std::vector<double> swing_error_deg;
+  std::vector<double> twist_error_deg;
+  ErrorStats swing_stats, twist_stats;
+  // |flexion| (hinge), swing (ball), geodesic (torso): per tracked frame.
+  std::vector<double> representable_error_deg;
+  ErrorStats representable_stats;
+  std::vector<int> dofs;  // indices into MotionErrors::dofs
 };
 
 struct PositionError {
@@ -127,9 +179,9 @@ struct TrackTiming {
   double median_final_cost = 0;
 };
 
-struct TrackEvaluation {
-  TrackEvaluationOptions options;
-  std::vector<int> frames;                    // tracked frame numbers
+// The errors of one motion of the model (the tracker's, or the floor's) against the
+// truth, per tracked frame.
+struct MotionErrors {
   std::vector<JointRotationError> rotations;  // torso first, then joints in model order
   std::vector<DofSeries> dofs;                // state order
   std::vector<double> torso_pivot_error_mm;   // per frame
@@ -140,8 +192,27 @@ struct TrackEvaluation {
   std::vector<double> pa_mpjpe_mm;           // per frame (NaN when < 3 roles)
   ErrorStats mpjpe_stats;
   ErrorStats pa_mpjpe_stats;
-  ErrorStats joint_geodesic_stats;    // all joints (not the torso), all frames
-  std::vector<LimbLostResult> limbs;  // limbs with at least one scored role
+  ErrorStats joint_geodesic_stats;       // all joints (not the torso), all frames
+  ErrorStats joint_representable_stats;  // all joints: hinge |flexion|, ball swing
+  std::vector<LimbLostResult> limbs;     // limbs with at least one scored role
+};
+
+// The representation floor of a sequence and model: the errors of the model's
+// best fit to the true positions, and what the fit cost.
+struct RepresentationFloorResult {
+  MotionErrors errors;
+  std::vector<int> iterations;     // per tracked frame
+  std::vector<double> fit_ms;      // per tracked frame (projection + solve)
+  std::vector<double> fit_rms_mm;  // per tracked frame: RMS residual over the roles
+  int num_not_converged = 0;       // frames whose solve hit the iteration limit
+  double median_fit_ms = 0, max_fit_ms = 0, total_fit_s = 0;
+};
+
+struct TrackEvaluation : MotionErrors {
+  TrackEvaluationOptions options;
+  std::vector<int> frames;  // tracked frame numbers
+  // Set when options.representation_floor.
+  std::optional<RepresentationFloorResult> floor;
   TrackTiming timing;
 };
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <random>
 
 #include "core/geometry/swing_twist.h"
 #include "tests/testing/track_test_scene.h"
@@ -202,6 +204,41 @@ TEST(TrackEvaluationTest, ShoulderStateRotatedTenDegrees) {
   EXPECT_LT(Position(e, "left_elbow").error_mm[frame - 1], 1e-6);
 }
 
+TEST(TrackEvaluationTest, BallErrorSplitsIntoSwingAndTwistAboutTheBone) {
+  TrackScene scene = MakeTrackScene(4);
+  // R_b' = R_b R(10 deg about v): about the bone (shoulder -> elbow) a pure twist
+  // error, about a perpendicular axis a pure swing error of the bone direction.
+  const Eigen::Vector3d bone = (scene.model.joints[1].position_in_reference_m -
+                                scene.model.joints[0].position_in_reference_m)
+                                   .normalized();
+  const int offset = scene.model.DofLayout()[1].offset;  // left_shoulder
+  const auto turn = [&](int frame, const Eigen::Vector3d& v) {
+    std::vector<double> state = scene.states[frame];
+    const Eigen::Quaterniond r_b = QuaternionFromAngleAxis(
+        Eigen::Vector3d(state[offset], state[offset + 1], state[offset + 2]));
+    const Eigen::Vector3d aa =
+        AngleAxisFromQuaternion(r_b * Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(10.0), v)));
+    for (int k = 0; k < 3; ++k) state[offset + k] = aa[k];
+    SetState(scene.model, state, &scene.track.frames[frame]);
+  };
+  turn(1, bone);
+  turn(2, bone.unitOrthogonal());
+  const TrackEvaluation e = Evaluate(scene);
+  const JointRotationError& shoulder = Rotation(e, "left_shoulder");
+  EXPECT_NEAR(shoulder.twist_error_deg[1], 10.0, 1e-7);
+  EXPECT_NEAR(shoulder.swing_error_deg[1], 0.0, 1e-7);
+  EXPECT_NEAR(shoulder.twist_error_deg[2], 0.0, 1e-7);
+  EXPECT_NEAR(shoulder.swing_error_deg[2], 10.0, 1e-7);
+  EXPECT_NEAR(shoulder.representable_error_deg[2], 10.0, 1e-7);
+  EXPECT_NEAR(shoulder.geodesic_error_deg[1], 10.0, 1e-7);
+  EXPECT_NEAR(shoulder.swing_stats.max, 10.0, 1e-7);
+  EXPECT_TRUE(shoulder.flexion_error_deg.empty());
+  // A twist about the bone leaves the elbow where it was.
+  EXPECT_LT(Position(e, "left_elbow").error_mm[1], 1e-6);
+  EXPECT_GT(Position(e, "left_elbow").error_mm[2], 1.0);
+  EXPECT_NEAR(e.joint_representable_stats.max, 10.0, 1e-7);
+}
+
 TEST(TrackEvaluationTest, UpperArmMotionRotatedTenDegrees) {
   TrackScene scene = MakeTrackScene(5);
   // Only the upper arm's motion turns by 10 deg (the lower arm stays): the shoulder is
@@ -234,6 +271,11 @@ TEST(TrackEvaluationTest, HingeStateOffByTenDegreesHasSignedError) {
   EXPECT_EQ(dof.unit, "deg");
   EXPECT_NEAR(dof.error[frame], 10.0, 1e-7);
   EXPECT_NEAR(Rotation(e, "right_knee").geodesic_error_deg[frame], 10.0, 1e-7);
+  EXPECT_NEAR(Rotation(e, "right_knee").flexion_error_deg[frame], 10.0, 1e-7);
+  EXPECT_NEAR(Rotation(e, "right_knee").representable_error_deg[frame], 10.0, 1e-7);
+  EXPECT_LT(Rotation(e, "right_knee").off_axis_error_stats.max, 1e-6);
+  EXPECT_LT(Rotation(e, "right_knee").off_axis_truth_stats.max, 1e-6);
+  EXPECT_TRUE(Rotation(e, "right_knee").swing_error_deg.empty());
   EXPECT_LT(Rotation(e, "right_hip").geodesic_stats.max, 1e-5);
   EXPECT_GT(Position(e, "right_ankle").error_mm[frame], 1.0);
   EXPECT_LT(Position(e, "right_knee").error_mm[frame], 1e-6);
@@ -385,6 +427,26 @@ TEST(SwingTwistTest, TwistOfAHingeRotationAndOfASwing) {
     EXPECT_NEAR(TwistAngleRad(swing, axis), 0.0, 1e-12);
   }
   EXPECT_NEAR(WrapAngleRad(3 * kPi / 2), -kPi / 2, 1e-12);
+}
+
+TEST(SwingTwistTest, SwingAngleIsHowFarTheAxisTurns) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, 1, -0.7).normalized();
+  const Eigen::Vector3d perpendicular = axis.unitOrthogonal();
+  for (double swing : {0.0, 0.2, 1.5, 3.0}) {
+    for (double twist : {-2.0, 0.0, 0.9}) {
+      const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(swing, perpendicular)) *
+                                   Eigen::Quaterniond(Eigen::AngleAxisd(twist, axis));
+      EXPECT_NEAR(SwingAngleRad(q, axis), swing, 1e-12);
+      EXPECT_NEAR(SwingAngleRad(Eigen::Quaterniond(-q.coeffs()), axis), swing, 1e-12);
+    }
+  }
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n;
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
+    const double turned = std::acos(std::clamp(axis.dot(q * axis), -1.0, 1.0));
+    EXPECT_NEAR(SwingAngleRad(q, axis), turned, 1e-9);
+  }
   EXPECT_NEAR(WrapAngleRad(-kPi), kPi, 1e-12);
 }
 

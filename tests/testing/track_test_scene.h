@@ -21,7 +21,7 @@
 #include "core/ground_truth/ground_truth.h"
 #include "core/skeleton/body_model.h"
 #include "core/track/track_result.h"
-#include "tracker/align/kinematic_chain.h"
+#include "core/model/kinematic_chain.h"
 
 namespace sfsat::testing {
 

@@ -1,4 +1,4 @@
-#include "tracker/align/kinematic_chain.h"
+#include "core/model/kinematic_chain.h"
 
 #include <algorithm>
 
