@@ -203,6 +203,28 @@ set_tests_properties(cli.eval_track_kick_small PROPERTIES FIXTURES_REQUIRED cli_
                      PASS_REGULAR_EXPRESSION "MPJPE mean / median / max +[0-9]\\.[0-9] /"
                      FAIL_REGULAR_EXPRESSION "lost frames +[1-9];joint rotation RMS +([3-9]|[1-9][0-9])")
 
+# The representation floor beside the tracker's errors (default), and without it
+# under the geodesic lost-limb rule; an unknown rule names the flag and the choices.
+add_test(NAME cli.eval_track_kick_small_floor
+         COMMAND sfsat eval track ${cli_dir}/kick_small_track ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/kick_small_eval_floor.json)
+set_tests_properties(cli.eval_track_kick_small_floor PROPERTIES FIXTURES_REQUIRED
+                     cli_kick_small_track TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "MPJPE mean / median / max +[0-9.]+ / [0-9.]+ / [0-9.]+ +mm \\(14 roles; floor [0-9]\\.[0-9] /"
+                     FAIL_REGULAR_EXPRESSION "[1-9][0-9]* frames not converged")
+add_test(NAME cli.eval_track_kick_small_geodesic_rule
+         COMMAND sfsat eval track ${cli_dir}/kick_small_track ${cli_dir}/kick_track_small
+                 --lost-rule geodesic --no-floor -o ${cli_dir}/kick_small_eval_geodesic.json)
+set_tests_properties(cli.eval_track_kick_small_geodesic_rule PROPERTIES FIXTURES_REQUIRED
+                     cli_kick_small_track TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "lost-limb rule +geodesic"
+                     FAIL_REGULAR_EXPRESSION "floor fit per frame;; floor ")
+add_test(NAME cli.eval_track_rejects_unknown_lost_rule
+         COMMAND sfsat eval track ${cli_dir}/kick_small_track ${cli_dir}/kick_track_small
+                 --lost-rule swing -o ${cli_dir}/none.json)
+set_tests_properties(cli.eval_track_rejects_unknown_lost_rule PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--lost-rule: swing not in \\{representable,geodesic\\}")
+
 # Body shape by rigid SFS across time, end to end on a small turntable (8 cameras at
 # 320x240, 12 frames): the model shape run, its scoring against gt/ (rotation RMS under
 # 0.5 degrees), and bad input named in the error.
