@@ -139,6 +139,16 @@ TEST(TrackEvaluationTest, TrunkSegmentTrackBuiltFromTheTruthScoresZero) {
   ASSERT_EQ(e.dofs.size(), 25u);
   for (const DofSeries& d : e.dofs) EXPECT_LT(d.error_stats.max, 1e-5) << d.name;
   EXPECT_LT(e.mpjpe_stats.max, 1e-6);
+  // The segment's ball joint has a bone (to the shoulders above it), and the floor
+  // fits the 25 DOF exactly.
+  EXPECT_LT(Rotation(e, "chest").swing_stats.max, 1e-5);
+  EXPECT_EQ(Rotation(e, "chest").swing_stats.count, 6);
+  ASSERT_TRUE(e.floor.has_value());
+  EXPECT_EQ(e.floor->num_not_converged, 0);
+  EXPECT_LT(e.floor->errors.mpjpe_stats.max, 1e-3);
+  for (const JointRotationError& r : e.floor->errors.rotations) {
+    EXPECT_LT(r.geodesic_stats.max, 1e-4) << r.role;
+  }
 
   // Bending the segment 10 degrees at frame 3 is a 10 degree chest error there, and
   // the arms it carries (their joints relative to it are unchanged) move off.
