@@ -1,19 +1,23 @@
 // Metrics kernels: Chamfer of ~20k surface points against a ~20k-triangle mesh
 // (the size of a 5 mm hull's surface and of the reference avatar), and its
 // parts: building the BVH, exact point-to-surface queries, k-d tree queries,
-// voxelization of the mesh for IoU.
+// voxelization of the mesh for IoU; and the representation floor's per-frame fit of
+// the paper's 22-DOF model to 14 true positions.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <random>
+#include <string>
 
+#include "core/skeleton/body_model.h"
 #include "metrics/shape/mesh_inside.h"
 #include "metrics/shape/mesh_surface_distance.h"
 #include "metrics/shape/point_kd_tree.h"
 #include "metrics/shape/shape_metrics.h"
 #include "metrics/shape/surface_sampling.h"
+#include "metrics/track/representation_floor.h"
 
 namespace sfsat {
 namespace {
@@ -140,6 +144,55 @@ void BM_VoxelizeMesh5mm(benchmark::State& state) {
   state.counters["occupied"] = static_cast<double>(occupied);
 }
 BENCHMARK(BM_VoxelizeMesh5mm)->Unit(benchmark::kMillisecond);
+
+// The paper's model at a standing pose: joints, end sites and pivot (metres), hinge
+// axes along x.
+ArticulatedModel StandingBodyModel() {
+  ArticulatedModel model = DefaultBodyModelStructure();
+  const std::map<std::string, Eigen::Vector3d> joints = {
+      {"left_shoulder", {-0.18, 0, 1.45}}, {"left_elbow", {-0.45, 0, 1.45}},
+      {"right_shoulder", {0.18, 0, 1.45}}, {"right_elbow", {0.45, 0, 1.45}},
+      {"left_hip", {-0.1, 0, 0.95}},       {"left_knee", {-0.1, 0.01, 0.52}},
+      {"right_hip", {0.1, 0, 0.95}},       {"right_knee", {0.1, 0.01, 0.52}}};
+  for (ModelJoint& joint : model.joints) joint.position_in_reference_m = joints.at(joint.role);
+  const auto part = [](BodyPart p) { return static_cast<int>(p); };
+  model.end_sites = {{"pelvis", part(BodyPart::kTorso), {0, 0, 1.0}},
+                     {"head", part(BodyPart::kTorso), {0, 0, 1.7}},
+                     {"left_wrist", part(BodyPart::kLeftLowerArm), {-0.7, 0, 1.45}},
+                     {"right_wrist", part(BodyPart::kRightLowerArm), {0.7, 0, 1.45}},
+                     {"left_ankle", part(BodyPart::kLeftShin), {-0.1, 0, 0.1}},
+                     {"right_ankle", part(BodyPart::kRightShin), {0.1, 0, 0.1}}};
+  model.torso_pivot_in_reference_m = Eigen::Vector3d(0, 0, 1.0);
+  return model;
+}
+
+// One frame of the floor: truth at a random state, the solve started 0.05 rad / m
+// off it in every DOF (a true motion a little outside the model's class).
+void BM_FloorFit22Dof(benchmark::State& state) {
+  const ArticulatedModel model = StandingBodyModel();
+  const KinematicChain chain = *KinematicChain::FromModel(model);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> truth(chain.num_dof());
+  for (double& v : truth) v = 0.6 * u(rng);
+  const std::vector<Rigid3d> motions = PartTransformsRigid3d(chain, truth);
+  std::vector<PositionTarget> targets;
+  for (const PositionRolePoint& point : PositionRolePoints(model)) {
+    targets.push_back(
+        {point.part, point.point_in_reference_m, motions[point.part] * point.point_in_reference_m});
+  }
+  std::vector<double> start = truth;
+  for (double& v : start) v += 0.05 * u(rng);
+  int iterations = 0;
+  for (auto _ : state) {
+    const FloorFit fit = FitStateToPositions(chain, targets, start, {});
+    iterations = fit.iterations;
+    benchmark::DoNotOptimize(fit.state.data());
+  }
+  state.counters["iterations"] = iterations;
+  state.counters["targets"] = static_cast<double>(targets.size());
+}
+BENCHMARK(BM_FloorFit22Dof)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace sfsat

@@ -520,6 +520,21 @@ TrackTiming SummariseTiming(const TrackResult& track) {
   return timing;
 }
 
+// What scoring a frame of a motion needs beside the motion and the truth.
+struct FrameScoring {
+  std::vector<PartPair> joint_parts;
+  std::vector<Eigen::Vector3d> bone_axes;
+  std::vector<std::pair<int, int>> matched;  // MatchPositionRoles
+};
+
+void ScoreFrame(const TrackResult& track, const TrackFrameRecord& record,
+                const std::vector<Rigid3d>& truth, const GroundTruthFrame& g,
+                const FrameScoring& scoring, MotionErrors* errors) {
+  ScoreTorso(track, record, truth, errors);
+  ScoreJoints(track, record, truth, scoring.joint_parts, scoring.bone_axes, errors);
+  ScorePositions(record, g, scoring.matched, errors);
+}
+
 // What the floor fit of a track needs in every frame: the model's structure and
 // kinematic chain, where its position roles sit, and one target per matched role.
 struct FloorSetup {
@@ -540,11 +555,10 @@ StatusOr<FloorSetup> SetUpFloor(const TrackResult& track,
   if (!chain.ok()) return chain.status().WithContext("representation floor: the track's model");
   setup.chain = std::move(*chain);
   setup.role_points = PositionRolePoints(setup.structure);
-  for (const auto& [role, joint] : matched) {
-    (void)joint;
+  for (const std::pair<int, int>& match : matched) {
     PositionTarget target;
-    target.part = setup.role_points[role].part;
-    target.point_in_reference_m = setup.role_points[role].point_in_reference_m;
+    target.part = setup.role_points[match.first].part;
+    target.point_in_reference_m = setup.role_points[match.first].point_in_reference_m;
     setup.targets.push_back(target);
   }
   return setup;
@@ -602,13 +616,13 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
   }
   SFSAT_ASSIGN_OR_RETURN(const TruthParts truth_parts, ResolveTruthParts(track, gt));
   SFSAT_RETURN_IF_ERROR(CheckTrackedFrames(track, gt));
-  SFSAT_ASSIGN_OR_RETURN(const std::vector<PartPair> joint_parts,
-                         SetUpRotationSeries(track, &eval));
-  const std::vector<std::pair<int, int>> matched = MatchPositionRoles(track, gt, &eval);
-  const std::vector<Eigen::Vector3d> bone_axes = BallBoneAxes(track);
+  FrameScoring scoring;
+  SFSAT_ASSIGN_OR_RETURN(scoring.joint_parts, SetUpRotationSeries(track, &eval));
+  scoring.matched = MatchPositionRoles(track, gt, &eval);
+  scoring.bone_axes = BallBoneAxes(track);
   std::optional<FloorSetup> floor_setup;
   if (options.representation_floor) {
-    SFSAT_ASSIGN_OR_RETURN(floor_setup, SetUpFloor(track, matched));
+    SFSAT_ASSIGN_OR_RETURN(floor_setup, SetUpFloor(track, scoring.matched));
     eval.floor.emplace();
     SFSAT_RETURN_IF_ERROR(SetUpRotationSeries(track, &eval.floor->errors).status());
     MatchPositionRoles(track, gt, &eval.floor->errors);
@@ -624,16 +638,11 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
           segment.empty() ? g.part_motion[track.parts[p].id - 1] : segment[record.frame];
       truth[p] = motion * truth_parts.reference_inverse[p];
     }
-    ScoreTorso(track, record, truth, &eval);
-    ScoreJoints(track, record, truth, joint_parts, bone_axes, &eval);
-    ScorePositions(record, g, matched, &eval);
+    ScoreFrame(track, record, truth, g, scoring, &eval);
     if (floor_setup) {
       const TrackFrameRecord fit =
-          FitFloorFrame(truth, g, matched, options.floor, &*floor_setup, &*eval.floor);
-      MotionErrors* errors = &eval.floor->errors;
-      ScoreTorso(track, fit, truth, errors);
-      ScoreJoints(track, fit, truth, joint_parts, bone_axes, errors);
-      ScorePositions(fit, g, matched, errors);
+          FitFloorFrame(truth, g, scoring.matched, options.floor, &*floor_setup, &*eval.floor);
+      ScoreFrame(track, fit, truth, g, scoring, &eval.floor->errors);
     }
   }
   SummariseErrors(&eval);

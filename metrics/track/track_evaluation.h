@@ -204,10 +204,12 @@ struct RepresentationFloorResult {
   std::vector<int> iterations;     // per tracked frame
   std::vector<double> fit_ms;      // per tracked frame (projection + solve)
   std::vector<double> fit_rms_mm;  // per tracked frame: RMS residual over the roles
-  int num_not_converged = 0;       // frames whose solve hit the iteration limit
+  int num_not_converged = 0;       // frames whose solve did not meet its tolerances
   double median_fit_ms = 0, max_fit_ms = 0, total_fit_s = 0;
 };
 
+// The tracker's errors (the MotionErrors base), the floor's beside them, and what the
+// track cost.
 struct TrackEvaluation : MotionErrors {
   TrackEvaluationOptions options;
   std::vector<int> frames;  // tracked frame numbers
