@@ -19,9 +19,9 @@
 
 #include "core/geometry/rotation.h"
 #include "core/ground_truth/ground_truth.h"
+#include "core/model/kinematic_chain.h"
 #include "core/skeleton/body_model.h"
 #include "core/track/track_result.h"
-#include "core/model/kinematic_chain.h"
 
 namespace sfsat::testing {
 
