@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "core/geometry/rotation.h"
-#include "core/geometry/swing_twist.h"
 #include "core/skeleton/body_model.h"
+#include "metrics/track/representation_floor.h"
 #include "metrics/track/track_evaluation.h"
 
 namespace sfsat {
@@ -46,34 +45,6 @@ StatusOr<std::vector<Rigid3d>> TruePartMotions(
   return motions;
 }
 
-std::vector<double> StateFromPartMotions(const ArticulatedModel& model,
-                                         const std::vector<Rigid3d>& motions) {
-  std::vector<double> state(model.NumDof(), 0.0);
-  const std::vector<DofBlock> layout = model.DofLayout();
-  const Eigen::Vector3d pivot = model.torso_pivot_in_reference_m;
-  const Eigen::Vector3d torso_aa = AngleAxisFromQuaternion(motions[0].rotation);
-  const Eigen::Vector3d torso_t = motions[0] * pivot - pivot;
-  for (int k = 0; k < 3; ++k) {
-    state[k] = torso_aa[k];
-    state[3 + k] = torso_t[k];
-  }
-  for (size_t j = 0; j < model.joints.size(); ++j) {
-    const ModelJoint& joint = model.joints[j];
-    const int child = model.FindPart(joint.child_part_id);
-    const int parent = model.FindPart(model.parts[child].parent_id);
-    const Eigen::Quaterniond q =
-        (motions[parent].rotation.conjugate() * motions[child].rotation).normalized();
-    const int offset = layout[j + 1].offset;
-    if (joint.type == JointType::kBall) {
-      const Eigen::Vector3d aa = AngleAxisFromQuaternion(q);
-      for (int k = 0; k < 3; ++k) state[offset + k] = aa[k];
-    } else {
-      state[offset] = TwistAngleRad(q, joint.hinge_axis_in_reference.normalized());
-    }
-  }
-  return state;
-}
-
 StatusOr<std::vector<std::vector<double>>> TrueModelStates(const ArticulatedModel& model,
                                                            const std::string& sequence_dir,
                                                            const std::vector<int>& frames,
@@ -110,7 +81,7 @@ StatusOr<std::vector<std::vector<double>>> TrueModelStates(const ArticulatedMode
   for (int frame : frames) {
     StatusOr<std::vector<Rigid3d>> motions = TruePartMotions(model, gt, frame, reference_motions);
     if (!motions.ok()) return motions.status().WithContext(sequence_dir);
-    states.push_back(StateFromPartMotions(model, *motions));
+    states.push_back(ProjectMotionsOntoState(model, *motions));
   }
   return states;
 }

@@ -7,7 +7,8 @@
 // The true part motions in the model's terms are M_p(t) = D_p(t) * D_p(ref)^-1
 // (metrics/track/track_evaluation.h): D_p the ground truth's motion of part p
 // from the avatar's rest pose, ref the model's reference frame. The state (the
-// DOF layout of core/model/articulated_model.h) takes, per block:
+// DOF layout of core/model/articulated_model.h) is their projection onto the
+// DOF (ProjectMotionsOntoState, metrics/track/representation_floor.h), per block:
 //  - torso: the angle-axis of R(M_torso) and the pivot's translation M(c) - c;
 //  - ball joint: the angle-axis of Q = R(M_parent)^-1 * R(M_child);
 //  - hinge: the twist of Q about the joint's hinge axis (core/geometry/swing_twist.h),
@@ -33,10 +34,6 @@ namespace sfsat {
 StatusOr<std::vector<Rigid3d>> TruePartMotions(
     const ArticulatedModel& model, const GroundTruth& gt, int frame,
     const std::vector<std::pair<int, Rigid3d>>& reference_motions);
-
-// The state of the given part motions (see the top); motions in model part order.
-std::vector<double> StateFromPartMotions(const ArticulatedModel& model,
-                                         const std::vector<Rigid3d>& motions);
 
 // The true state at each of `frames` of sequence_dir (its gt/). D_p(ref) come from
 // the model's provenance.reference_part_motions (oracle models), else from the gt/

@@ -475,9 +475,9 @@ StatusOr<std::vector<WorldAxesPose>> SampleKeyframeScriptInWorldAxes(const Keyfr
   // Elbows and knees turn in axes aligned with their hinge (core/skeleton/hinge_axis.h).
   std::vector<std::optional<Eigen::Quaterniond>> hinge_frame(channels.joints.size());
   for (size_t c = 0; c < channels.joints.size(); ++c) {
-    if (IsHingeRole(skeleton.joint(channels.joints[c]).role)) {
-      hinge_frame[c] = RestHingeFrame(skeleton, channels.joints[c]);
-    }
+    if (!IsHingeRole(skeleton.joint(channels.joints[c]).role)) continue;
+    const Eigen::Quaterniond frame = RestHingeFrame(skeleton, channels.joints[c]);
+    if (frame.vec().norm() > 0.0) hinge_frame[c] = frame;  // world x: rotations as given
   }
   std::vector<WorldAxesPose> frames(num_frames);
   size_t segment = 0;  // keys[segment] <= t < keys[segment + 1]

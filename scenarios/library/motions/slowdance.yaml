@@ -36,7 +36,7 @@ keyframes:
   - frame: 125
     root_rotation_deg: [0, 0, 80]
     rotations_deg:
-      right_hip: [6, 30, 0]
+      right_hip: [6, 18, 0]
       right_knee: [-6, 0, 0]
       right_ankle: [0, 0, 0]
       left_knee: [0, 0, 0]
