@@ -1,5 +1,6 @@
 #include "apps/pipeline/initial_state.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -42,6 +43,11 @@ StatusOr<std::vector<double>> ReadInitialState(const std::string& path) {
     } catch (const std::exception&) {
       return Status::Error(path + ":" + std::to_string(row + 1) + ":" + std::to_string(column) +
                            ": expected a number, got '" + cell + "'");
+    }
+    if (!std::isfinite(values.back())) {
+      return Status::Error(path + ":" + std::to_string(row + 1) + ":" + std::to_string(column) +
+                           ": the initial state holds a non-finite value '" + cell +
+                           "'; expected a finite number");
     }
   }
   return values;

@@ -20,57 +20,6 @@ std::string Dotted(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
-// JSON with duplicate keys rejected (nlohmann keeps the last silently).
-StatusOr<json> ParseJsonConfig(const std::string& text, const std::string& source) {
-  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, source));
-  struct Level {
-    bool is_object = false;
-    std::set<std::string> keys;
-    std::string key;  // the latest key of an object
-  };
-  std::vector<Level> levels;
-  std::string duplicate;
-  const json::parser_callback_t find_duplicates = [&](int /*depth*/, json::parse_event_t event,
-                                                      json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        levels.push_back({event == json::parse_event_t::object_start, {}, {}});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        if (!levels.empty()) levels.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        Level& level = levels.back();
-        level.key = parsed.get<std::string>();
-        if (!level.keys.insert(level.key).second && duplicate.empty()) {
-          for (const Level& l : levels) {
-            if (l.is_object) duplicate = Dotted(duplicate, l.key);
-          }
-        }
-        break;
-      }
-      default:
-        break;
-    }
-    return true;
-  };
-  try {
-    json j = json::parse(text, find_duplicates);
-    if (!duplicate.empty())
-      return Status::Error(source + ": key '" + duplicate + "' is given twice");
-    return j;
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    const size_t bracket = what.find("] ");
-    if (what.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
-      what = what.substr(bracket + 2);
-    }
-    return Status::Error(source + ": not valid JSON: " + what);
-  }
-}
-
 // Converts YAML nodes to JSON, counting the values it writes (aliases expanded)
 // and the nesting depth, both bounded (kMaxYamlConfigNodes, kMaxYamlConfigDepth).
 class YamlToJsonConverter {
@@ -93,8 +42,7 @@ class YamlToJsonConverter {
       case YAML::NodeType::Sequence:
         return ConvertSequence(node, path, depth, out);
       case YAML::NodeType::Scalar:
-        ConvertScalar(node, out);
-        return Status::Ok();
+        return ConvertScalar(node, path, out);
       default:
         *out = nullptr;
         return Status::Ok();
@@ -138,16 +86,25 @@ class YamlToJsonConverter {
     return Status::Ok();
   }
 
-  static void ConvertScalar(const YAML::Node& node, json* out) {
+  Status ConvertScalar(const YAML::Node& node, const std::string& path, json* out) const {
     const std::string& text = node.Scalar();
     *out = text;
-    if (node.Tag() == "!") return;  // quoted: a string
+    if (node.Tag() == "!") return Status::Ok();  // quoted: a string
+    // YAML's spellings of NaN and infinity: no option takes a value that is not
+    // finite, and as a string it would be reported as the wrong type.
+    static const std::set<std::string> kNonFinite = {".nan",  ".NaN",  ".NAN",  ".inf",
+                                                     ".Inf",  ".INF",  "+.inf", "+.Inf",
+                                                     "+.INF", "-.inf", "-.Inf", "-.INF"};
+    if (kNonFinite.count(text)) {
+      return Error(node, "'" + path + "': expected a finite number, got the non-finite " + text);
+    }
     if (text == "true" || text == "false") {
       *out = text == "true";
     } else {
       const json number = json::parse(text, nullptr, /*allow_exceptions=*/false);
       if (!number.is_discarded() && number.is_number()) *out = number;
     }
+    return Status::Ok();
   }
 
   std::string source_;
@@ -188,7 +145,7 @@ bool SameOrNested(const std::string& a, const std::string& b) {
 
 StatusOr<json> ParseConfigText(const std::string& text, const std::string& source_name) {
   const size_t first = text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && text[first] == '{') return ParseJsonConfig(text, source_name);
+  if (first != std::string::npos && text[first] == '{') return ParseJsonText(text, source_name);
   return ParseYamlConfig(text, source_name);
 }
 

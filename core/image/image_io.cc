@@ -47,6 +47,24 @@ Status WritePng(const std::string& path, const cv::Mat& image) {
   return Status::Ok();
 }
 
+Status CheckPixelFormat(const std::string& path, const cv::Mat& image, int depth, int channels,
+                        const std::string& expected) {
+  const auto bits = [](int d) -> std::string {
+    if (d == CV_8U) return "8-bit";
+    if (d == CV_16U) return "16-bit";
+    return "neither 8- nor 16-bit";
+  };
+  if (image.depth() != depth) {
+    return Status::Error(path + ": " + bits(image.depth()) + ", expected " + bits(depth) + " (" +
+                         expected + ")");
+  }
+  if (image.channels() != channels) {
+    return Status::Error(path + ": expected " + expected + ", got " +
+                         std::to_string(image.channels()) + " channel(s)");
+  }
+  return Status::Ok();
+}
+
 namespace {
 
 Status CheckSize(const std::string& path, const cv::Mat& image, cv::Size expected) {
@@ -113,11 +131,8 @@ Status WriteDepthPng(const std::string& path, const cv::Mat& depth_mm) {
 
 StatusOr<cv::Mat> ReadDepthPng(const std::string& path, cv::Size expected_size) {
   SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path, expected_size));
-  if (image.type() != CV_16UC1) {
-    return Status::Error(path + ": expected a 16-bit single-channel depth PNG (millimetres), got " +
-                         std::to_string(image.channels()) + " channel(s) of " +
-                         (image.depth() == CV_16U ? "16" : "8") + " bits");
-  }
+  SFSAT_RETURN_IF_ERROR(
+      CheckPixelFormat(path, image, CV_16U, 1, "a 16-bit single-channel depth PNG (millimetres)"));
   SFSAT_RETURN_IF_ERROR(CheckSize(path, image, expected_size));
   return image;
 }
@@ -129,10 +144,8 @@ Status WriteLabelPng(const std::string& path, const cv::Mat& labels) {
 
 StatusOr<cv::Mat> ReadLabelPng(const std::string& path, int max_label, cv::Size expected_size) {
   SFSAT_ASSIGN_OR_RETURN(cv::Mat image, ReadPngUnchanged(path, expected_size));
-  if (image.type() != CV_8UC1) {
-    return Status::Error(path + ": expected an 8-bit single-channel label PNG, got " +
-                         std::to_string(image.channels()) + " channel(s)");
-  }
+  SFSAT_RETURN_IF_ERROR(
+      CheckPixelFormat(path, image, CV_8U, 1, "an 8-bit single-channel label PNG"));
   SFSAT_RETURN_IF_ERROR(CheckSize(path, image, expected_size));
   double max_value = 0;
   cv::minMaxLoc(image, nullptr, &max_value);

@@ -30,6 +30,13 @@ cv::Mat DepthMillimetresToMetres(const cv::Mat& depth_mm);
 // claims a huge image is refused without allocating it).
 StatusOr<cv::Mat> ReadPngUnchanged(const std::string& path, cv::Size expected_size = cv::Size());
 
+// OK when image has the given depth (CV_8U or CV_16U) and channel count. Otherwise
+// an error naming the path and what differs, the bit depth first: "<path>: 16-bit,
+// expected 8-bit (<expected>)" or "<path>: expected <expected>, got 3 channel(s)";
+// `expected` describes the format, e.g. "an 8-bit single-channel mask".
+Status CheckPixelFormat(const std::string& path, const cv::Mat& image, int depth, int channels,
+                        const std::string& expected);
+
 // Writes any image cv::imwrite can store as PNG (8 or 16 bits, 1, 3 or 4
 // channels; colour images in BGR order). Errors name the file, with OpenCV's
 // message when it throws.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <vector>
 
 #include "core/io/text_file.h"
 
@@ -17,6 +19,19 @@ Status JsonFieldReader::Get(const json& object, const char* key, const std::stri
                             const json** out) const {
   if (!object.is_object() || !object.contains(key)) return Error(path, "a value (missing)");
   *out = &object.at(key);
+  return Status::Ok();
+}
+
+Status JsonFieldReader::KnownKeys(const json& object, const std::string& path,
+                                  std::initializer_list<std::string_view> known) const {
+  if (!object.is_object()) return Status::Ok();  // the field readers name the type
+  for (const auto& item : object.items()) {
+    if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
+    std::string list;
+    for (const std::string_view key : known) list += (list.empty() ? "" : ", ") + std::string(key);
+    return Status::Error(file_ + ": field '" + (path.empty() ? "" : path + ".") + item.key() +
+                         "': unknown key (expected one of: " + list + ")");
+  }
   return Status::Ok();
 }
 
@@ -122,14 +137,61 @@ Status CheckJsonNestingDepth(std::string_view text, const std::string& file, int
   return Status::Error(file + ": JSON nested deeper than " + std::to_string(limit) + " levels");
 }
 
+StatusOr<json> ParseJsonText(const std::string& text, const std::string& file) {
+  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, file));
+  // The parser's events, followed with a stack of open objects and arrays: each
+  // object remembers its keys, and the first key given twice is named by its
+  // dotted path through the enclosing objects.
+  struct Level {
+    bool is_object = false;
+    std::set<std::string> keys;
+    std::string key;  // the latest key of an object
+  };
+  std::vector<Level> levels;
+  std::string duplicate;
+  const json::parser_callback_t find_duplicates = [&](int /*depth*/, json::parse_event_t event,
+                                                      json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        levels.push_back({event == json::parse_event_t::object_start, {}, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!levels.empty()) levels.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        Level& level = levels.back();
+        level.key = parsed.get<std::string>();
+        if (!level.keys.insert(level.key).second && duplicate.empty()) {
+          for (const Level& l : levels) {
+            if (l.is_object) duplicate += (duplicate.empty() ? "" : ".") + l.key;
+          }
+        }
+        break;
+      }
+      default:
+        break;
+    }
+    return true;
+  };
+  try {
+    json j = json::parse(text, find_duplicates);
+    if (!duplicate.empty()) return Status::Error(file + ": key '" + duplicate + "' is given twice");
+    return j;
+  } catch (const json::exception& e) {
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    if (what.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
+      what = what.substr(bracket + 2);
+    }
+    return Status::Error(file + ": malformed JSON: " + what);
+  }
+}
+
 StatusOr<json> ReadJsonFile(const std::string& path) {
   SFSAT_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(path));
-  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, path));
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {
-    return Status::Error(path + ": malformed JSON: " + e.what());
-  }
+  return ParseJsonText(text, path);
 }
 
 }  // namespace sfsat

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -37,6 +38,13 @@ class JsonFieldReader {
                const nlohmann::json** out) const;
   Status Object(const nlohmann::json& object, const char* key, const std::string& path,
                 const nlohmann::json** out) const;
+  // Fails naming the first key of object that is not in `known`: the readers of
+  // sfsat's JSON formats treat an unknown key (a typo, a field of another
+  // version) as an error, like the YAML readers. `path` is the object's field
+  // path ("" for the document): "m/model.json: field 'parts[0].colour': unknown
+  // key (expected one of: id, name, parent)".
+  Status KnownKeys(const nlohmann::json& object, const std::string& path,
+                   std::initializer_list<std::string_view> known) const;
 
  private:
   std::string file_;
@@ -64,8 +72,13 @@ int JsonNestingDepth(std::string_view text, int limit);
 Status CheckJsonNestingDepth(std::string_view text, const std::string& file,
                              int limit = kMaxJsonNestingDepth);
 
-// Reads and parses a JSON file (nesting bounded by kMaxJsonNestingDepth); errors name the file
-// ("cannot open", "malformed JSON").
+// Parses JSON text: nesting bounded by kMaxJsonNestingDepth, and a key given twice
+// in one object is an error, "<file>: key 'a.b' is given twice" (nlohmann would
+// keep the last silently); a syntax error reads "<file>: malformed JSON: ...".
+StatusOr<nlohmann::json> ParseJsonText(const std::string& text, const std::string& file);
+
+// Reads and parses a JSON file as ParseJsonText; errors name the file ("cannot
+// open", "malformed JSON", "is given twice").
 StatusOr<nlohmann::json> ReadJsonFile(const std::string& path);
 
 }  // namespace sfsat

@@ -41,6 +41,10 @@ Status ParseModelJson(const std::string& file, const json& j, ArticulatedModel* 
                       std::vector<std::string>* camera_names, long long* point_count) {
   const JsonFieldReader r(file);
   if (!j.is_object()) return Status::Error(file + ": expected a JSON object");
+  SFSAT_RETURN_IF_ERROR(
+      r.KnownKeys(j, "",
+                  {"format", "version", "parts", "joints", "torso_pivot_m", "end_sites",
+                   "dof_layout", "num_dof", "points", "reference_cameras", "provenance"}));
   std::string format;
   SFSAT_RETURN_IF_ERROR(r.String(j, "format", "format", &format));
   if (format != kArticulatedModelFormatName) {
@@ -59,6 +63,7 @@ Status ParseModelJson(const std::string& file, const json& j, ArticulatedModel* 
 
   const json* points = nullptr;
   SFSAT_RETURN_IF_ERROR(r.Get(j, "points", "points", &points));
+  SFSAT_RETURN_IF_ERROR(r.KnownKeys(*points, "points", {"file", "count"}));
   std::string points_file;
   SFSAT_RETURN_IF_ERROR(r.String(*points, "file", "points.file", &points_file));
   if (points_file != "points.ply") return r.Error("points.file", "\"points.ply\"");
@@ -127,13 +132,7 @@ StatusOr<ArticulatedModel> ReadArticulatedModel(const std::string& dir) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
-  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, json_path));
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const std::exception& e) {
-    return Status::Error(json_path + ": invalid JSON: " + e.what());
-  }
+  SFSAT_ASSIGN_OR_RETURN(const json j, ParseJsonText(text, json_path));
   ArticulatedModel model;
   std::vector<std::string> camera_names;
   long long point_count = 0;

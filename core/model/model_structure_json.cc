@@ -55,6 +55,7 @@ Status ParseModelStructureJson(const JsonFieldReader& r, const json& j,
   SFSAT_RETURN_IF_ERROR(r.Array(j, "parts", "parts", &parts));
   for (size_t i = 0; i < parts->size(); ++i) {
     const json& p = (*parts)[i];
+    SFSAT_RETURN_IF_ERROR(r.KnownKeys(p, IndexedField("parts", i, ""), {"id", "name", "parent"}));
     ModelPart part;
     SFSAT_RETURN_IF_ERROR(r.Int(p, "id", IndexedField("parts", i, "id"), &part.id));
     SFSAT_RETURN_IF_ERROR(r.String(p, "name", IndexedField("parts", i, "name"), &part.name));
@@ -66,6 +67,12 @@ Status ParseModelStructureJson(const JsonFieldReader& r, const json& j,
   std::vector<int> parent_parts;
   for (size_t i = 0; i < joints->size(); ++i) {
     const json& jj = (*joints)[i];
+    SFSAT_RETURN_IF_ERROR(
+        options.joint_parent_part
+            ? r.KnownKeys(jj, IndexedField("joints", i, ""),
+                          {"role", "child_part", "parent_part", "type", "position_m", "hinge_axis"})
+            : r.KnownKeys(jj, IndexedField("joints", i, ""),
+                          {"role", "child_part", "type", "position_m", "hinge_axis"}));
     ModelJoint joint;
     SFSAT_RETURN_IF_ERROR(r.String(jj, "role", IndexedField("joints", i, "role"), &joint.role));
     SFSAT_RETURN_IF_ERROR(
@@ -104,6 +111,8 @@ Status ParseModelStructureJson(const JsonFieldReader& r, const json& j,
     SFSAT_RETURN_IF_ERROR(r.Array(j, "end_sites", "end_sites", &end_sites));
     for (size_t i = 0; i < end_sites->size(); ++i) {
       const json& e = (*end_sites)[i];
+      SFSAT_RETURN_IF_ERROR(
+          r.KnownKeys(e, IndexedField("end_sites", i, ""), {"role", "part", "position_m"}));
       ModelEndSite site;
       SFSAT_RETURN_IF_ERROR(r.String(e, "role", IndexedField("end_sites", i, "role"), &site.role));
       SFSAT_RETURN_IF_ERROR(r.Int(e, "part", IndexedField("end_sites", i, "part"), &site.part_id));
@@ -145,6 +154,8 @@ Status ParseModelStructureJson(const JsonFieldReader& r, const json& j,
   }
   for (size_t i = 0; i < expected.size(); ++i) {
     DofBlock block;
+    SFSAT_RETURN_IF_ERROR(
+        r.KnownKeys((*layout)[i], IndexedField("dof_layout", i, ""), {"name", "offset", "size"}));
     SFSAT_RETURN_IF_ERROR(
         r.String((*layout)[i], "name", IndexedField("dof_layout", i, "name"), &block.name));
     SFSAT_RETURN_IF_ERROR(

@@ -93,6 +93,10 @@ StatusOr<SequenceInfo> InfoFromJson(const std::string& path, const nlohmann::jso
                            "height", "scenario", "provenance", "complete"}) {
     if (!j.contains(name)) return Status::Error(field(name) + ": missing");
   }
+  SFSAT_RETURN_IF_ERROR(
+      JsonFieldReader(path).KnownKeys(j, "",
+                                      {"format", "version", "fps", "num_frames", "camera_names",
+                                       "width", "height", "scenario", "provenance", "complete"}));
   if (!j["format"].is_string() || j["format"].get<std::string>() != kSequenceFormatName) {
     return Status::Error(field("format") + ": expected \"" + std::string(kSequenceFormatName) +
                          "\"");
@@ -316,11 +320,7 @@ StatusOr<cv::Mat> SequenceReader::ReadImage(int camera, int frame) const {
   const std::string path = ImagePath(camera, frame);
   SFSAT_ASSIGN_OR_RETURN(cv::Mat image,
                          ReadPngUnchanged(path, cv::Size(info_.width, info_.height)));
-  if (image.depth() != CV_8U || image.channels() != 3) {
-    return Status::Error(path + ": expected an 8-bit RGB image, got " +
-                         std::to_string(image.channels()) + " channel(s) of " +
-                         (image.depth() == CV_8U ? "8" : "16") + " bits");
-  }
+  SFSAT_RETURN_IF_ERROR(CheckPixelFormat(path, image, CV_8U, 3, "an 8-bit RGB image"));
   if (image.cols != info_.width || image.rows != info_.height) {
     return Status::Error(path + ": image is " + SizeString(image) + ", expected " +
                          std::to_string(info_.width) + "x" + std::to_string(info_.height));
@@ -332,10 +332,7 @@ StatusOr<cv::Mat> SequenceReader::ReadMask(int camera, int frame) const {
   SFSAT_RETURN_IF_ERROR(CheckFrameIndex(info_, camera, frame));
   const std::string path = MaskPath(camera, frame);
   SFSAT_ASSIGN_OR_RETURN(cv::Mat mask, ReadPngUnchanged(path, cv::Size(info_.width, info_.height)));
-  if (mask.type() != CV_8UC1) {
-    return Status::Error(path + ": expected an 8-bit single-channel mask, got " +
-                         std::to_string(mask.channels()) + " channel(s)");
-  }
+  SFSAT_RETURN_IF_ERROR(CheckPixelFormat(path, mask, CV_8U, 1, "an 8-bit single-channel mask"));
   if (mask.cols != info_.width || mask.rows != info_.height) {
     return Status::Error(path + ": mask is " + SizeString(mask) + ", expected " +
                          std::to_string(info_.width) + "x" + std::to_string(info_.height));

@@ -337,6 +337,10 @@ Status ParseTrackJson(const std::string& path, const json& j, TrackResult* resul
                       int frame_range[2], TrackJsonSummary* summary) {
   const JsonFieldReader r(path);
   if (!j.is_object()) return Status::Error(path + ": expected a JSON object");
+  SFSAT_RETURN_IF_ERROR(r.KnownKeys(
+      j, "",
+      {"format", "version", "complete", "model", "sequence", "frames", "parts", "joints",
+       "torso_pivot_m", "end_sites", "dof_layout", "model_provenance", "summary"}));
   std::string format;
   SFSAT_RETURN_IF_ERROR(r.String(j, "format", "format", &format));
   if (format != kTrackFormatName) {

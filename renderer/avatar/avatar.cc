@@ -1,11 +1,13 @@
 #include "renderer/avatar/avatar.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <set>
 
 #include "core/io/text_file.h"
+#include "core/io/yaml_keys.h"
 
 namespace sfsat {
 
@@ -25,12 +27,17 @@ std::vector<BodyPart> Avatar::VertexParts() const {
 StatusOr<RoleMap> ReadRoleMap(const std::string& path) {
   SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(path));
   if (!IsRegularFile(path)) return Status::Error(path + ": cannot open role map (no such file)");
+  SFSAT_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(path));
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    return Status::Error(path + ": malformed YAML: line " + std::to_string(e.mark.line + 1) +
+                         ": nested deeper than " + std::to_string(e.depth() - 1) + " levels");
   } catch (const YAML::Exception& e) {
     return Status::Error(path + ": malformed YAML: " + e.what());
   }
+  SFSAT_RETURN_IF_ERROR(CheckYamlKeysUnique(text, path));
   if (!root.IsMap())
     return Status::Error(path +
                          ": expected a mapping from canonical role to joint name "

@@ -175,6 +175,23 @@ Status ReadVertexAttributes(const GltfAccessorReader& reader, const tinygltf::Pr
     SFSAT_RETURN_IF_ERROR(
         ReadPerVertex(reader, attr("WEIGHTS_1"), where, "WEIGHTS_1", 4, count, &a->w1));
   }
+  // A vertex without a positive weight is bound rigidly (BlendInfluences); a
+  // skinned primitive none of whose vertices has one would not follow the
+  // skeleton at all, which is a broken file rather than a rigid part.
+  const auto weighted = [&](size_t v) {
+    for (const std::vector<double>* ws : {&a->w0, &a->w1})
+      for (size_t i = 0; i < 4 && !ws->empty(); ++i)
+        if ((*ws)[v * 4 + i] > 0) return true;
+    return false;
+  };
+  bool any_weighted = false;
+  for (size_t v = 0; v < count && !any_weighted; ++v) any_weighted = weighted(v);
+  if (count > 0 && !any_weighted) {
+    return reader.Error(where, "WEIGHTS_0 (accessor " + std::to_string(attr("WEIGHTS_0")) +
+                                   "): the skin weights of all " + std::to_string(count) +
+                                   " vertices are 0 (node " + std::to_string(n) +
+                                   " has a skin the mesh would not follow)");
+  }
   return Status::Ok();
 }
 

@@ -118,6 +118,33 @@ Status CheckGltfUris(const std::string& path, const std::string& json_text) {
   return Status::Ok();
 }
 
+// The file is glTF 2.0: a .glb header's version is 2 and the JSON's
+// asset.version starts with "2." (glTF 1.0 files differ in layout and are refused
+// rather than misread).
+Status CheckGltfVersion(const std::string& path, bool binary, const std::string& json_text) {
+  if (binary) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char header[8] = {};
+    in.read(reinterpret_cast<char*>(header), sizeof(header));
+    if (in.gcount() == sizeof(header)) {
+      uint32_t version = 0;
+      std::memcpy(&version, header + 4, 4);
+      if (version != 2) {
+        return Status::Error(path + ": GLB header version " + Str(version) +
+                             " is not supported (expected 2: glTF 2.0)");
+      }
+    }
+  }
+  const nlohmann::json j = nlohmann::json::parse(json_text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("asset") || !j["asset"].is_object()) return Status::Ok();
+  const nlohmann::json& version = j["asset"]["version"];
+  if (version.is_string() && version.get<std::string>().rfind("2.", 0) != 0) {
+    return Status::Error(path + ": field 'asset.version': glTF " + version.get<std::string>() +
+                         " is not supported (expected 2.x)");
+  }
+  return Status::Ok();
+}
+
 // Parses a .glb (by its magic) or .gltf file into `model`.
 Status ParseGltfFile(const std::string& path, const GltfWarn& warn, tinygltf::Model* model) {
   const std::string& file = path;
@@ -132,6 +159,7 @@ Status ParseGltfFile(const std::string& path, const GltfWarn& warn, tinygltf::Mo
   }
   const std::string json_text = GltfJsonText(path, binary);
   SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(json_text, path, kMaxGltfJsonDepth));
+  SFSAT_RETURN_IF_ERROR(CheckGltfVersion(path, binary, json_text));
   SFSAT_RETURN_IF_ERROR(CheckGltfUris(path, json_text));
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&DecodeImageWithOpenCv, nullptr);

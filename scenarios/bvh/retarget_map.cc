@@ -1,5 +1,6 @@
 // ReadRetargetMap (retarget.h): a BVH joint map from YAML, with errors that
 // name the file, the field and its line.
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "core/io/text_file.h"
+#include "core/io/yaml_keys.h"
 #include "core/skeleton/body_model.h"
 #include "scenarios/bvh/retarget.h"
 
@@ -33,15 +35,22 @@ Status YamlError(const std::string& path, const std::string& field, const YAML::
 
 StatusOr<RetargetOptions> ReadRetargetMap(const std::string& yaml_path) {
   SFSAT_RETURN_IF_ERROR(CheckNotSpecialFile(yaml_path));
+  if (!IsRegularFile(yaml_path)) {
+    return Status::Error(yaml_path + ": cannot open the joint map (no such file)");
+  }
+  SFSAT_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(yaml_path));
   YAML::Node root;
   try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    return Status::Error(yaml_path + ": cannot open the joint map");
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    return Status::Error(yaml_path + ": YAML syntax error (line " +
+                         std::to_string(e.mark.line + 1) + "): nested deeper than " +
+                         std::to_string(e.depth() - 1) + " levels");
   } catch (const YAML::Exception& e) {
     return Status::Error(yaml_path + ": YAML syntax error (line " +
                          std::to_string(e.mark.line + 1) + "): " + e.msg);
   }
+  SFSAT_RETURN_IF_ERROR(CheckYamlKeysUnique(text, yaml_path));
   if (!root.IsMap()) {
     return Status::Error(yaml_path + ": expected a map with 'joints', got " + Describe(root));
   }

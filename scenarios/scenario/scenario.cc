@@ -255,6 +255,10 @@ StatusOr<std::string> ResolveInLibrary(const std::string& name_or_path, const ch
     tried.push_back(p);
     if (IsRegularFile(p.string())) return p.lexically_normal().string();
   }
+  if (IsDirectory(name_or_path)) {
+    return Status::Error(std::string(what) + " '" + name_or_path +
+                         "': is a directory, expected a YAML file or a library name");
+  }
   std::string list;
   for (const fs::path& p : tried) list += (list.empty() ? "" : ", ") + p.string();
   return Status::Error(std::string(what) + " '" + name_or_path + "' not found (looked for " + list +

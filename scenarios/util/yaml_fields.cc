@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/io/text_file.h"
+#include "core/io/yaml_keys.h"
 
 namespace sfsat {
 
@@ -45,8 +46,9 @@ std::string DescribeYamlNode(const YAML::Node& node) {
 }
 
 StatusOr<YAML::Node> LoadYamlString(const std::string& text, const std::string& source_name) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
     return Status::Error(source_name + ": malformed YAML at line " +
                          std::to_string(e.mark.line + 1) + ", column " +
@@ -57,6 +59,8 @@ StatusOr<YAML::Node> LoadYamlString(const std::string& text, const std::string& 
                          std::to_string(e.mark.line + 1) + ", column " +
                          std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
+  SFSAT_RETURN_IF_ERROR(CheckYamlKeysUnique(text, source_name));
+  return root;
 }
 
 StatusOr<YAML::Node> LoadYamlFile(const std::string& path) {

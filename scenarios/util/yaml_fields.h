@@ -30,7 +30,8 @@ struct YamlField {
   Status Error(const YAML::Node& node, const std::string& what) const;
 };
 
-// Parses a YAML file; a syntax error names the file and the line.
+// Parses a YAML file; a syntax error names the file and the line, and so does a
+// key given twice in one map (core/io/yaml_keys.h).
 StatusOr<YAML::Node> LoadYamlFile(const std::string& path);
 // Parses YAML text (tests, inline documents); errors use source_name as the file.
 StatusOr<YAML::Node> LoadYamlString(const std::string& text, const std::string& source_name);

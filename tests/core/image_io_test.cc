@@ -67,9 +67,10 @@ TEST(ImageIoTest, HostileInputs) {
                 .find(dir + "/l.png: label 12 exceeds the largest valid label 9"),
             std::string::npos);
   // An 8-bit file where 16-bit depth is expected.
-  EXPECT_NE(
-      ReadDepthPng(dir + "/l.png").message().find("expected a 16-bit single-channel depth PNG"),
-      std::string::npos);
+  EXPECT_NE(ReadDepthPng(dir + "/l.png")
+                .message()
+                .find("l.png: 8-bit, expected 16-bit (a 16-bit single-channel depth PNG"),
+            std::string::npos);
   EXPECT_NE(ReadLabelPng(dir + "/l.png", 255, cv::Size(9, 8))
                 .message()
                 .find("image is 8x8, expected 9x8"),

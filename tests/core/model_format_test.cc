@@ -283,7 +283,7 @@ TEST(ModelFormatTest, HostileModelJson) {
   {
     const std::string dir = TestDir("bad_json");
     std::ofstream(dir + "/model.json") << "{ \"format\": ";
-    EXPECT_THAT(ReadArticulatedModel(dir).message(), HasSubstr("model.json: invalid JSON"));
+    EXPECT_THAT(ReadArticulatedModel(dir).message(), HasSubstr("model.json: malformed JSON"));
   }
   EXPECT_THAT(ErrorAfterJsonEdit("format", [](json* j) { (*j)["format"] = "other"; }),
               HasSubstr("model.json: field 'format': expected \"sfsat-articulated-model\""));
@@ -291,6 +291,15 @@ TEST(ModelFormatTest, HostileModelJson) {
               HasSubstr("field 'version': expected 1, got 2"));
   EXPECT_THAT(ErrorAfterJsonEdit("no_parts", [](json* j) { j->erase("parts"); }),
               HasSubstr("field 'parts': expected a value (missing)"));
+  EXPECT_THAT(ErrorAfterJsonEdit("unknown_top", [](json* j) { (*j)["scale"] = 2; }),
+              HasSubstr("model.json: field 'scale': unknown key (expected one of: format, "
+                        "version, parts, joints, torso_pivot_m,"));
+  EXPECT_THAT(ErrorAfterJsonEdit("unknown_part", [](json* j) { (*j)["parts"][0]["colour"] = 1; }),
+              HasSubstr("model.json: field 'parts[0].colour': unknown key (expected one of: id, "
+                        "name, parent)"));
+  EXPECT_THAT(ErrorAfterJsonEdit("unknown_points", [](json* j) { (*j)["points"]["n"] = 1; }),
+              HasSubstr("model.json: field 'points.n': unknown key (expected one of: file, "
+                        "count)"));
   EXPECT_THAT(ErrorAfterJsonEdit("part_id", [](json* j) { (*j)["parts"][2]["id"] = "two"; }),
               HasSubstr("field 'parts[2].id': expected an integer"));
   EXPECT_THAT(
@@ -338,7 +347,6 @@ void MakeBallChain(int num_parts, nlohmann::json* j) {
     nlohmann::json joint = joint_template;
     joint["role"] = "joint" + std::to_string(i);
     joint["child_part"] = i + 1;
-    joint["parent_part"] = i;
     joint["type"] = "ball";
     joint.erase("hinge_axis");
     joints.push_back(joint);

@@ -230,6 +230,23 @@ TEST_F(SequenceHostileTest, BadFields) {
   EXPECT_NE(OpenError(j).find("disagrees with the image size 64x24"), std::string::npos);
 }
 
+// A key the format does not define, and a key given twice, are errors naming
+// the key (nlohmann alone would ignore the one and keep the last of the other).
+TEST_F(SequenceHostileTest, UnknownAndRepeatedKeys) {
+  nlohmann::json j = json_;
+  j["colour"] = true;
+  EXPECT_EQ(OpenError(j),
+            dir_ +
+                "/sequence.json: field 'colour': unknown key (expected one of: format, "
+                "version, fps, num_frames, camera_names, width, height, scenario, "
+                "provenance, complete)");
+  std::string text = json_.dump();
+  text.insert(1, "\"fps\": 1000, ");
+  std::ofstream(dir_ + "/sequence.json") << text;
+  EXPECT_EQ(SequenceReader::Open(dir_).message(),
+            dir_ + "/sequence.json: key 'fps' is given twice");
+}
+
 // Camera names become folders under images/ and masks/: a name that leaves them
 // is refused, naming the field.
 TEST_F(SequenceHostileTest, CameraNamesStayInsideTheSequence) {
@@ -292,6 +309,9 @@ TEST_F(SequenceHostileTest, WrongImageContents) {
       << reader->ReadImage(0, 0).message();
   cv::imwrite(reader->MaskPath(0, 0), cv::Mat::zeros(24, 32, CV_8UC3));
   EXPECT_NE(reader->ReadMask(0, 0).message().find("single-channel"), std::string::npos);
+  cv::imwrite(reader->MaskPath(0, 1), cv::Mat::zeros(24, 32, CV_16UC1));
+  EXPECT_EQ(reader->ReadMask(0, 1).message(),
+            reader->MaskPath(0, 1) + ": 16-bit, expected 8-bit (an 8-bit single-channel mask)");
   cv::imwrite(reader->ImagePath(0, 1), cv::Mat::zeros(12, 32, CV_8UC3));
   EXPECT_NE(reader->ReadImage(0, 1).message().find("image is 32x12, expected 32x24"),
             std::string::npos);
@@ -316,7 +336,8 @@ TEST_F(SequenceHostileTest, WrongImageContents) {
             std::string::npos);
   cv::Mat image16(24, 32, CV_16UC3, cv::Scalar(1000, 2000, 3000));
   cv::imwrite(reader->ImagePath(1, 0), image16);
-  EXPECT_NE(reader->ReadImage(1, 0).message().find("16 bits"), std::string::npos);
+  EXPECT_EQ(reader->ReadImage(1, 0).message(),
+            reader->ImagePath(1, 0) + ": 16-bit, expected 8-bit (an 8-bit RGB image)");
 }
 
 TEST_F(SequenceHostileTest, MissingCalibration) {

@@ -110,7 +110,7 @@ TEST_F(OptionSourcesTest, ConfigFileErrorsNameTheFileAndTheKey) {
   EXPECT_TRUE(Has(FileError("dup.json", "{\"remedy\": {\"seed\": 1, \"seed\": 2}}"),
                   dir + "dup.json: key 'remedy.seed' is given twice"));
   EXPECT_TRUE(Has(FileError("broken.json", "{\"remedy\": {\"seed\": 1,}}"),
-                  dir + "broken.json: not valid JSON: parse error at line 1"));
+                  dir + "broken.json: malformed JSON: parse error at line 1"));
   EXPECT_TRUE(Has(FileError("broken.yaml", "alignment: [1, 2\nremedy: 3\n"),
                   dir + "broken.yaml:2: not valid YAML"));
   EXPECT_TRUE(

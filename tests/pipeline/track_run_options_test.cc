@@ -93,6 +93,10 @@ TEST(ReadInitialStateTest, ErrorsNameTheFileRowAndColumn) {
   EXPECT_EQ(ReadInitialState(bad).message(), bad + ":2:3: expected a number, got 'zz'");
   const std::string tail = WriteFile("tail.csv", "1,2x\n");
   EXPECT_EQ(ReadInitialState(tail).message(), tail + ":1:2: expected a number, got '2x'");
+  const std::string nan = WriteFile("nan.csv", "frame,x,y\n0,1,nan\n");
+  EXPECT_EQ(
+      ReadInitialState(nan).message(),
+      nan + ":2:3: the initial state holds a non-finite value 'nan'; expected a finite number");
   const std::string header = WriteFile("header.csv", "frame,x\n");
   EXPECT_EQ(ReadInitialState(header).message(),
             header + ":2: expected a state row after the header");

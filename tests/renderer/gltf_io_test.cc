@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -486,6 +487,49 @@ TEST(GltfIoTest, AccessorCountIsCheckedBeforeAllocation) {
                                  }),
               HasSubstr("view_past_buffer.gltf: mesh 0 primitive 0: POSITION (accessor 0): "
                         "data runs past the end of its bufferView/buffer"));
+}
+
+// A skinned primitive whose weights are all 0 would not move with the skeleton
+// (a statue): an error naming the accessor and the primitive.
+TEST(GltfIoTest, AllSkinWeightsZeroIsAnError) {
+  EXPECT_EQ(LoadEditedTinyGltf(
+                "zero_weights.gltf",
+                [](tinygltf::Model* m) {
+                  const tinygltf::BufferView& view = m->bufferViews[m->accessors[2].bufferView];
+                  std::fill_n(m->buffers[0].data.begin() + view.byteOffset, view.byteLength, 0);
+                }),
+            TmpDir("limits") +
+                "/zero_weights.gltf: mesh 0 primitive 0: WEIGHTS_0 (accessor 2): the skin "
+                "weights of all 3 vertices are 0 (node 0 has a skin the mesh would not follow)");
+}
+
+// glTF 1.0 differs in layout: a GLB header of version 1 and a JSON asset.version
+// of "1.0" are refused by name.
+TEST(GltfIoTest, GltfVersionOneIsRefused) {
+  const std::string dir = TmpDir("version");
+  const std::string glb = dir + "/v1.glb";
+  ASSERT_TRUE(WriteAvatarGlb(glb, DefaultAvatar()).ok());
+  {
+    std::fstream file(glb, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(4);
+    const char version_one[4] = {1, 0, 0, 0};
+    file.write(version_one, 4);
+  }
+  EXPECT_EQ(LoadGltfAvatar(glb, nullptr).message(),
+            glb + ": GLB header version 1 is not supported (expected 2: glTF 2.0)");
+  const std::string gltf = WriteTinyGltf(dir + "/v1.gltf", true, true,
+                                         [](tinygltf::Model* m) { m->asset.version = "1.0"; });
+  EXPECT_EQ(LoadGltfAvatar(gltf, nullptr).message(),
+            gltf + ": field 'asset.version': glTF 1.0 is not supported (expected 2.x)");
+}
+
+// The writer builds the whole file before writing it through a temporary file:
+// a folder as the target is refused by name, and the target is never truncated.
+TEST(GltfIoTest, WriterRefusesAFolderTarget) {
+  const std::string dir = TmpDir("writer");
+  EXPECT_EQ(WriteAvatarGlb(dir, DefaultAvatar()).message(),
+            dir + ": is a directory, expected the path of the .glb file to write");
+  EXPECT_FALSE(std::filesystem::exists(dir + ".tmp"));
 }
 
 TEST(GltfIoTest, NodeChainDepthIsBounded) {

@@ -78,6 +78,11 @@ TEST(RoleMapTest, HostileYamlNamesFileAndKey) {
     EXPECT_NE(r.message().find("malformed.yaml: malformed YAML"), std::string::npos) << r.message();
   }
   {
+    const std::string path = WriteFile("twice.yaml", "pelvis: Hips\npelvis: Root\n");
+    EXPECT_EQ(ReadRoleMap(path).message(),
+              path + ": line 2: key 'pelvis' is given twice (first at line 1)");
+  }
+  {
     const std::string path = WriteFile("list.yaml", "- pelvis\n- Hips\n");
     auto r = ReadRoleMap(path);
     ASSERT_FALSE(r.ok());

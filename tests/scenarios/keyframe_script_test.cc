@@ -368,6 +368,9 @@ TEST(KeyframeScriptTest, HostileInputsNameFileKeyframeAndKey) {
        "3}}\n",
        {"keyframes[0].rotations_deg.left_knee.axis", "zero"}},
       {"keyframes: [ {time_s: 0}\n", {"bad.yaml", "malformed YAML", "line"}},
+      {"keyframes:\n  - time_s: 0\n    rotations_deg:\n      left_knee: [10, 0, 0]\n"
+       "      left_knee: [20, 0, 0]\n",
+       {"bad.yaml: line 5: key 'left_knee' is given twice (first at line 4)"}},
       {"- just\n- a list\n", {"bad.yaml", "expected a map"}},
   };
   for (const Case& c : cases) {

@@ -359,6 +359,9 @@ TEST(ScenarioTest, HostileScenariosNameFileAndKey) {
   };
   const std::vector<Case> cases = {
       {"malformed.yaml", "name: [unclosed\nnum_frames: 3\n", {"malformed.yaml", "malformed YAML"}},
+      {"twice.yaml",
+       "num_frames: 3\nmotion: {type: protocol, exercise: turntable}\nnum_frames: 60\n",
+       {"twice.yaml: line 3: key 'num_frames' is given twice (first at line 1)"}},
       {"no_motion.yaml", "name: x\nnum_frames: 3\n", {"no_motion.yaml", "motion", "missing key"}},
       {"no_frames.yaml",
        "motion: {type: protocol, exercise: turntable}\n",
