@@ -32,7 +32,8 @@ void AddHullShorthandFlags(CLI::App& cmd, HullShorthandFlags* f) {
                "not constrained by it (= --set sfs.hull.outside_image=unconstrained and "
                "sfs.edges.outside_image=unconstrained)");
   cmd.add_flag("--no-csps", f->no_csps, "Skip colored surface points (= --set compute_csps=false)");
-  cmd.add_option("--threads", f->threads, "SFS threads (= --set sfs.<stage>.num_threads=N)");
+  cmd.add_option("--threads", f->threads, "SFS threads (= --set sfs.<stage>.num_threads=N)")
+      ->check(CLI::Range(1, kMaxThreadsFlag));
 }
 
 void AddForceFlag(CLI::App& cmd, bool* force) {
@@ -56,7 +57,8 @@ void AddRenderOverrideOptions(CLI::App& cmd, RenderOverrides* o) {
                  "Write gt/meshes/<frame>.ply every N frames (0 = none)")
       ->capture_default_str();
   cmd.add_option("--msaa", o->msaa, "Anti-aliasing samples of the color image (1 or 4)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember({1, 4}));
   cmd.add_flag("-q,--quiet", o->quiet, "No progress output");
   AddForceFlag(cmd, &o->force);
 }

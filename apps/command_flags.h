@@ -19,6 +19,9 @@ void AddOptionSourceFlags(CLI::App& cmd, OptionSources* sources, const std::stri
 // --options-table: prints table() (a Markdown table of the option keys) and exits.
 void AddOptionsTableFlag(CLI::App& cmd, std::function<std::string()> table);
 
+// Upper bound of a --threads flag (which takes 1 to this many workers).
+inline constexpr int kMaxThreadsFlag = 1024;
+
 // --conservative, --outside-unconstrained, --no-csps, --threads.
 void AddHullShorthandFlags(CLI::App& cmd, HullShorthandFlags* flags);
 

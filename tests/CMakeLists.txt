@@ -406,6 +406,71 @@ add_test(NAME cli.hull_non_utf8_scenario
 set_tests_properties(cli.hull_non_utf8_scenario PROPERTIES FIXTURES_REQUIRED cli_non_utf8
                      PASS_REGULAR_EXPRESSION "hull: wrote")
 
+# Input that would be silently accepted, or read as something else, is refused
+# with a message naming the file and the field (or the flag).
+file(WRITE ${hostile_dir}/twice_keys.yaml
+     "rig: {num_cameras: 2, width: 40, height: 30}\nnum_frames: 2\n"
+     "motion: {type: protocol, exercise: turntable}\nnum_frames: 3\n")
+add_test(NAME cli.render_rejects_a_key_given_twice
+         COMMAND sfsat render ${hostile_dir}/twice_keys.yaml -o ${hostile_dir}/none --quiet)
+set_tests_properties(cli.render_rejects_a_key_given_twice PROPERTIES PASS_REGULAR_EXPRESSION
+  "sfsat render: error: .*twice_keys.yaml: line 4: key 'num_frames' is given twice \\(first at line 2\\)")
+add_test(NAME cli.render_names_a_folder_given_as_scenario
+         COMMAND sfsat render ${hostile_dir} -o ${hostile_dir}/none --quiet)
+set_tests_properties(cli.render_names_a_folder_given_as_scenario PROPERTIES PASS_REGULAR_EXPRESSION
+  "sfsat render: error: scenario '.*/hostile': is a directory, expected a YAML file or a library name")
+add_test(NAME cli.render_rejects_msaa_3
+         COMMAND sfsat render ci/kick_small --msaa 3 -o ${hostile_dir}/none --quiet)
+set_tests_properties(cli.render_rejects_msaa_3 PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--msaa: 3 not in {1,4}")
+add_test(NAME cli.hull_rejects_negative_threads
+         COMMAND sfsat hull ${hostile_dir}/none --threads -1 -o ${hostile_dir}/none_hull)
+set_tests_properties(cli.hull_rejects_negative_threads PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--threads: Value -1 not in range 1 to 1024")
+add_test(NAME cli.track_rejects_overlay_frames_out_of_range
+         COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small
+                 -o ${hostile_dir}/overlay_track --overlay-frames 0,999 --quiet)
+set_tests_properties(cli.track_rejects_overlay_frames_out_of_range PROPERTIES
+  FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
+  PASS_REGULAR_EXPRESSION "sfsat track: error: --overlay-frames: frame 999 is not tracked \\(the frames tracked are 0-[0-9]+\\)")
+file(WRITE ${hostile_dir}/nan_config.yaml "alignment:\n  tau: .nan\n")
+add_test(NAME cli.track_rejects_yaml_nan
+         COMMAND sfsat track ${hostile_dir}/none ${hostile_dir}/none -o ${hostile_dir}/none_track
+                 --config ${hostile_dir}/nan_config.yaml)
+set_tests_properties(cli.track_rejects_yaml_nan PROPERTIES PASS_REGULAR_EXPRESSION
+  "nan_config.yaml:2: 'alignment.tau': expected a finite number, got the non-finite .nan")
+file(WRITE ${hostile_dir}/nan_init.csv "0,nan,0\n")
+add_test(NAME cli.track_rejects_init_nan
+         COMMAND sfsat track ${hostile_dir}/none ${hostile_dir}/none -o ${hostile_dir}/none_track
+                 --init ${hostile_dir}/nan_init.csv)
+set_tests_properties(cli.track_rejects_init_nan PROPERTIES PASS_REGULAR_EXPRESSION
+  "nan_init.csv:1:2: the initial state holds a non-finite value 'nan'; expected a finite number")
+# `sfsat avatar` writes its .glb whole: a folder as -o, and a write cut short
+# (here by a file size limit, as a full disk would), are errors with exit code 1.
+add_test(NAME cli.avatar_rejects_a_folder_output
+         COMMAND sfsat avatar -o ${hostile_dir})
+set_tests_properties(cli.avatar_rejects_a_folder_output PROPERTIES PASS_REGULAR_EXPRESSION
+  "sfsat avatar: error: .*/hostile: is a directory, expected the path of the .glb file to write")
+add_test(NAME cli.avatar_short_write_is_an_error
+         COMMAND sh -c "trap '' XFSZ; ulimit -f 200; \"$0\" avatar -o \"$1\"; echo \"exit code $?\""
+                 $<TARGET_FILE:sfsat> ${hostile_dir}/short_write.glb)
+set_tests_properties(cli.avatar_short_write_is_an_error PROPERTIES PASS_REGULAR_EXPRESSION
+  "sfsat avatar: error: .*short_write.glb: write failed \\(disk full\\?\\)\nexit code 1")
+# A calibration that does not match the images (absurd distortion, a camera with
+# the subject behind it) gives an empty hull: hull and track stop on it.
+add_test(NAME cli.empty_hull_stops_hull_and_track
+         COMMAND ${CMAKE_COMMAND} -DSFSAT=$<TARGET_FILE:sfsat> -DDIR=${hostile_dir}/calibration
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile_calibration.cmake)
+set_tests_properties(cli.empty_hull_stops_hull_and_track PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "an empty hull stops hull and track")
+# Scores of states so absurd that the errors overflow: listed in eval.json as not
+# computed, warned about under the table, exit code 1.
+add_test(NAME cli.eval_track_names_metrics_it_cannot_compute
+         COMMAND ${CMAKE_COMMAND} -DSFSAT=$<TARGET_FILE:sfsat> -DDIR=${hostile_dir}/absurd_states
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_track_absurd_states.cmake)
+set_tests_properties(cli.eval_track_names_metrics_it_cannot_compute PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "eval.json lists [a-z_.]+ and more as not computed")
+
 # The same with the body swaying by up to 1 degree, at the full 640x480 (8 cameras, 40
 # frames): the base's sway is estimated, and the elbow comes back within the joint targets
 # (centre within 10 mm, axis within 5 degrees).

@@ -11,11 +11,7 @@
 #    marker) is refused without --force, replaced with it.
 set(render_args ci/kick_small --cameras 2 --size 40x30 --frames 3 --quiet)
 
-function(run_sfsat out_var)
-  execute_process(COMMAND ${SFSAT} ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE out
-                  ERROR_VARIABLE out)
-  set(${out_var} "${result}: ${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_sfsat.cmake)
 
 function(render target)
   run_sfsat(out render ${render_args} -o ${target} ${ARGN})

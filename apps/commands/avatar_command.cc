@@ -1,17 +1,19 @@
 // sfsat avatar [--param key=value ...] [--plain] -o out.glb: writes the procedural
 // avatar (renderer/avatar/procedural_avatar.h) as a skinned glTF 2.0 binary that any
 // glTF viewer opens, plus its effective parameters as YAML beside it
-// (out.glb -> out.params.yaml). Prints one summary line on stdout.
+// (out.glb -> out.params.yaml). Prints one summary line on stdout. Each file is
+// written whole, through a temporary file and a rename; -o naming a folder, and a
+// failed or short write (a full disk), are errors.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "apps/command_registry.h"
+#include "core/io/text_file.h"
 #include "renderer/avatar/gltf_io.h"
 #include "renderer/avatar/procedural_avatar.h"
 
@@ -64,17 +66,15 @@ Status RunAvatar(const AvatarCommandOptions& o) {
 
   std::filesystem::path yaml_path = out;
   yaml_path.replace_extension(".params.yaml");
-  {
-    std::ofstream yaml(yaml_path);
-    if (!yaml) return Status::Error(yaml_path.string() + ": cannot write");
-    yaml << "# sfsat avatar: effective procedural avatar parameters for " << out.filename().string()
-         << "\n";
-    yaml << std::setprecision(10);
-    for (const ProceduralParamInfo& info : ProceduralParamTable(params)) {
-      if (info.key == "arm_abduction_deg" || info.key == "leg_abduction_deg") continue;
-      yaml << info.key << ": " << info.value << "\n";
-    }
+  std::ostringstream yaml;
+  yaml << "# sfsat avatar: effective procedural avatar parameters for " << out.filename().string()
+       << "\n";
+  yaml << std::setprecision(10);
+  for (const ProceduralParamInfo& info : ProceduralParamTable(params)) {
+    if (info.key == "arm_abduction_deg" || info.key == "leg_abduction_deg") continue;
+    yaml << info.key << ": " << info.value << "\n";
   }
+  SFSAT_RETURN_IF_ERROR(WriteTextFileAtomically(yaml_path.string(), yaml.str()));
 
   float z_min = 1e30f, z_max = -1e30f;
   for (const auto& p : avatar.mesh.positions) {

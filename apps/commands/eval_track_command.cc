@@ -4,6 +4,8 @@
 // pivot error, MPJPE / PA-MPJPE, lost intervals per limb, timing. Prints a table on
 // stdout, writes the metrics JSON (default DIR/eval.json) and with --plots SVG plots
 // of estimated vs true angles per DOF (reports/plots/track_plots.h) into DIR/plots/.
+// A metric that cannot be computed (not finite) is listed in the JSON's
+// "metrics_not_computed" and warned about under the table, and the exit code is 1.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -18,6 +20,11 @@ namespace {
 Status RunEvalTrack(const EvalTrackOptions& o) {
   SFSAT_ASSIGN_OR_RETURN(const TrackEvaluationRun run, RunTrackEvaluation(o));
   std::cout << run.table;
+  if (run.metrics_not_computed > 0) {
+    return Status::Error(std::to_string(run.metrics_not_computed) +
+                         " metric(s) cannot be computed (see the warnings above); the scores of "
+                         "this track are not usable");
+  }
   return Status::Ok();
 }
 

@@ -70,7 +70,8 @@ void AddShorthandFlags(CLI::App& cmd, TrackShorthandFlags* f) {
                "Keep the shins above the ground plane (= --set priors.foot_ground_contact=true)");
   cmd.add_option("--threads", f->threads,
                  "Worker threads (= --set parallelism.num_threads=N, alignment.num_threads=N and "
-                 "sfs.<stage>.num_threads=N)");
+                 "sfs.<stage>.num_threads=N)")
+      ->check(CLI::Range(1, kMaxThreadsFlag));
 }
 
 void SetUp(CLI::App& cmd, CommandAction* action) {

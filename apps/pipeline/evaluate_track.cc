@@ -1,5 +1,6 @@
 #include "apps/pipeline/evaluate_track.h"
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -13,6 +14,36 @@ namespace sfsat {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The dotted paths of the metrics in j that hold a number that is not finite
+// (JSON writes it as null): statistics that cannot be computed from the inputs,
+// e.g. of states so absurd that every error is infinite. Arrays (per-frame
+// series) are not searched: their own statistics say the same.
+void CollectNonFiniteMetrics(const nlohmann::json& j, const std::string& path,
+                             std::vector<std::string>* out) {
+  if (j.is_object()) {
+    for (const auto& item : j.items()) {
+      CollectNonFiniteMetrics(item.value(), path.empty() ? item.key() : path + "." + item.key(),
+                              out);
+    }
+  } else if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    out->push_back(path);
+  }
+}
+
+// Warning lines for the table: every metric that cannot be computed, by path.
+std::string NotComputedWarnings(const std::vector<std::string>& paths, const std::string& file) {
+  std::string text;
+  for (const std::string& path : paths) {
+    text +=
+        "warning: " + path + " cannot be computed (not a finite number; null in " + file + ")\n";
+  }
+  return text;
+}
+
+}  // namespace
+
 StatusOr<TrackEvaluationRun> RunTrackEvaluation(const EvalTrackOptions& o) {
   const std::string output =
       o.output.empty() ? (fs::path(o.track_dir) / "eval.json").string() : o.output;
@@ -25,6 +56,9 @@ StatusOr<TrackEvaluationRun> RunTrackEvaluation(const EvalTrackOptions& o) {
   SFSAT_ASSIGN_OR_RETURN(const TrackEvaluation evaluation,
                          EvaluateTrackDirectory(o.track_dir, o.sequence, o.evaluation));
   nlohmann::json metrics = TrackEvaluationToJson(evaluation);
+  std::vector<std::string> not_computed;
+  CollectNonFiniteMetrics(metrics, "", &not_computed);
+  metrics["metrics_not_computed"] = not_computed;
   metrics["track_dir"] = o.track_dir;
   metrics["sequence"] = o.sequence;
   const fs::path parent = fs::path(output).parent_path();
@@ -36,7 +70,9 @@ StatusOr<TrackEvaluationRun> RunTrackEvaluation(const EvalTrackOptions& o) {
   SFSAT_RETURN_IF_ERROR(WriteTextFile(output, JsonText(metrics) + "\n"));
   TrackEvaluationRun result;
   result.table = FormatMetricTable(o.track_dir + "  vs  " + o.sequence + "/gt",
-                                   TrackEvaluationRows(evaluation));
+                                   TrackEvaluationRows(evaluation)) +
+                 NotComputedWarnings(not_computed, output);
+  result.metrics_not_computed = not_computed.size();
   std::cerr << "eval track: wrote " << output << "\n";
   if (o.plots) {
     const std::string plots_dir =

@@ -22,7 +22,10 @@ struct EvalTrackOptions {
 
 struct TrackEvaluationRun {
   nlohmann::json metrics;
-  std::string table;  // what `sfsat eval track` prints
+  std::string table;  // what `sfsat eval track` prints, warnings last
+  // Metrics that cannot be computed (not finite): listed by dotted path in
+  // metrics["metrics_not_computed"] and as warnings at the end of the table.
+  size_t metrics_not_computed = 0;
 };
 
 StatusOr<TrackEvaluationRun> RunTrackEvaluation(const EvalTrackOptions& options);

@@ -73,6 +73,8 @@ Status RunHullFrame(const HullFrameRunOptions& o) {
             << result.csps.num_csps << " CSPs in " << result.csps.time_s * 1e3
             << " ms (visibility maps " << result.visibility_index_time_s * 1e3 << " ms)\n";
 
+  SFSAT_RETURN_IF_ERROR(CheckHullNotEmpty(result.hull)
+                            .WithContext(o.sequence + ": frame " + std::to_string(o.frame)));
   SFSAT_ASSIGN_OR_RETURN(OutputFolder folder, OutputFolder::Prepare(o.output, output));
   SFSAT_RETURN_IF_ERROR(WriteHullPlys(folder.path(), result, o.ascii));
   nlohmann::json summary = HullSummaryJson(result, options);

@@ -99,6 +99,19 @@ StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::strin
       SequenceRenderSummary summary,
       RenderSequence(avatar, rig, poses, SkeletonPose::Rest(avatar.skeleton.num_joints()), info,
                      out_dir, options));
+  const int camera_frames = summary.num_frames * summary.num_cameras;
+  if (summary.num_empty_masks == camera_frames) {
+    return Status::Error(spec.name + ": every rendered silhouette is empty (" +
+                         std::to_string(camera_frames) +
+                         " camera-frames): the avatar is in no camera's view; check its size and "
+                         "placement (e.g. the glTF positions and unit_scale_m)");
+  }
+  if (summary.num_empty_masks > 0) {
+    std::cerr << "render " << spec.name << ": warning: " << summary.num_empty_masks << " of "
+              << camera_frames
+              << " camera-frames have an empty silhouette (the subject is out of view)\n";
+  }
+  config["render"]["num_empty_masks"] = summary.num_empty_masks;
   config["timing"] = {{"total_s", summary.total_seconds},
                       {"render_s", summary.render_seconds},
                       {"skin_s", summary.skin_seconds},

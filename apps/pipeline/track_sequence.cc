@@ -52,6 +52,13 @@ StatusOr<TrackResult> RunTrack(const TrackRunOptions& o) {
   SFSAT_ASSIGN_OR_RETURN(const ArticulatedModel model, ReadArticulatedModel(o.model));
   SFSAT_ASSIGN_OR_RETURN(const SequenceReader sequence, SequenceReader::Open(o.sequence));
   const int last = o.last_frame < 0 ? sequence.info().num_frames - 1 : o.last_frame;
+  for (const int frame : o.overlay_frames) {
+    if (frame < o.first_frame || frame > last) {
+      return Status::Error("--overlay-frames: frame " + std::to_string(frame) +
+                           " is not tracked (the frames tracked are " +
+                           std::to_string(o.first_frame) + "-" + std::to_string(last) + ")");
+    }
+  }
   SFSAT_ASSIGN_OR_RETURN(const int overlay_camera,
                          FindOverlayCamera(sequence.calibration(), o.overlay_camera));
   if (!o.quiet) {

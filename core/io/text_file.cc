@@ -50,19 +50,32 @@ bool IsDirectory(const std::string& path) {
   return fs::is_directory(path, ec);
 }
 
-Status WriteTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Status::Error(path + ": cannot open for writing");
+namespace {
+
+// Writes text to file, naming `shown` in errors. Closing is checked too: a
+// short or failed write (a full disk, a file size limit) is an error.
+Status WriteWholeFile(const std::string& file, const std::string& shown, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) return Status::Error(shown + ": cannot open for writing");
   out << text;
-  out.flush();
-  if (!out) return Status::Error(path + ": write failed");
+  out.close();
+  if (!out) return Status::Error(shown + ": write failed (disk full?)");
   return Status::Ok();
+}
+
+}  // namespace
+
+Status WriteTextFile(const std::string& path, const std::string& text) {
+  return WriteWholeFile(path, path, text);
 }
 
 Status WriteTextFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
-  SFSAT_RETURN_IF_ERROR(WriteTextFile(tmp, text));
   std::error_code ec;
+  if (const Status written = WriteWholeFile(tmp, path, text); !written.ok()) {
+    fs::remove(tmp, ec);
+    return written;
+  }
   fs::rename(tmp, path, ec);
   if (ec) return Status::Error(path + ": cannot rename from " + tmp + ": " + ec.message());
   return Status::Ok();

@@ -23,10 +23,11 @@ bool IsDirectory(const std::string& path);
 
 // Writes text to path (binary, truncating). The text is complete before the file
 // is opened, so a caller that builds it first never leaves a partial file behind
-// for a failure while building.
+// for a failure while building. A failed or short write is an error.
 Status WriteTextFile(const std::string& path, const std::string& text);
 // As WriteTextFile, through path + ".tmp" and a rename, so a reader sees either
-// the old file or the whole new one.
+// the old file or the whole new one. A failed or short write (a full disk) is an
+// error naming path, and removes the temporary file.
 Status WriteTextFileAtomically(const std::string& path, const std::string& text);
 // Reads a whole file; refuses anything but a regular file (CheckNotSpecialFile).
 StatusOr<std::string> ReadTextFile(const std::string& path);

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
+#include "core/io/text_file.h"
 #include "renderer/avatar/gltf_conventions.h"
 #include "renderer/avatar/gltf_io.h"
 
@@ -255,16 +257,23 @@ Status WriteAvatarGlb(const std::string& path, const Avatar& avatar) {
   model.meshes.push_back(mesh);
   AddSkeleton(avatar.skeleton, mesh.name, gltf_from_sfsat_rigid, &model);
 
+  // The whole file is built in memory and written through a temporary file and a
+  // rename, so a failed or short write (a full disk) is an error and never leaves
+  // a truncated .glb under the target name.
+  if (IsDirectory(path)) {
+    return Status::Error(path + ": is a directory, expected the path of the .glb file to write");
+  }
   tinygltf::TinyGLTF writer;
+  std::ostringstream bytes;
   bool ok = false;
   try {
-    ok = writer.WriteGltfSceneToFile(&model, path, /*embedImages=*/true, /*embedBuffers=*/true,
-                                     /*prettyPrint=*/false, /*writeBinary=*/true);
+    ok = writer.WriteGltfSceneToStream(&model, bytes, /*prettyPrint=*/false,
+                                       /*writeBinary=*/true);
   } catch (const std::exception& e) {
     return Status::Error(path + ": cannot write glTF: " + e.what());
   }
-  if (!ok) return Status::Error(path + ": cannot write glTF (is the folder writable?)");
-  return Status::Ok();
+  if (!ok || !bytes) return Status::Error(path + ": cannot serialise the glTF binary");
+  return WriteTextFileAtomically(path, bytes.str());
 }
 
 }  // namespace sfsat

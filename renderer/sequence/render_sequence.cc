@@ -207,6 +207,7 @@ StatusOr<SequenceRenderSummary> RenderSequence(const Avatar& avatar, const Camer
                               .WithContext("frame " + std::to_string(frame)));
     summary.render_seconds += SecondsSince(t0);
     for (int cam = 0; cam < num_cameras; ++cam) {
+      summary.num_empty_masks += cv::countNonZero(views[cam].mask) == 0;
       auto view = std::make_shared<RenderedView>(std::move(views[cam]));
       if (frame == sheet_frame) {
         sheet_views[cam].labels = view->labels.clone();

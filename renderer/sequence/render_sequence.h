@@ -65,6 +65,9 @@ struct SequenceRenderSummary {
   double total_seconds = 0;               // wall time including PNG writing and ground truth
   double render_camera_frames_per_s = 0;  // camera-frames / render_seconds
   double total_camera_frames_per_s = 0;   // camera-frames / total_seconds
+  // Camera-frames whose rendered silhouette (before silhouette noise) has no
+  // foreground pixel: the subject is out of that camera's view.
+  int num_empty_masks = 0;
 };
 
 // `info` supplies fps, scenario name and provenance; frame count, camera names

@@ -102,6 +102,15 @@ StatusOr<HullResult> ComputeFrameHull(const SequenceReader& sequence, int frame,
   return result;
 }
 
+Status CheckHullNotEmpty(const VisualHull& hull) {
+  if (hull.num_occupied_voxels > 0) return Status::Ok();
+  return Status::Error("the visual hull is empty (0 occupied voxels): the silhouettes of the " +
+                       std::to_string(hull.num_views) +
+                       " cameras have no common point in the bounding volume; check that the "
+                       "masks show the subject and that the calibration matches the images (a "
+                       "camera facing away from the subject, absurd distortion)");
+}
+
 nlohmann::json HullSummaryJson(const HullResult& r, const HullPipelineOptions& o) {
   using nlohmann::json;
   const VisualHull& h = r.hull;

@@ -69,6 +69,14 @@ StatusOr<HullResult> ComputeFrameHull(const CameraRig& rig, const std::vector<cv
                                       const std::vector<cv::Mat>& masks,
                                       const HullPipelineOptions& options);
 
+// OK when the hull has an occupied voxel. Otherwise an error saying that the
+// silhouettes of the hull's views have no common point in the bounding volume:
+// what empty masks give, and a calibration that does not match the images (a
+// camera facing away from the subject, absurd distortion). Nothing computed from
+// such a frame (surface, CSPs, a tracked pose) can be right, so the hull and
+// track commands stop on it.
+Status CheckHullNotEmpty(const VisualHull& hull);
+
 // Counts, timings and options as JSON with unit-suffixed keys (summary.json).
 nlohmann::json HullSummaryJson(const HullResult& result, const HullPipelineOptions& options);
 

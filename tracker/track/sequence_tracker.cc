@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/io/option_fields.h"
+#include "tracker/sfs/frame_hull.h"
 #include "tracker/track/collision_remedy.h"
 #include "tracker/track/frame_alignment.h"
 #include "tracker/track/initial_pose.h"
@@ -119,6 +120,7 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
   for (int f = first_frame; f <= last_frame; ++f) {
     const std::string context = "frame " + std::to_string(f);
     SFSAT_ASSIGN_OR_RETURN(TrackingFrame frame, frames.Next());
+    SFSAT_RETURN_IF_ERROR(CheckHullNotEmpty(frame.hull).WithContext(context));
     TrackFrameRecord record = PreparedFrameRecord(f, frame);
     const auto align_start = Clock::now();
     std::vector<double> state = history.empty() ? InitialPose(model_, options_, frame)
