@@ -419,6 +419,14 @@ add_test(NAME cli.render_names_a_folder_given_as_scenario
          COMMAND sfsat render ${hostile_dir} -o ${hostile_dir}/none --quiet)
 set_tests_properties(cli.render_names_a_folder_given_as_scenario PROPERTIES PASS_REGULAR_EXPRESSION
   "sfsat render: error: scenario '.*/hostile': is a directory, expected a YAML file or a library name")
+file(WRITE ${hostile_dir}/looking_away.yaml
+     "rig: {num_cameras: 2, width: 40, height: 30, target_in_world: [0, 0, 1000]}\n"
+     "num_frames: 2\nmotion: {type: protocol, exercise: turntable}\n")
+add_test(NAME cli.render_rejects_every_silhouette_empty
+         COMMAND sfsat render ${hostile_dir}/looking_away.yaml -o ${hostile_dir}/looking_away
+                 --quiet)
+set_tests_properties(cli.render_rejects_every_silhouette_empty PROPERTIES PASS_REGULAR_EXPRESSION
+  "sfsat render: error: looking_away: every rendered silhouette is empty \\(4 camera-frames\\): the subject is in no camera's view")
 add_test(NAME cli.render_rejects_msaa_3
          COMMAND sfsat render ci/kick_small --msaa 3 -o ${hostile_dir}/none --quiet)
 set_tests_properties(cli.render_rejects_msaa_3 PROPERTIES

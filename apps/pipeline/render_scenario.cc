@@ -101,10 +101,11 @@ StatusOr<RenderedSequence> RenderSpec(const ScenarioSpec& spec, const std::strin
                      out_dir, options));
   const int camera_frames = summary.num_frames * summary.num_cameras;
   if (summary.num_empty_masks == camera_frames) {
-    return Status::Error(spec.name + ": every rendered silhouette is empty (" +
-                         std::to_string(camera_frames) +
-                         " camera-frames): the avatar is in no camera's view; check its size and "
-                         "placement (e.g. the glTF positions and unit_scale_m)");
+    return Status::Error(
+        spec.name + ": every rendered silhouette is empty (" + std::to_string(camera_frames) +
+        " camera-frames): the subject is in no camera's view; check the avatar's size and "
+        "placement (e.g. the glTF positions and unit_scale_m) and the rig's aim "
+        "(target_in_world)");
   }
   if (summary.num_empty_masks > 0) {
     std::cerr << "render " << spec.name << ": warning: " << summary.num_empty_masks << " of "

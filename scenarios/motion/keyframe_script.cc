@@ -51,10 +51,6 @@ Status ParseRotationMap(const YAML::Node& node, const YamlField& field, bool rol
       return child.Error(item.first, "unknown role '" + name + "' (expected one of: " + list +
                                          "; use joints_deg for an avatar's own joint names)");
     }
-    if (out->count(name)) {
-      return child.Error(item.first, std::string(roles ? "role" : "joint") + " '" + name +
-                                         "' is given twice in this keyframe");
-    }
     Eigen::Quaterniond q;
     SFSAT_RETURN_IF_ERROR(ParseRotationDeg(item.second, child, &q));
     (*out)[name] = q;
