@@ -39,9 +39,9 @@ StatusOr<nlohmann::json> SymmetryResiduals(const std::string& model_dir) {
   const fs::path path = fs::path(model_dir) / "modeling" / "modeling.json";
   if (!fs::exists(path)) return nlohmann::json();
   SFSAT_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(path.string()));
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    return Status::Error(path.string() + ": not valid JSON");
+  SFSAT_ASSIGN_OR_RETURN(const nlohmann::json j, ParseJsonText(text, path.string()));
+  if (!j.is_object()) {
+    return Status::Error(path.string() + ": expected a JSON object");
   }
   return j.value("symmetry_residuals", nlohmann::json());
 }

@@ -6,6 +6,8 @@
 #include <set>
 
 #include "core/geometry/rotation.h"
+#include "core/io/text_file.h"
+#include "core/io/yaml_keys.h"
 
 namespace sfsat {
 namespace {
@@ -88,7 +90,11 @@ Status OpenForReading(const std::string& path, cv::FileStorage* fs) {
   } catch (const cv::Exception& e) {
     return Status::Error(path + ": malformed OpenCV FileStorage YAML: " + e.msg);
   }
-  return Status::Ok();
+  // OpenCV keeps one of two values given for a key; sfsat refuses the file. The
+  // "%YAML:1.0" line OpenCV writes first is its own spelling of a directive.
+  SFSAT_ASSIGN_OR_RETURN(std::string text, ReadTextFile(path));
+  if (text.rfind("%YAML:", 0) == 0) text.erase(0, text.find('\n'));
+  return CheckYamlKeysUnique(text, path);
 }
 
 StatusOr<std::vector<std::string>> ReadNames(const std::string& path, const cv::FileStorage& fs) {

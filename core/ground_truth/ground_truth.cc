@@ -238,13 +238,7 @@ StatusOr<GroundTruth> ReadSkeletonJson(const std::string& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
-  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, path));
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    return Status::Error(path + ": malformed JSON: " + e.what());
-  }
+  SFSAT_ASSIGN_OR_RETURN(nlohmann::json j, ParseJsonText(text, path));
   if (!j.is_object()) return Status::Error(path + ": expected a JSON object");
   if (!j.contains("format") || j["format"] != kSkeletonFormat) {
     return Status::Error(path + ": field 'format': expected \"" + std::string(kSkeletonFormat) +

@@ -71,9 +71,8 @@ StatusOr<JointDirectory> ReadJointDirectory(const std::string& dir) {
   const std::string path = dir + "/joint.json";
   SFSAT_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(path));
   SFSAT_RETURN_IF_ERROR(CheckCompleteOutput(dir, "joint"));
-  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, path));
-  d.json = nlohmann::json::parse(text, nullptr, false);
-  if (d.json.is_discarded() || !d.json.is_object()) {
+  SFSAT_ASSIGN_OR_RETURN(d.json, ParseJsonText(text, path));
+  if (!d.json.is_object()) {
     return Status::Error(path + ": not a JSON object");
   }
   if (d.json.value("format", std::string()) != "sfsat-one-joint") {

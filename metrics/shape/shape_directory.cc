@@ -26,11 +26,7 @@ StatusOr<nlohmann::json> ReadJson(const std::string& path) {
   if (!in) return Status::Error(path + ": cannot open");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  SFSAT_RETURN_IF_ERROR(CheckJsonNestingDepth(text, path));
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) return Status::Error(path + ": not valid JSON");
-  return j;
+  return ParseJsonText(buffer.str(), path);
 }
 
 StatusOr<std::vector<ShapeMotionRow>> ReadMotions(const std::string& path) {

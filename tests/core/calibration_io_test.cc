@@ -1,5 +1,6 @@
 #include "core/camera/calibration_io.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -164,6 +165,20 @@ TEST_F(CalibrationHostileTest, MalformedYaml) {
   const std::string message = Error();
   EXPECT_NE(message.find(intri_), std::string::npos) << message;
   EXPECT_NE(message.find("malformed"), std::string::npos) << message;
+}
+
+// OpenCV keeps one of two values given for a key: the reader refuses the file.
+TEST_F(CalibrationHostileTest, KeyGivenTwice) {
+  std::string text = ReadText(extri_);
+  const size_t first = text.find("T_cam01:");
+  const size_t next = text.find("\n", text.find("data:", first));
+  text += text.substr(first, next + 1 - first);
+  WriteText(extri_, text);
+  const std::string message = Error();
+  EXPECT_THAT(message, ::testing::MatchesRegex(
+                           ".*extri.yml: line [0-9]+: key 'T_cam01' is given twice \\(first at "
+                           "line [0-9]+\\)"))
+      << message;
 }
 
 TEST_F(CalibrationHostileTest, WrongMatrixShape) {

@@ -89,6 +89,8 @@ TEST(ReadJointDirectory, NamesTheFileAndTheField) {
     return ReadJointDirectory(dir);
   };
   EXPECT_EQ(write("[1, 2]").message(), dir + "/joint.json: not a JSON object");
+  EXPECT_EQ(write("{\"joint\": \"a\", \"joint\": \"b\"}").message(),
+            dir + "/joint.json: key 'joint' is given twice");
   EXPECT_EQ(write("{\"format\": \"x\"}").message(),
             dir + "/joint.json: format: expected \"sfsat-one-joint\"");
   EXPECT_EQ(

@@ -1,4 +1,5 @@
 // Role maps: reading YAML (valid and hostile) and applying them to skeletons.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -76,6 +77,12 @@ TEST(RoleMapTest, HostileYamlNamesFileAndKey) {
     auto r = ReadRoleMap(path);
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.message().find("malformed.yaml: malformed YAML"), std::string::npos) << r.message();
+  }
+  {
+    const std::string path =
+        WriteFile("deep.yaml", "pelvis: " + std::string(600, '[') + std::string(600, ']') + "\n");
+    EXPECT_THAT(ReadRoleMap(path).message(),
+                ::testing::StartsWith(path + ": malformed YAML: line 1: nested deeper than"));
   }
   {
     const std::string path = WriteFile("twice.yaml", "pelvis: Hips\npelvis: Root\n");

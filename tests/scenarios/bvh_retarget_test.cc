@@ -152,6 +152,8 @@ TEST(ReadRetargetMapTest, RejectsHostileMaps) {
       {"joints: {left_knee: LeftKnee}\n",
        "map.yaml: RetargetOptions.role_to_bvh_joint: expected an entry for 'pelvis'"},
       {"joints: {pelvis: Hips\n", "map.yaml: YAML syntax error (line"},
+      {"joints: " + std::string(600, '[') + std::string(600, ']') + "\n",
+       "map.yaml: YAML syntax error (line 1): nested deeper than"},
       {"joints: {pelvis: Hips, pelvis: Root}\n",
        "map.yaml: line 1: key 'pelvis' is given twice (first at line 1)"},
       {"- a\n- b\n", "map.yaml: expected a map with 'joints', got a sequence"},
