@@ -240,6 +240,9 @@ StatusOr<GroundTruth> ReadSkeletonJson(const std::string& path) {
   const std::string text = buffer.str();
   SFSAT_ASSIGN_OR_RETURN(nlohmann::json j, ParseJsonText(text, path));
   if (!j.is_object()) return Status::Error(path + ": expected a JSON object");
+  const JsonFieldReader fields(path);
+  SFSAT_RETURN_IF_ERROR(fields.KnownKeys(
+      j, "", {"format", "version", "joints", "reference_pose", "parts", "num_frames"}));
   if (!j.contains("format") || j["format"] != kSkeletonFormat) {
     return Status::Error(path + ": field 'format': expected \"" + std::string(kSkeletonFormat) +
                          "\"");
@@ -254,6 +257,9 @@ StatusOr<GroundTruth> ReadSkeletonJson(const std::string& path) {
   std::vector<std::string> part_names;
   for (size_t i = 0; i < j["joints"].size(); ++i) {
     const nlohmann::json& item = j["joints"][i];
+    SFSAT_RETURN_IF_ERROR(
+        fields.KnownKeys(item, IndexedField("joints", i, ""),
+                         {"name", "parent", "role", "part", "parent_from_joint_rest"}));
     const std::string where = path + ": field 'joints[" + std::to_string(i) + "]";
     if (!item.is_object()) return Status::Error(where + "': expected an object");
     Joint joint;

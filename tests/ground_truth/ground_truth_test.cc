@@ -278,6 +278,12 @@ TEST_F(GroundTruthHostileTest, BrokenSkeletonJson) {
   message = Error();
   EXPECT_NE(message.find("field 'joints[5].part': expected 'left_lower_arm'"), std::string::npos)
       << message;
+  j["joints"][5]["part"] = "left_lower_arm";
+  j["joints"][5]["colour"] = "red";
+  std::ofstream(dir_ + "/skeleton.json") << j.dump();
+  EXPECT_EQ(Error(), dir_ +
+                         "/skeleton.json: field 'joints[5].colour': unknown key (expected one of: "
+                         "name, parent, role, part, parent_from_joint_rest)");
   std::ofstream(dir_ + "/skeleton.json") << "{ not json";
   EXPECT_NE(Error().find("skeleton.json: malformed JSON"), std::string::npos);
   fs::remove(dir_ + "/skeleton.json");
