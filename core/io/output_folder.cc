@@ -206,7 +206,7 @@ Status WriteOutputMarker(const std::string& dir, const std::string& kind) {
 
 Status CheckCompleteOutput(const std::string& dir, const std::string& kind) {
   SFSAT_RETURN_IF_ERROR(CheckNotInterrupted(dir, kind));
-  if (!IsDirectory(dir)) return Status::Error(dir + ": not found (expected a " + kind + " folder)");
+  SFSAT_RETURN_IF_ERROR(CheckFolder(dir, kind));
   auto marker = ReadMarker(dir);
   if (!marker.ok()) {
     return Status::Error(dir + ": incomplete " + kind + " folder (no valid " + kOutputMarkerFile +

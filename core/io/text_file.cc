@@ -40,6 +40,22 @@ Status CheckNotSpecialFile(const std::string& path) {
   return CheckRegularFile(path);
 }
 
+Status CheckFolder(const std::string& path, const std::string& what) {
+  const std::string expected = "a " + what + " folder";
+  if (path.empty()) return Status::Error("empty path, expected " + expected);
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (status.type() == fs::file_type::directory) return Status::Ok();
+  if (status.type() == fs::file_type::not_found) {
+    return Status::Error(path + ": not found (expected " + expected + ")");
+  }
+  if (ec) return Status::Error(path + ": cannot access (" + ec.message() + ")");
+  if (status.type() == fs::file_type::regular) {
+    return Status::Error(path + ": is a file, expected " + expected);
+  }
+  return Status::Error(path + ": not a folder, expected " + expected);
+}
+
 bool IsRegularFile(const std::string& path) {
   std::error_code ec;
   return fs::is_regular_file(path, ec);

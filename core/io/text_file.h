@@ -15,6 +15,10 @@ Status CheckRegularFile(const std::string& path);
 // its own "cannot open" message for that case. Called before opening a file
 // whose whole content is read (a device such as /dev/zero never ends).
 Status CheckNotSpecialFile(const std::string& path);
+// OK when path names a folder (symbolic links followed). Otherwise an error naming
+// the path, what it is instead and what was expected: "<path>: not found (expected
+// a <what> folder)", "<path>: is a file, expected a <what> folder". Never throws.
+Status CheckFolder(const std::string& path, const std::string& what);
 // True when path names a regular file; false for anything else, including paths
 // that cannot be examined. Never throws.
 bool IsRegularFile(const std::string& path);

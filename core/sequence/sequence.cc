@@ -264,7 +264,8 @@ Status SequenceWriter::Finalize() const {
 StatusOr<SequenceReader> SequenceReader::Open(const std::string& dir) {
   const std::string info_path = Join(dir, kInfoFile);
   SFSAT_RETURN_IF_ERROR(CheckNotInterrupted(dir, "sequence"));
-  if (IsDirectory(dir) && !IsRegularFile(info_path)) {
+  SFSAT_RETURN_IF_ERROR(CheckFolder(dir, "sequence"));
+  if (!IsRegularFile(info_path)) {
     return Status::Error(info_path +
                          ": missing: the folder is not a sequence, or an incomplete one (its "
                          "writer did not finish); re-render it");

@@ -7,6 +7,8 @@
 #include "core/io/bvh.h"
 #include "core/io/json_fields.h"
 #include "core/io/ply.h"
+#include "core/model/articulated_model_io.h"
+#include "core/sequence/sequence.h"
 
 namespace sfsat {
 namespace {
@@ -43,6 +45,23 @@ TEST(TextFileTest, DirectoryIsRefused) {
   EXPECT_EQ(CheckRegularFile(dir).message(), dir + ": is a directory, expected a file");
   EXPECT_EQ(ReadTextFile(dir).message(), dir + ": is a directory, expected a file");
   EXPECT_TRUE(IsDirectory(dir));
+}
+
+// A file where a folder is expected is named as a file, not as missing.
+TEST(TextFileTest, CheckFolderSaysWhatThePathIs) {
+  const std::string dir = TestDir("folder");
+  EXPECT_TRUE(CheckFolder(dir, "model").ok());
+  ASSERT_TRUE(WriteTextFile(dir + "/m.json", "{}").ok());
+  EXPECT_EQ(CheckFolder(dir + "/m.json", "model").message(),
+            dir + "/m.json: is a file, expected a model folder");
+  EXPECT_EQ(CheckFolder(dir + "/none", "sequence").message(),
+            dir + "/none: not found (expected a sequence folder)");
+  EXPECT_EQ(CheckFolder("/dev/zero", "track").message(),
+            "/dev/zero: not a folder, expected a track folder");
+  EXPECT_EQ(SequenceReader::Open(dir + "/m.json").message(),
+            dir + "/m.json: is a file, expected a sequence folder");
+  EXPECT_EQ(ReadArticulatedModel(dir + "/m.json").message(),
+            dir + "/m.json: is a file, expected a model folder");
 }
 
 TEST(TextFileTest, DeviceIsRefused) {
