@@ -18,7 +18,9 @@
 //  - skinned nodes (node.skin): per the glTF spec the node's own transform is
 //    ignored and a vertex goes to sum_i w_i * world_from_joint_i * IBM_i * v;
 //    JOINTS_0/WEIGHTS_0 (and _1) as u8/u16 and float/normalized ints, the 4
-//    largest weights kept and renormalised;
+//    largest weights kept and renormalised; a vertex without a positive weight
+//    is bound rigidly, and a primitive none of whose vertices has one is an
+//    error (it would not follow the skeleton);
 //  - unskinned mesh nodes below a joint (rigid parts, e.g. RobotExpressive's
 //    limbs) are bound with weight 1 to their nearest ancestor joint (else the root);
 //  - the skeleton is the union of all used skins' joints plus the ancestors
@@ -33,8 +35,9 @@
 //    otherwise sampled into the vertex colors; images are decoded with OpenCV;
 //  - morph targets, animations, cameras and lights are ignored; points and
 //    lines primitives are skipped (both reported in `warnings`).
-// Errors name the file and the field: "RiggedSimple.glb: mesh 0 primitive 0:
-// no JOINTS_0 attribute".
+// glTF 1.0 (a GLB header version 1, asset.version "1.0") is refused. Errors
+// name the file and the field: "RiggedSimple.glb: mesh 0 primitive 0: no
+// JOINTS_0 attribute".
 //
 // The writer is gltf_writer.cc; the loader is gltf_reader.cc (file, node tree,
 // skeleton, roles, placement) with gltf_mesh_reader.cc (mesh nodes, materials,
@@ -49,6 +52,8 @@
 
 namespace sfsat {
 
+// Writes the whole file through path + ".tmp" and a rename: a folder as path and a
+// failed or short write (a full disk) are errors, and path is never left truncated.
 Status WriteAvatarGlb(const std::string& path, const Avatar& avatar);
 
 // Limits of the loader, checked before the data they bound is allocated or walked:
