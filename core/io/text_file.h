@@ -15,6 +15,10 @@ Status CheckRegularFile(const std::string& path);
 // its own "cannot open" message for that case. Called before opening a file
 // whose whole content is read (a device such as /dev/zero never ends).
 Status CheckNotSpecialFile(const std::string& path);
+// OK when path names a folder (symbolic links followed). Otherwise an error naming
+// the path, what it is instead and what was expected: "<path>: not found (expected
+// a <what> folder)", "<path>: is a file, expected a <what> folder". Never throws.
+Status CheckFolder(const std::string& path, const std::string& what);
 // True when path names a regular file; false for anything else, including paths
 // that cannot be examined. Never throws.
 bool IsRegularFile(const std::string& path);
@@ -23,10 +27,11 @@ bool IsDirectory(const std::string& path);
 
 // Writes text to path (binary, truncating). The text is complete before the file
 // is opened, so a caller that builds it first never leaves a partial file behind
-// for a failure while building.
+// for a failure while building. A failed or short write is an error.
 Status WriteTextFile(const std::string& path, const std::string& text);
 // As WriteTextFile, through path + ".tmp" and a rename, so a reader sees either
-// the old file or the whole new one.
+// the old file or the whole new one. A failed or short write (a full disk) is an
+// error naming path, and removes the temporary file.
 Status WriteTextFileAtomically(const std::string& path, const std::string& text);
 // Reads a whole file; refuses anything but a regular file (CheckNotSpecialFile).
 StatusOr<std::string> ReadTextFile(const std::string& path);

@@ -1,4 +1,5 @@
 // Role maps: reading YAML (valid and hostile) and applying them to skeletons.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -76,6 +77,17 @@ TEST(RoleMapTest, HostileYamlNamesFileAndKey) {
     auto r = ReadRoleMap(path);
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.message().find("malformed.yaml: malformed YAML"), std::string::npos) << r.message();
+  }
+  {
+    const std::string path =
+        WriteFile("deep.yaml", "pelvis: " + std::string(600, '[') + std::string(600, ']') + "\n");
+    EXPECT_THAT(ReadRoleMap(path).message(),
+                ::testing::StartsWith(path + ": malformed YAML: line 1: nested deeper than"));
+  }
+  {
+    const std::string path = WriteFile("twice.yaml", "pelvis: Hips\npelvis: Root\n");
+    EXPECT_EQ(ReadRoleMap(path).message(),
+              path + ": line 2: key 'pelvis' is given twice (first at line 1)");
   }
   {
     const std::string path = WriteFile("list.yaml", "- pelvis\n- Hips\n");
