@@ -138,7 +138,12 @@ StatusOr<TrunkSegments> ResolveTrunkSegments(const GroundTruth& gt, const std::s
   const std::vector<BodyPart> joint_parts = JointParts(skeleton);
   for (const std::string& role : roles) {
     const int j = skeleton.FindRole(role);
-    if (j < 0 || joint_parts[j] != BodyPart::kTorso || j == pelvis) {
+    if (j < 0) {
+      return Status::Error(skeleton_path + ": trunk_joints: '" + role +
+                           "': no joint of the skeleton has this role (the avatar's role map "
+                           "does not map it)");
+    }
+    if (joint_parts[j] != BodyPart::kTorso || j == pelvis) {
       return Status::Error(skeleton_path + ": trunk_joints: '" + role +
                            "' is not a torso joint above the pelvis of the skeleton");
     }

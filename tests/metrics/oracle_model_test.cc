@@ -353,7 +353,8 @@ TEST_F(OracleModelTest, TrunkJointsMustBeTorsoJointsOfTheSkeleton) {
   OracleModelOptions options = AlbedoOptions();
   options.trunk_joints = {"spine"};
   EXPECT_THAT(BuildOracleModel(dir_, 0, options).message(),
-              ::testing::HasSubstr("skeleton.json: trunk_joints: 'spine' is not a torso joint"));
+              ::testing::HasSubstr("skeleton.json: trunk_joints: 'spine': no joint of the "
+                                   "skeleton has this role"));
   options.trunk_joints = {"left_elbow"};
   EXPECT_THAT(BuildOracleModel(dir_, 0, options).message(),
               ::testing::HasSubstr("trunk_joints: 'left_elbow' is not a torso joint"));
