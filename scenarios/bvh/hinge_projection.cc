@@ -23,12 +23,15 @@ double AngleBetween(const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
 // Bend of the limb (angle between the bones) below which the twist fades out.
 constexpr double kFadeStartRad = 15.0 * M_PI / 180.0;
 constexpr double kFadeEndRad = 3.0 * M_PI / 180.0;
+// A flexion this far against the hinge's sign still counts as none (a straight
+// limb's flexion wavers about 0).
+constexpr double kHyperextensionToleranceRad = 2.0 * M_PI / 180.0;
 
 }  // namespace
 
 HingeProjection ProjectOntoHinge(const Eigen::Quaterniond& upper, const Eigen::Quaterniond& lower,
                                  const Eigen::Vector3d& u0, const Eigen::Vector3d& f0,
-                                 const Eigen::Vector3d& a) {
+                                 const Eigen::Vector3d& a, int flexion_sign) {
   // The lower bone in the upper segment's rest frame.
   const Eigen::Vector3d g = (upper.conjugate() * (lower * f0)).normalized();
   // Directions v with v.a = a.f0 (reachable by flexion) and v.u0 = u0.g (reachable
@@ -45,14 +48,20 @@ HingeProjection ProjectOntoHinge(const Eigen::Quaterniond& upper, const Eigen::Q
 
   HingeProjection best;
   double best_abs_tau = INFINITY;
+  bool best_hyperextends = true;
   for (const double sign : {1.0, -1.0}) {
     Eigen::Vector3d v = in_plane + sign * r * n;
     if (v.norm() < 1e-12) continue;
     v.normalize();
     const double tau = SignedAngleAbout(g, v, u0);
-    if (std::abs(tau) >= best_abs_tau) continue;
-    best_abs_tau = std::abs(tau);
     const double phi = SignedAngleAbout(f0, v, a);
+    const bool hyperextends = flexion_sign * phi < -kHyperextensionToleranceRad;
+    if (hyperextends > best_hyperextends ||
+        (hyperextends == best_hyperextends && std::abs(tau) >= best_abs_tau)) {
+      continue;
+    }
+    best_abs_tau = std::abs(tau);
+    best_hyperextends = hyperextends;
     best.upper_twist_rad = tau;
     best.flexion_rad = phi;
     best.upper = (upper * Eigen::Quaterniond(Eigen::AngleAxisd(-tau, u0))).normalized();

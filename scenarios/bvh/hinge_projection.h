@@ -11,8 +11,10 @@
 //    the hinge axis is where it must be for the lower bone to be reachable by
 //    flexion: the lower bone in the upper segment's rest frame, g = U^-1 L f0, must
 //    lie on the cone of directions that R(a, phi) f0 sweeps;
-//  - of the two twists that do so, the smaller |tau| is taken (the given upper
-//    segment's twist changes least);
+//  - of the two twists that do so, the one whose flexion has the hinge's sign
+//    (flexion_sign: +1 for an elbow, -1 for a knee, as scripts flex them; 0 for
+//    none) is taken, a hyperextension only when both are; between equals the
+//    smaller |tau| (the given upper segment's twist changes least);
 //  - phi is the flexion that then takes f0 onto the lower bone;
 //  - near a straight limb (bones within 15 deg) the twist is ill-conditioned and
 //    fades out smoothly (none below 3 deg): the lower bone is then met as closely
@@ -42,6 +44,6 @@ struct HingeProjection {
 // u0, f0 and a are unit vectors; u0 and a must not be parallel.
 HingeProjection ProjectOntoHinge(const Eigen::Quaterniond& upper, const Eigen::Quaterniond& lower,
                                  const Eigen::Vector3d& u0, const Eigen::Vector3d& f0,
-                                 const Eigen::Vector3d& a);
+                                 const Eigen::Vector3d& a, int flexion_sign = 0);
 
 }  // namespace sfsat

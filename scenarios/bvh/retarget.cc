@@ -262,6 +262,7 @@ struct HingeLimb {
   int upper_k = -1;  // indices into RoleMapping::mapped
   int hinge_k = -1;
   Eigen::Vector3d u0, f0, axis;  // rest world: upper bone, lower bone, hinge axis
+  int flexion_sign = 0;          // +1 elbows, -1 knees (as scripts flex them)
 };
 
 // The hinges whose proximal, hinge and distal roles are all mapped and have bones.
@@ -285,6 +286,7 @@ std::vector<HingeLimb> FindHingeLimbs(const Skeleton& target, const RoleMapping&
     limb.u0.normalize();
     limb.f0.normalize();
     limb.axis = RestHingeAxis(target, r.target);
+    limb.flexion_sign = r.role.find("elbow") != std::string::npos ? 1 : -1;
     if (std::abs(limb.axis.dot(limb.u0)) > 1.0 - 1e-9) continue;
     limbs.push_back(limb);
   }
@@ -612,7 +614,7 @@ StatusOr<std::vector<SkeletonPose>> RetargetBvh(const BvhMotion& bvh, const Skel
     return Status::Error("RetargetBvh: the BVH has no joints or no frames");
   }
   if (options.rest_frame >= bvh.num_frames()) {
-    return Status::Error("RetargetBvh: rest_frame " + std::to_string(options.rest_frame) +
+    return Status::Error("RetargetBvh: rest_pose: frame " + std::to_string(options.rest_frame) +
                          " is past the clip's " + std::to_string(bvh.num_frames()) + " frames");
   }
   if (options.first_frame >= bvh.num_frames()) {

@@ -494,7 +494,10 @@ StatusOr<std::vector<SkeletonPose>> GenerateMotion(const ScenarioSpec& spec,
     options.target_fps = spec.fps;
     RetargetSummary summary;
     auto retargeted = RetargetBvh(bvh, avatar_skeleton, options, &summary);
-    if (!retargeted.ok()) return retargeted.status().WithContext(prefix);
+    if (!retargeted.ok()) {
+      return retargeted.status().WithContext(prefix + " (retarget map " + spec.motion.retarget_map +
+                                             ")");
+    }
     poses = std::move(retargeted).value();
     if (import_report) *import_report = RetargetSummaryToJson(summary);
     if (import_text) *import_text = DescribeRetargetSummary(summary);

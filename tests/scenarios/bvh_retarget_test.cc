@@ -8,12 +8,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 
 #include "core/geometry/rotation.h"
 #include "core/skeleton/body_model.h"
 #include "core/skeleton/hinge_axis.h"
+#include "core/skeleton/pose_builder.h"
 #include "scenarios/bvh/retarget.h"
 
 namespace sfsat {
@@ -118,17 +120,36 @@ TEST(ReadRetargetMapTest, ReadsTheCmuMap) {
   ASSERT_TRUE(o.ok()) << o.message();
   EXPECT_DOUBLE_EQ(o->bvh_units_to_m, 0.05644);
   EXPECT_TRUE(o->bvh_y_up);
-  EXPECT_EQ(o->role_to_bvh_joint.size(), CanonicalRoles().size());
+  EXPECT_EQ(o->rest_frame, -1);
+  EXPECT_TRUE(o->project_hinges);
+  // Every canonical role but the clavicles (left to follow the chest).
+  EXPECT_EQ(o->role_to_bvh_joint.size(), CanonicalRoles().size() - 2);
+  EXPECT_EQ(o->role_to_bvh_joint.count("left_clavicle"), 0u);
   EXPECT_EQ(o->role_to_bvh_joint.at("left_knee"), "LeftKnee");
   EXPECT_EQ(o->role_to_bvh_joint.at("pelvis"), "Hips");
-  ASSERT_TRUE(std::filesystem::exists(CmuPath())) << "third-party test data missing: " << CmuPath();
-  // Every mapped name exists in the clip and is not an End Site.
-  StatusOr<BvhMotion> bvh = ReadBvh(CmuPath());
-  ASSERT_TRUE(bvh.ok()) << bvh.message();
-  for (const auto& [role, name] : o->role_to_bvh_joint) {
-    const int j = bvh->FindJoint(name);
-    ASSERT_GE(j, 0) << name;
-    EXPECT_FALSE(bvh->joints[j].is_end_site) << name;
+}
+
+// Every library map names joints its clips have, none of them an End Site.
+TEST(ReadRetargetMapTest, LibraryMapsNameJointsOfTheirClips) {
+  const std::string maps = std::string(SFSAT_SOURCE_DIR) + "/scenarios/data/maps/";
+  const std::string mocap = std::string(SFSAT_SHARED_DATA_DIR) + "/mocap/";
+  for (const auto& [map, clips] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"cmu_to_canonical.yaml", {"cmu_131_01_start_walk_stop.bvh"}},
+           {"iclone_to_canonical.yaml",
+            {"cmu_02_04_jump_balance_iclone.bvh", "cmu_06_14_basketball_iclone.bvh"}},
+           {"daz_to_canonical.yaml", {"cmu_61_05_salsa_daz.bvh"}}}) {
+    StatusOr<RetargetOptions> o = ReadRetargetMap(maps + map);
+    ASSERT_TRUE(o.ok()) << o.message();
+    for (const std::string& clip : clips) {
+      StatusOr<BvhMotion> bvh = ReadBvh(mocap + clip);
+      ASSERT_TRUE(bvh.ok()) << bvh.message();
+      for (const auto& [role, name] : o->role_to_bvh_joint) {
+        const int j = bvh->FindJoint(name);
+        ASSERT_GE(j, 0) << clip << ": " << name;
+        EXPECT_FALSE(bvh->joints[j].is_end_site) << clip << ": " << name;
+      }
+      EXPECT_LT(o->rest_frame, bvh->num_frames()) << clip;
+    }
   }
 }
 
@@ -158,6 +179,11 @@ TEST(ReadRetargetMapTest, RejectsHostileMaps) {
       {"joints: {pelvis: Hips, pelvis: Root}\n",
        "map.yaml: line 1: key 'pelvis' is given twice (first at line 1)"},
       {"- a\n- b\n", "map.yaml: expected a map with 'joints', got a sequence"},
+      {"rest_pose: -3\njoints: {pelvis: Hips}\n",
+       "map.yaml: field 'rest_pose' (line 1): expected zero (the zero pose) or a source frame"},
+      {"rest_pose: first\njoints: {pelvis: Hips}\n", "field 'rest_pose' (line 1)"},
+      {"hinges: yes\njoints: {pelvis: Hips}\n",
+       "map.yaml: field 'hinges' (line 1): expected project or free, got 'yes'"},
   };
   for (const Case& c : cases) {
     const std::string path = WriteText("maps", "map.yaml", c.text);
@@ -236,6 +262,61 @@ TEST(RetargetBvhTest, SkeletonMotionRoundTripsThroughBvh) {
   EXPECT_LT(max_rot, 1e-6);
 }
 
+// Elbows and knees that are exact hinges about the target's own axes (as scripts
+// make them), with every other joint moved at random, come back through a BVH and
+// the hinge projection with the same flexion and the same positions.
+TEST(RetargetBvhTest, HingeFlexionRoundTripsThroughBvh) {
+  const Skeleton skeleton = Humanoid(30.0, 1.0, /*rest_rotation_seed=*/5);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<SkeletonPose> poses;
+  std::vector<std::map<std::string, double>> flexion_deg;
+  for (int f = 0; f < 10; ++f) {
+    std::map<int, Eigen::Quaterniond> deltas;
+    std::map<std::string, double> flex;
+    for (int j = 0; j < skeleton.num_joints(); ++j) {
+      const std::string& role = skeleton.joint(j).role;
+      if (IsHingeRole(role)) {
+        const double sign = role.find("elbow") != std::string::npos ? 1.0 : -1.0;
+        flex[role] = sign * (20.0 + 50.0 * (u(rng) + 1.0));  // 20..120 deg
+        deltas[j] =
+            Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(flex[role]), RestHingeAxis(skeleton, j)));
+      } else {
+        deltas[j] = QuaternionFromAngleAxis(0.5 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      }
+    }
+    poses.push_back(PoseFromRoleRotations(skeleton, deltas, Eigen::Vector3d(u(rng), u(rng), 0)));
+    flexion_deg.push_back(flex);
+  }
+  StatusOr<BvhMotion> bvh = SkeletonMotionToBvh(skeleton, poses, 25.0);
+  ASSERT_TRUE(bvh.ok()) << bvh.message();
+  RetargetOptions options = IdentityMap(skeleton);
+  options.horizontal_placement = HorizontalPlacement::kKeepBvh;
+  options.place_on_ground = false;
+  RetargetSummary summary;
+  StatusOr<std::vector<SkeletonPose>> out = RetargetBvh(*bvh, skeleton, options, &summary);
+  ASSERT_TRUE(out.ok()) << out.message();
+  ASSERT_EQ(summary.hinges.size(), 4u);
+  for (const RetargetHingeResidual& h : summary.hinges) {
+    EXPECT_LT(h.residual_max_deg, 1e-6) << h.role;
+    EXPECT_LT(h.upper_twist_max_deg, 1e-6) << h.role;
+  }
+  for (size_t f = 0; f < poses.size(); ++f) {
+    const auto deltas = RoleRotationsFromPose(skeleton, (*out)[f]);
+    for (const auto& [role, flex] : flexion_deg[f]) {
+      const int j = skeleton.FindRole(role);
+      const Eigen::AngleAxisd aa(deltas.at(j));
+      const double signed_deg = RadToDeg(aa.angle()) * aa.axis().dot(RestHingeAxis(skeleton, j));
+      EXPECT_NEAR(signed_deg, flex, 1e-6) << role << " frame " << f;
+    }
+    const std::vector<Rigid3d> want = skeleton.WorldFromJoint(poses[f]);
+    const std::vector<Rigid3d> got = skeleton.WorldFromJoint((*out)[f]);
+    for (int j = 0; j < skeleton.num_joints(); ++j) {
+      EXPECT_LT((want[j].translation - got[j].translation).norm(), 1e-6);
+    }
+  }
+}
+
 // A T-pose BVH (arms horizontal) at its rest pose puts an A-pose target into a
 // T-pose: the rest-pose correction.
 TEST(RetargetBvhTest, TPoseBvhMapsOntoAPoseTarget) {
@@ -288,6 +369,10 @@ TEST(RetargetBvhTest, RejectsBadMaps) {
   options.first_frame = 1;
   EXPECT_THAT(RetargetBvh(*bvh, skeleton, options).message(),
               HasSubstr("first_frame 1 is past the clip's 1 frames"));
+  options = IdentityMap(skeleton);
+  options.rest_frame = 5;
+  EXPECT_THAT(RetargetBvh(*bvh, skeleton, options).message(),
+              HasSubstr("rest_pose: frame 5 is past the clip's 1 frames"));
   // A target without some mapped roles: they are ignored and reported.
   std::vector<Joint> joints(skeleton.joints().begin(), skeleton.joints().begin() + 5);
   const Skeleton torso(joints);
@@ -373,14 +458,13 @@ TEST_F(CmuWalkTest, BonesFollowTheBvhBones) {
       Eigen::AngleAxisd(DegToRad(summary_->facing_correction_deg), Eigen::Vector3d::UnitZ())
           .toRotationMatrix() *
       BvhYUpFromSfsatZUp().transpose();
-  // Limbs and clavicles: bones between two mapped joints with no unmapped BVH
+  // Limbs: bones between two mapped joints with no unmapped BVH
   // joint between them (the spine and neck have some, Chest and Neck, whose
   // rotations the next mapped joint picks up instead).
   const std::vector<std::pair<std::string, std::string>> bones = {
-      {"left_hip", "left_knee"},         {"left_knee", "left_ankle"},
-      {"right_hip", "right_knee"},       {"right_shoulder", "right_elbow"},
-      {"right_elbow", "right_wrist"},    {"left_shoulder", "left_elbow"},
-      {"left_clavicle", "left_shoulder"}};
+      {"left_hip", "left_knee"},      {"left_knee", "left_ankle"},
+      {"right_hip", "right_knee"},    {"right_shoulder", "right_elbow"},
+      {"right_elbow", "right_wrist"}, {"left_shoulder", "left_elbow"}};
   double max_angle = 0.0;
   std::map<std::string, double> max_hinge_angle;
   for (int f = 0; f < bvh_->num_frames(); f += 7) {

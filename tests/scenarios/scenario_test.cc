@@ -446,6 +446,27 @@ TEST(ScenarioTest, HostileScenariosNameFileAndKey) {
   auto poses = GenerateMotion(*spec, MakeTestHumanoid());
   ASSERT_FALSE(poses.ok());
   EXPECT_THAT(poses.message(), HasSubstr("gone.bvh"));
+  // A map whose rest frame is past the clip's end, or naming a joint the clip does
+  // not have: the error names the map and the key.
+  const std::string clip =
+      std::string(SFSAT_SHARED_DATA_DIR) + "/mocap/cmu_131_01_start_walk_stop.bvh";
+  WriteFile(dir / "late_rest.yaml", "rest_pose: 5000\njoints: {pelvis: Hips}\n");
+  WriteFile(dir / "bad_joint.yaml", "joints: {pelvis: Hips, left_knee: LeftKnie}\n");
+  for (const auto& [map, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"late_rest.yaml", "rest_pose: frame 5000 is past the clip's 994 frames"},
+           {"bad_joint.yaml",
+            "role 'left_knee' maps to BVH joint 'LeftKnie', which the BVH "
+            "does not have"}}) {
+    const std::string scenario =
+        WriteFile(dir / ("bvh_" + map), "motion: {type: bvh, path: " + clip +
+                                            ", retarget_map: " + map + "}\nnum_frames: 3\n");
+    auto bad = ReadScenario(scenario);
+    ASSERT_TRUE(bad.ok()) << bad.message();
+    auto generated = GenerateMotion(*bad, MakeTestHumanoid());
+    ASSERT_FALSE(generated.ok());
+    EXPECT_THAT(generated.message(), HasSubstr("retarget map " + (dir / map).string()));
+    EXPECT_THAT(generated.message(), HasSubstr(expected));
+  }
 }
 
 TEST(ScenarioTest, ResolveNamesAndPaths) {

@@ -2,6 +2,10 @@
 # lThigh, lShin, lFoot, ...; metres, Y up). The feet have no toe joint: each foot
 # keeps its rest shape and follows the source foot's rotation. Canonical role -> BVH
 # joint.
+# The clavicles are left unmapped: they stay rigid with the chest. The tracker's models
+# have no clavicle, and a source clavicle that moves carries the shoulders 2-5 cm where no
+# model of the paper's class can follow (the representation floor's shoulder error); map
+# left_clavicle / right_clavicle to keep the shrug.
 description: DAZ-style rig (hip, abdomen, chest, lCollar, lShldr, lForeArm, lHand, lThigh, lShin, lFoot)
 units_to_m: 1.0
 up_axis: y
@@ -12,11 +16,9 @@ joints:
   chest: chest
   neck: neck
   head: head
-  left_clavicle: lCollar
   left_shoulder: lShldr
   left_elbow: lForeArm
   left_wrist: lHand
-  right_clavicle: rCollar
   right_shoulder: rShldr
   right_elbow: rForeArm
   right_wrist: rHand

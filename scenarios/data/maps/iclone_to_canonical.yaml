@@ -4,6 +4,10 @@
 # T-pose, which serves as the rest pose. Twist and share bones, fingers and the face
 # are left unmapped: retargeting follows world rotations, so they still move the
 # mapped joints. Canonical role -> BVH joint.
+# The clavicles are left unmapped: they stay rigid with the chest. The tracker's models
+# have no clavicle, and a source clavicle that moves carries the shoulders 2-5 cm where no
+# model of the paper's class can follow (the representation floor's shoulder error); map
+# left_clavicle / right_clavicle to keep the shrug.
 description: iClone / Character Creator (CC_Base_*) rig, clips starting with a T-pose
 units_to_m: 0.01
 up_axis: y
@@ -14,11 +18,9 @@ joints:
   chest: CC_Base_Spine02
   neck: CC_Base_NeckTwist01
   head: CC_Base_Head
-  left_clavicle: CC_Base_L_Clavicle
   left_shoulder: CC_Base_L_Upperarm
   left_elbow: CC_Base_L_Forearm
   left_wrist: CC_Base_L_Hand
-  right_clavicle: CC_Base_R_Clavicle
   right_shoulder: CC_Base_R_Upperarm
   right_elbow: CC_Base_R_Forearm
   right_wrist: CC_Base_R_Hand
