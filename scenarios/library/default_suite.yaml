@@ -1,5 +1,6 @@
 # The default subject (builtin:default avatar): the modeling protocol and every motion
-# of the library, at the library's full settings (8 cameras, 640x480).
+# of the library, the keyframed ones and the real motion capture clips, at the library's
+# full settings (8 cameras, 640x480).
 name: default
 description: "default subject: modeling protocol (8 one-joint exercises, the waist, the turntable) and the motion library"
 modeling:
@@ -22,6 +23,10 @@ motions:
   - throw
   - stepflex
   - slowdance
+  - walk_cmu
+  - jump_cmu
+  - basketball_cmu
+  - salsa_cmu
 runs: [render, model, track, evaluate, report]
 ablations:
   no_backward: {backward: "false"}

@@ -491,8 +491,8 @@ TEST(SuiteTest, LibrarySuites) {
   ASSERT_TRUE(suite.ok()) << suite.message();
   EXPECT_EQ(suite->name, "default");
   ASSERT_EQ(suite->modeling.size(), 10u);  // 8 exercises, the waist, the turntable
-  EXPECT_EQ(suite->motions.size(), 8u);
-  EXPECT_EQ(suite->scenario_paths.size(), 18u);
+  EXPECT_EQ(suite->motions.size(), 12u);   // 8 keyframed motions, 4 motion capture clips
+  EXPECT_EQ(suite->scenario_paths.size(), 22u);
   EXPECT_THAT(suite->modeling.back(), HasSubstr("turntable.yaml"));
   EXPECT_TRUE(suite->ablations.count("no_backward"));
   for (const std::string& s : suite->scenario_paths) EXPECT_TRUE(ReadScenario(s).ok()) << s;

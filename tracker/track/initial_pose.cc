@@ -60,13 +60,14 @@ double ForwardError(const ArticulatedAlignmentOptions& alignment, const FrameObs
 
 }  // namespace
 
-std::vector<double> SearchTorsoPose(const TrackingModel& tracking, const TrackerOptions& options,
-                                    const TrackingFrame& frame) {
+std::vector<std::vector<double>> TorsoPoseHypotheses(const TrackingModel& tracking,
+                                                     const TrackerOptions& options,
+                                                     const TrackingFrame& frame, int count) {
   const ArticulatedModel& model = tracking.model;
   std::vector<double> state(tracking.chain.num_dof(), 0.0);
-  int64_t count = 0;
-  const Eigen::Vector3d hull_centroid = OccupiedCentroid(frame.hull.grid, &count);
-  if (count == 0) return state;
+  int64_t voxels = 0;
+  const Eigen::Vector3d hull_centroid = OccupiedCentroid(frame.hull.grid, &voxels);
+  if (voxels == 0) return {state};
   // The model's solid centroid, approximated by the reference views' hull would be
   // best; the mean of surface points is close for a closed surface sampled evenly.
   Eigen::Vector3d model_centroid = Eigen::Vector3d::Zero();
@@ -82,25 +83,44 @@ std::vector<double> SearchTorsoPose(const TrackingModel& tracking, const Tracker
     sample.push_back(model.points[i].position_in_reference_m);
     sample_color.push_back(model.points[i].color_rgb);
   }
-  double best_score = std::numeric_limits<double>::infinity();
-  for (int step = 0; step < options.initialisation.torso_search_yaw_steps; ++step) {
-    const double yaw = 2.0 * M_PI * step / options.initialisation.torso_search_yaw_steps;
+  const int steps = options.initialisation.torso_search_yaw_steps;
+  std::vector<double> scores(steps);
+  std::vector<std::vector<double>> states(steps, state);
+  for (int step = 0; step < steps; ++step) {
+    const double yaw = 2.0 * M_PI * step / steps;
     const Eigen::Matrix3d rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
     const Eigen::Vector3d t = hull_centroid - pivot - rotation * (model_centroid - pivot);
     std::vector<Eigen::Vector3d> moved;
     moved.reserve(sample.size());
     for (const Eigen::Vector3d& x : sample) moved.push_back(rotation * (x - pivot) + pivot + t);
-    const double score = ForwardError(options.alignment, frame.observation, moved, sample_color);
-    if (score < best_score) {
-      best_score = score;
-      const Eigen::AngleAxisd aa(yaw, Eigen::Vector3d::UnitZ());
-      for (int c = 0; c < 3; ++c) {
-        state[c] = aa.angle() * aa.axis()[c];
-        state[3 + c] = t[c];
-      }
+    scores[step] = ForwardError(options.alignment, frame.observation, moved, sample_color);
+    for (int c = 0; c < 3; ++c) {
+      states[step][c] = yaw * Eigen::Vector3d::UnitZ()[c];
+      states[step][3 + c] = t[c];
     }
   }
-  return state;
+  // The best yaws, each at least 90 degrees from those already taken.
+  std::vector<int> taken;
+  while (static_cast<int>(taken.size()) < count) {
+    int best = -1;
+    for (int step = 0; step < steps; ++step) {
+      const bool near = std::any_of(taken.begin(), taken.end(), [&](int k) {
+        const int d = std::abs(step - k) % steps;
+        return std::min(d, steps - d) * 360.0 / steps < 90.0;
+      });
+      if (!near && (best < 0 || scores[step] < scores[best])) best = step;
+    }
+    if (best < 0) break;
+    taken.push_back(best);
+  }
+  std::vector<std::vector<double>> hypotheses;
+  for (int k : taken) hypotheses.push_back(states[k]);
+  return hypotheses;
+}
+
+std::vector<double> SearchTorsoPose(const TrackingModel& tracking, const TrackerOptions& options,
+                                    const TrackingFrame& frame) {
+  return TorsoPoseHypotheses(tracking, options, frame, 1).front();
 }
 
 std::vector<double> InitialPose(const TrackingModel& model, const TrackerOptions& options,

@@ -22,8 +22,15 @@ namespace sfsat {
 std::vector<double> InitialPose(const TrackingModel& model, const TrackerOptions& options,
                                 const TrackingFrame& frame);
 
-// The torso search alone: the reference pose with the torso block placed; the
-// zero state when the frame's hull is empty.
+// The torso search's `count` best yaws, each at least 90 degrees from the better
+// ones (the silhouettes hardly tell front from back, so the runner-up is often the
+// turned-about body), best first: the reference pose with the torso block placed.
+// The zero state alone when the frame's hull is empty.
+std::vector<std::vector<double>> TorsoPoseHypotheses(const TrackingModel& model,
+                                                     const TrackerOptions& options,
+                                                     const TrackingFrame& frame, int count);
+
+// The torso search alone: the best of TorsoPoseHypotheses.
 std::vector<double> SearchTorsoPose(const TrackingModel& model, const TrackerOptions& options,
                                     const TrackingFrame& frame);
 

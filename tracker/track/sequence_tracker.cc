@@ -1,6 +1,7 @@
 #include "tracker/track/sequence_tracker.h"
 
 #include <chrono>
+#include <limits>
 #include <string>
 
 #include "core/io/option_fields.h"
@@ -44,6 +45,47 @@ Status AlignStep(const TrackingModel& model, const TrackerOptions& options,
   record->outer_iterations = summary.num_outer_iterations;
   record->num_forward_residuals = summary.num_forward_residual_blocks;
   record->num_backward_residuals = summary.num_backward_residual_blocks;
+  return Status::Ok();
+}
+
+// The first frame without a given state: aligned from each of the torso search's
+// hypotheses (TorsoPoseHypotheses), keeping the alignment with the lowest final
+// cost per residual; the iterations of all of them count. Fails with the first
+// hypothesis' error when none can be aligned.
+Status AlignFromTorsoHypotheses(const TrackingModel& model, const TrackerOptions& options,
+                                const TrackingFrame& frame,
+                                const std::vector<std::vector<int>>& groups,
+                                std::vector<double>* state, TrackFrameRecord* record) {
+  const std::vector<std::vector<double>> hypotheses =
+      TorsoPoseHypotheses(model, options, frame, options.initialisation.torso_hypotheses);
+  double best = std::numeric_limits<double>::infinity();
+  int lm_iterations = 0, outer_iterations = 0;
+  Status first_error = Status::Ok();
+  bool aligned = false;
+  for (const std::vector<double>& start : hypotheses) {
+    std::vector<double> candidate = start;
+    TrackFrameRecord trial = *record;
+    // A hypothesis that cannot be aligned (e.g. out of view) loses; only when
+    // none can is it an error.
+    const Status status = AlignStep(model, options, frame, {}, groups, &candidate, &trial);
+    if (!status.ok()) {
+      if (first_error.ok()) first_error = status;
+      continue;
+    }
+    aligned = true;
+    lm_iterations += trial.lm_iterations;
+    outer_iterations += trial.outer_iterations;
+    const double residuals =
+        std::max(1, trial.num_forward_residuals + trial.num_backward_residuals);
+    if (trial.final_cost / residuals < best) {
+      best = trial.final_cost / residuals;
+      *state = std::move(candidate);
+      *record = trial;
+    }
+  }
+  if (!aligned) return first_error;
+  record->lm_iterations = lm_iterations;
+  record->outer_iterations = outer_iterations;
   return Status::Ok();
 }
 
@@ -123,11 +165,18 @@ StatusOr<TrackResult> SequenceTracker::Track(const SequenceReader& sequence, int
     SFSAT_RETURN_IF_ERROR(CheckHullNotEmpty(frame.hull).WithContext(context));
     TrackFrameRecord record = PreparedFrameRecord(f, frame);
     const auto align_start = Clock::now();
-    std::vector<double> state = history.empty() ? InitialPose(model_, options_, frame)
-                                                : PredictPose(history, options_.prediction);
+    std::vector<double> state;
     const std::vector<double> previous = history.Previous();
-    SFSAT_RETURN_IF_ERROR(
-        AlignStep(model_, options_, frame, previous, groups, &state, &record).WithContext(context));
+    if (history.empty() && !options_.initialisation.state && options_.initialisation.torso_search) {
+      SFSAT_RETURN_IF_ERROR(
+          AlignFromTorsoHypotheses(model_, options_, frame, groups, &state, &record)
+              .WithContext(context));
+    } else {
+      state = history.empty() ? InitialPose(model_, options_, frame)
+                              : PredictPose(history, options_.prediction);
+      SFSAT_RETURN_IF_ERROR(AlignStep(model_, options_, frame, previous, groups, &state, &record)
+                                .WithContext(context));
+    }
     if (options_.twist_search.enabled) {
       SFSAT_RETURN_IF_ERROR(
           TwistSearchStep(model_, options_, frame, previous, &state, &record).WithContext(context));

@@ -16,6 +16,7 @@ Status ModelPreparationOptions::Check() const {
 
 Status InitialisationOptions::Check() const {
   if (torso_search_yaw_steps < 1) return Status::Error("torso_search_yaw_steps: expected >= 1");
+  if (torso_hypotheses < 1) return Status::Error("torso_hypotheses: expected >= 1");
   if (state_source != "" && state_source != "file" && state_source != "oracle") {
     return Status::Error("state_source: expected file, oracle or empty, got '" + state_source +
                          "'");

@@ -61,6 +61,10 @@ struct InitialisationOptions {
   // Candidate yaws over 360 degrees: more candidates cost proportionally more and
   // miss a narrower basin less.
   int torso_search_yaw_steps = 12;
+  // The first frame is aligned from this many torso search yaws (at least 90 deg
+  // apart: TorsoPoseHypotheses) and the alignment with the lowest cost per
+  // residual is kept; 1 aligns from the best yaw only.
+  int torso_hypotheses = 2;
   // A state vector to start from instead of the search (sfsat track --init).
   std::optional<std::vector<double>> state;
   // Where `state` comes from, recorded with the results: "" (no state), "file"
@@ -78,6 +82,9 @@ struct InitialisationOptions {
             "error (false: the reference pose as it is)");
     v.Field("torso_search_yaw_steps", &InitialisationOptions::torso_search_yaw_steps, "",
             "candidate yaws over 360 degrees");
+    v.Field("torso_hypotheses", &InitialisationOptions::torso_hypotheses, "",
+            "yaws of the torso search (at least 90 degrees apart) whose first-frame alignments "
+            "are compared by cost per residual: the silhouettes hardly tell front from back");
     v.Field("state", &InitialisationOptions::state, "rad, m",
             "a state vector to start from instead of the search (`--init FILE`)");
     v.Field("state_source", &InitialisationOptions::state_source, "",
