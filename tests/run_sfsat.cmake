@@ -1,4 +1,4 @@
-# run_sfsat(OUT_VAR ARGS...) for the ctest helper scripts: runs ${SFSAT} ARGS and
+# run_sfsat(OUT_VAR ARGS...) for the CLI test scripts: runs ${SFSAT} ARGS and
 # sets OUT_VAR to "<exit code>: <stdout and stderr>".
 function(run_sfsat out_var)
   execute_process(COMMAND ${SFSAT} ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE out

@@ -40,9 +40,8 @@ json RotationJson(const JointRotationError& r) {
     AddStats(r.off_axis_truth_stats, "off_axis_truth_", "deg", &item);
     item["off_axis_truth_deg"] = Series(r.off_axis_truth_deg);
     AddStats(r.off_axis_error_stats, "off_axis_error_", "deg", &item);
-  } else if (r.type == "ball" &&
-             std::any_of(r.swing_error_deg.begin(), r.swing_error_deg.end(),
-                         [](double v) { return std::isfinite(v); })) {
+  } else if (r.type == "ball" && std::any_of(r.swing_error_deg.begin(), r.swing_error_deg.end(),
+                                             [](double v) { return std::isfinite(v); })) {
     // A ball joint without a bone axis (no joint or end site on its child part)
     // has no swing or twist: the fields are left out rather than written as null.
     AddStats(r.swing_stats, "swing_error_", "deg", &item);
