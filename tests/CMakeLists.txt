@@ -142,6 +142,31 @@ add_test(NAME cli.track_kick_small
 set_tests_properties(cli.track_kick_small PROPERTIES
                      FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
                      FIXTURES_SETUP cli_kick_small_track TIMEOUT 600)
+# The collision test at the true poses flags none; tracking from the true state (an
+# ablation) says so in its outputs and starts within a few millimetres.
+add_test(NAME cli.eval_collisions_kick_small
+         COMMAND sfsat eval collisions ${cli_dir}/model_small ${cli_dir}/kick_track_small)
+set_tests_properties(cli.eval_collisions_kick_small PROPERTIES
+                     FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small" TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "true poses flagged as colliding: 0 of [0-9]+ frames")
+add_test(NAME cli.track_kick_small_init_oracle
+         COMMAND sfsat track ${cli_dir}/model_small ${cli_dir}/kick_track_small --init oracle
+                 --frames 0:1 -o ${cli_dir}/kick_small_init_oracle)
+set_tests_properties(cli.track_kick_small_init_oracle PROPERTIES
+                     FIXTURES_REQUIRED "cli_model_small;cli_kick_track_small"
+                     FIXTURES_SETUP cli_kick_small_init_oracle TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "starting from the true state of frame 0")
+add_test(NAME cli.track_init_oracle_is_labelled
+         COMMAND ${CMAKE_COMMAND} -E cat ${cli_dir}/kick_small_init_oracle/config.json)
+set_tests_properties(cli.track_init_oracle_is_labelled PROPERTIES
+                     FIXTURES_REQUIRED cli_kick_small_init_oracle
+                     PASS_REGULAR_EXPRESSION "\"state_source\": \"oracle\"")
+add_test(NAME cli.eval_track_init_oracle_small
+         COMMAND sfsat eval track ${cli_dir}/kick_small_init_oracle ${cli_dir}/kick_track_small
+                 -o ${cli_dir}/kick_small_init_oracle_eval.json)
+set_tests_properties(cli.eval_track_init_oracle_small PROPERTIES
+                     FIXTURES_REQUIRED cli_kick_small_init_oracle TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "MPJPE mean / median / max +[0-9]\\.[0-9] /")
 # Results do not depend on the thread count: KICK tracked on 1 and on 3 threads gives the
 # same state.csv, byte for byte.
 foreach(threads 1 3)

@@ -11,26 +11,28 @@ namespace sfsat {
 
 namespace fs = std::filesystem;
 
-StatusOr<std::vector<Rigid3d>> TruePartMotions(
-    const ArticulatedModel& model, const GroundTruth& gt, int frame,
+StatusOr<std::vector<std::vector<Rigid3d>>> TruePartMotionsOfFrames(
+    const ArticulatedModel& model, const GroundTruth& gt, const std::vector<int>& frames,
     const std::vector<std::pair<int, Rigid3d>>& reference_motions) {
-  if (frame < 0 || frame >= static_cast<int>(gt.frames.size())) {
-    return Status::Error("frame " + std::to_string(frame) +
-                         " is not a frame of the ground truth (" +
-                         std::to_string(gt.frames.size()) + " frames)");
+  for (int frame : frames) {
+    if (frame < 0 || frame >= static_cast<int>(gt.frames.size())) {
+      return Status::Error("frame " + std::to_string(frame) +
+                           " is not a frame of the ground truth (" +
+                           std::to_string(gt.frames.size()) + " frames)");
+    }
   }
-  std::vector<Rigid3d> motions;
-  for (const ModelPart& part : model.parts) {
-    Rigid3d now;
+  // Per part: D_p(ref)^-1, and a trunk segment's joint motions over all frames.
+  std::vector<Rigid3d> reference_inverse;
+  std::vector<std::vector<Rigid3d>> segment_motions(model.parts.size());
+  for (size_t p = 0; p < model.parts.size(); ++p) {
+    const ModelPart& part = model.parts[p];
     const std::string segment_role = TrunkSegmentRole(part.name);
     if (!segment_role.empty()) {
       StatusOr<std::vector<Rigid3d>> segment = JointRoleMotions(gt, segment_role);
       if (!segment.ok()) return segment.status().WithContext("model part '" + part.name + "'");
-      now = (*segment)[frame];
-    } else if (part.id >= 1 && part.id <= kNumBodyParts &&
-               part.name == PartTable()[part.id - 1].name) {
-      now = gt.frames[frame].part_motion[part.id - 1];
-    } else {
+      segment_motions[p] = std::move(*segment);
+    } else if (part.id < 1 || part.id > kNumBodyParts ||
+               part.name != PartTable()[part.id - 1].name) {
       return Status::Error("model part '" + part.name + "' (id " + std::to_string(part.id) +
                            ") is not a body part of the ground truth nor a trunk segment");
     }
@@ -40,7 +42,18 @@ StatusOr<std::vector<Rigid3d>> TruePartMotions(
       return Status::Error("reference_part_motions: no entry for part " + std::to_string(part.id) +
                            " (" + part.name + ")");
     }
-    motions.push_back(now * it->second.Inverse());
+    reference_inverse.push_back(it->second.Inverse());
+  }
+  std::vector<std::vector<Rigid3d>> motions;
+  for (int frame : frames) {
+    std::vector<Rigid3d> at_frame;
+    for (size_t p = 0; p < model.parts.size(); ++p) {
+      const Rigid3d& now = segment_motions[p].empty()
+                               ? gt.frames[frame].part_motion[model.parts[p].id - 1]
+                               : segment_motions[p][frame];
+      at_frame.push_back(now * reference_inverse[p]);
+    }
+    motions.push_back(std::move(at_frame));
   }
   return motions;
 }
@@ -77,11 +90,12 @@ StatusOr<std::vector<std::vector<double>>> TrueModelStates(const ArticulatedMode
     provenance["reference_part_motions"] = std::move(*motions);
   }
   SFSAT_ASSIGN_OR_RETURN(const auto reference_motions, ReferencePartMotions(provenance));
+  StatusOr<std::vector<std::vector<Rigid3d>>> motions =
+      TruePartMotionsOfFrames(model, gt, frames, reference_motions);
+  if (!motions.ok()) return motions.status().WithContext(sequence_dir);
   std::vector<std::vector<double>> states;
-  for (int frame : frames) {
-    StatusOr<std::vector<Rigid3d>> motions = TruePartMotions(model, gt, frame, reference_motions);
-    if (!motions.ok()) return motions.status().WithContext(sequence_dir);
-    states.push_back(ProjectMotionsOntoState(model, *motions));
+  for (const std::vector<Rigid3d>& at_frame : *motions) {
+    states.push_back(ProjectMotionsOntoState(model, at_frame));
   }
   return states;
 }

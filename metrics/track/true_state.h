@@ -28,11 +28,12 @@
 
 namespace sfsat {
 
-// M_p per model part (model order) at a ground-truth frame; reference_motions are
-// D_p(ref) by part id (ReferencePartMotions of track_evaluation.h). Fails naming a
-// part that is neither a body part nor a trunk segment, or has no reference motion.
-StatusOr<std::vector<Rigid3d>> TruePartMotions(
-    const ArticulatedModel& model, const GroundTruth& gt, int frame,
+// M_p per model part (model order) at each of the ground-truth frames;
+// reference_motions are D_p(ref) by part id (ReferencePartMotions of
+// track_evaluation.h). Fails naming a frame the ground truth lacks, or a part that
+// is neither a body part nor a trunk segment, or has no reference motion.
+StatusOr<std::vector<std::vector<Rigid3d>>> TruePartMotionsOfFrames(
+    const ArticulatedModel& model, const GroundTruth& gt, const std::vector<int>& frames,
     const std::vector<std::pair<int, Rigid3d>>& reference_motions);
 
 // The true state at each of `frames` of sequence_dir (its gt/). D_p(ref) come from
