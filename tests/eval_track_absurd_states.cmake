@@ -37,6 +37,9 @@ if(NOT listed STREQUAL "[]")
   message(FATAL_ERROR "a clean track lists metrics not computed: ${listed}")
 endif()
 
+# The table shows what cannot be computed as n/a, never as 0.0.
+expect_exit(1 "MPJPE mean / median / max +n/a / n/a / n/a"
+            eval track ${DIR}/absurd ${DIR}/seq -o ${DIR}/absurd_table.json)
 expect_exit(1 "warning: dof\\.torso_t_x\\.error_rms_mm cannot be computed \\(not a finite number; null in [^)]*absurd_eval.json\\).*sfsat eval: error: track: [0-9]+ metric\\(s\\) cannot be computed"
             eval track ${DIR}/absurd ${DIR}/seq -o ${DIR}/absurd_eval.json)
 file(READ ${DIR}/absurd_eval.json json)

@@ -94,7 +94,15 @@ ErrorStats ComputeErrorStats(const std::vector<double>& values) {
     stats.max = std::max(stats.max, std::abs(v));
     abs_values.push_back(std::abs(v));
   }
-  if (stats.count == 0) return stats;
+  if (stats.count == 0) {
+    // Values that are all non-finite have no statistics (n/a in the table, null in
+    // metrics.json); no values at all are none to summarise (zeros).
+    if (!values.empty()) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      stats.mean = stats.mean_abs = stats.rms = stats.median_abs = stats.max = nan;
+    }
+    return stats;
+  }
   stats.mean = sum / stats.count;
   stats.mean_abs = sum_abs / stats.count;
   stats.rms = std::sqrt(sum_sq / stats.count);

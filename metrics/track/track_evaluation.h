@@ -104,7 +104,8 @@ struct TrackEvaluationOptions {
 };
 
 // Summary of an error series, in the series' unit (only finite values count; all
-// zero when none). For non-negative errors (geodesic, distances) mean == mean_abs.
+// NaN when every value is non-finite, all zero when there are no values). For
+// non-negative errors (geodesic, distances) mean == mean_abs.
 struct ErrorStats {
   int count = 0;
   double mean = 0;  // signed: a bias shows here
