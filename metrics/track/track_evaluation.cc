@@ -13,6 +13,7 @@
 #include "core/model/kinematic_chain.h"
 #include "metrics/track/representation_floor.h"
 #include "metrics/track/similarity_alignment.h"
+#include "metrics/track/true_state.h"
 
 namespace sfsat {
 namespace {
@@ -163,45 +164,6 @@ StatusOr<std::vector<std::pair<int, Rigid3d>>> ReferencePartMotions(
 }
 
 namespace {
-
-// Per track part: the inverse of its reference motion D_p(ref), and for a
-// trunk segment (body_model.h) the motion of its role's skeleton joint in
-// every gt frame (empty for the 9 body parts, which the gt tables hold).
-struct TruthParts {
-  std::vector<Rigid3d> reference_inverse;
-  std::vector<std::vector<Rigid3d>> segment_motions;
-};
-
-StatusOr<TruthParts> ResolveTruthParts(const TrackResult& track, const GroundTruth& gt) {
-  SFSAT_ASSIGN_OR_RETURN(const auto reference_motions,
-                         ReferencePartMotions(track.model_provenance));
-  const int num_parts = static_cast<int>(track.parts.size());
-  TruthParts truth;
-  truth.reference_inverse.resize(num_parts);
-  truth.segment_motions.resize(num_parts);
-  for (int p = 0; p < num_parts; ++p) {
-    const ModelPart& part = track.parts[p];
-    const std::string segment_role = TrunkSegmentRole(part.name);
-    if (!segment_role.empty()) {
-      StatusOr<std::vector<Rigid3d>> motions = JointRoleMotions(gt, segment_role);
-      if (!motions.ok()) return motions.status().WithContext("track part '" + part.name + "'");
-      truth.segment_motions[p] = std::move(*motions);
-    } else if (part.id < 1 || part.id > kNumBodyParts ||
-               part.name != PartTable()[part.id - 1].name) {
-      return Status::Error("track part '" + part.name + "' (id " + std::to_string(part.id) +
-                           ") is not a body part of the ground truth (core/skeleton/"
-                           "body_model.h ids and names) nor a trunk segment (torso_<role>)");
-    }
-    const auto it = std::find_if(reference_motions.begin(), reference_motions.end(),
-                                 [&](const auto& m) { return m.first == part.id; });
-    if (it == reference_motions.end()) {
-      return Status::Error("model_provenance.reference_part_motions: no entry for part " +
-                           std::to_string(part.id) + " (" + part.name + ")");
-    }
-    truth.reference_inverse[p] = it->second.Inverse();
-  }
-  return truth;
-}
 
 // Every tracked frame is a gt frame and has the track's sizes.
 Status CheckTrackedFrames(const TrackResult& track, const GroundTruth& gt) {
@@ -622,7 +584,10 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
         "track result: expected parts and a DOF layout of the torso + one "
         "block per joint");
   }
-  SFSAT_ASSIGN_OR_RETURN(const TruthParts truth_parts, ResolveTruthParts(track, gt));
+  SFSAT_ASSIGN_OR_RETURN(const auto reference_motions,
+                         ReferencePartMotions(track.model_provenance));
+  SFSAT_ASSIGN_OR_RETURN(const TruePartMotionSource truth_parts,
+                         ResolveTruePartMotions(track.parts, gt, reference_motions, "track part"));
   SFSAT_RETURN_IF_ERROR(CheckTrackedFrames(track, gt));
   FrameScoring scoring;
   SFSAT_ASSIGN_OR_RETURN(scoring.joint_parts, SetUpRotationSeries(track, &eval));
@@ -641,10 +606,7 @@ StatusOr<TrackEvaluation> EvaluateTrack(const TrackResult& track, const GroundTr
     eval.frames.push_back(record.frame);
     const GroundTruthFrame& g = gt.frames[record.frame];
     for (int p = 0; p < num_parts; ++p) {
-      const std::vector<Rigid3d>& segment = truth_parts.segment_motions[p];
-      const Rigid3d& motion =
-          segment.empty() ? g.part_motion[track.parts[p].id - 1] : segment[record.frame];
-      truth[p] = motion * truth_parts.reference_inverse[p];
+      truth[p] = truth_parts.Motion(gt, track.parts, p, record.frame);
     }
     ScoreFrame(track, record, truth, g, scoring, &eval);
     if (floor_setup) {

@@ -11,6 +11,42 @@ namespace sfsat {
 
 namespace fs = std::filesystem;
 
+Rigid3d TruePartMotionSource::Motion(const GroundTruth& gt, const std::vector<ModelPart>& parts,
+                                     int p, int frame) const {
+  const Rigid3d& now = segment_motions[p].empty() ? gt.frames[frame].part_motion[parts[p].id - 1]
+                                                  : segment_motions[p][frame];
+  return now * reference_inverse[p];
+}
+
+StatusOr<TruePartMotionSource> ResolveTruePartMotions(
+    const std::vector<ModelPart>& parts, const GroundTruth& gt,
+    const std::vector<std::pair<int, Rigid3d>>& reference_motions, const std::string& label) {
+  TruePartMotionSource source;
+  source.segment_motions.resize(parts.size());
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const ModelPart& part = parts[p];
+    const std::string segment_role = TrunkSegmentRole(part.name);
+    if (!segment_role.empty()) {
+      StatusOr<std::vector<Rigid3d>> segment = JointRoleMotions(gt, segment_role);
+      if (!segment.ok()) return segment.status().WithContext(label + " '" + part.name + "'");
+      source.segment_motions[p] = std::move(*segment);
+    } else if (part.id < 1 || part.id > kNumBodyParts ||
+               part.name != PartTable()[part.id - 1].name) {
+      return Status::Error(label + " '" + part.name + "' (id " + std::to_string(part.id) +
+                           ") is not a body part of the ground truth (core/skeleton/"
+                           "body_model.h ids and names) nor a trunk segment (torso_<role>)");
+    }
+    const auto it = std::find_if(reference_motions.begin(), reference_motions.end(),
+                                 [&](const auto& m) { return m.first == part.id; });
+    if (it == reference_motions.end()) {
+      return Status::Error("model_provenance.reference_part_motions: no entry for part " +
+                           std::to_string(part.id) + " (" + part.name + ")");
+    }
+    source.reference_inverse.push_back(it->second.Inverse());
+  }
+  return source;
+}
+
 StatusOr<std::vector<std::vector<Rigid3d>>> TruePartMotionsOfFrames(
     const ArticulatedModel& model, const GroundTruth& gt, const std::vector<int>& frames,
     const std::vector<std::pair<int, Rigid3d>>& reference_motions) {
@@ -21,37 +57,13 @@ StatusOr<std::vector<std::vector<Rigid3d>>> TruePartMotionsOfFrames(
                            std::to_string(gt.frames.size()) + " frames)");
     }
   }
-  // Per part: D_p(ref)^-1, and a trunk segment's joint motions over all frames.
-  std::vector<Rigid3d> reference_inverse;
-  std::vector<std::vector<Rigid3d>> segment_motions(model.parts.size());
-  for (size_t p = 0; p < model.parts.size(); ++p) {
-    const ModelPart& part = model.parts[p];
-    const std::string segment_role = TrunkSegmentRole(part.name);
-    if (!segment_role.empty()) {
-      StatusOr<std::vector<Rigid3d>> segment = JointRoleMotions(gt, segment_role);
-      if (!segment.ok()) return segment.status().WithContext("model part '" + part.name + "'");
-      segment_motions[p] = std::move(*segment);
-    } else if (part.id < 1 || part.id > kNumBodyParts ||
-               part.name != PartTable()[part.id - 1].name) {
-      return Status::Error("model part '" + part.name + "' (id " + std::to_string(part.id) +
-                           ") is not a body part of the ground truth nor a trunk segment");
-    }
-    const auto it = std::find_if(reference_motions.begin(), reference_motions.end(),
-                                 [&](const auto& m) { return m.first == part.id; });
-    if (it == reference_motions.end()) {
-      return Status::Error("reference_part_motions: no entry for part " + std::to_string(part.id) +
-                           " (" + part.name + ")");
-    }
-    reference_inverse.push_back(it->second.Inverse());
-  }
+  SFSAT_ASSIGN_OR_RETURN(const TruePartMotionSource source,
+                         ResolveTruePartMotions(model.parts, gt, reference_motions, "model part"));
   std::vector<std::vector<Rigid3d>> motions;
   for (int frame : frames) {
     std::vector<Rigid3d> at_frame;
     for (size_t p = 0; p < model.parts.size(); ++p) {
-      const Rigid3d& now = segment_motions[p].empty()
-                               ? gt.frames[frame].part_motion[model.parts[p].id - 1]
-                               : segment_motions[p][frame];
-      at_frame.push_back(now * reference_inverse[p]);
+      at_frame.push_back(source.Motion(gt, model.parts, static_cast<int>(p), frame));
     }
     motions.push_back(std::move(at_frame));
   }

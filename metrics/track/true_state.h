@@ -28,6 +28,28 @@
 
 namespace sfsat {
 
+// What turns the ground truth into the model's part motions: per part the inverse
+// of its reference motion D_p(ref), and for a trunk segment (body_model.h) the
+// motion of its role's skeleton joint in every gt frame (empty for the 9 body
+// parts, which the gt tables hold).
+struct TruePartMotionSource {
+  std::vector<Rigid3d> reference_inverse;
+  std::vector<std::vector<Rigid3d>> segment_motions;
+
+  // M_p of part p (index into `parts`, the list it was resolved for) at a gt frame
+  // (in range: the caller checks).
+  Rigid3d Motion(const GroundTruth& gt, const std::vector<ModelPart>& parts, int p,
+                 int frame) const;
+};
+
+// Resolves `parts` against the ground truth and D_p(ref) by part id
+// (reference_motions). Errors name the part as "<label> '<name>'" ("track part",
+// "model part"): a part that is neither a body part nor a trunk segment, a segment
+// whose role the skeleton lacks, or a part without a reference motion.
+StatusOr<TruePartMotionSource> ResolveTruePartMotions(
+    const std::vector<ModelPart>& parts, const GroundTruth& gt,
+    const std::vector<std::pair<int, Rigid3d>>& reference_motions, const std::string& label);
+
 // M_p per model part (model order) at each of the ground-truth frames;
 // reference_motions are D_p(ref) by part id (ReferencePartMotions of
 // track_evaluation.h). Fails naming a frame the ground truth lacks, or a part that
